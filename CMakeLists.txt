@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(LapSurgieConsole VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Surgeon console for humanoid laparoscopy with wristed instruments")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# LAPSURGIE_CORE_ONLY builds core and its tests alone: no Qt, Fast DDS or
+# GStreamer is looked for, which proves core's independence of them.
+option(LAPSURGIE_CORE_ONLY "Build only core and tests/core (no Qt, DDS, GStreamer)" OFF)
+option(LAPSURGIE_WERROR "Treat warnings in project code as errors" OFF)
+option(LAPSURGIE_BUILD_TESTS "Build the tests" ON)
+option(LAPSURGIE_BUILD_BENCH "Build the benchmarks" ON)
+
+# Project code is built with strict warnings; imported (third-party) targets
+# are SYSTEM includes by default, so their headers stay quiet.
+function(lapsurgie_strict_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion)
+  if(LAPSURGIE_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+if(LAPSURGIE_BUILD_TESTS)
+  enable_testing()
+endif()
+
+add_subdirectory(resources)
+add_subdirectory(core)
+if(NOT LAPSURGIE_CORE_ONLY)
+  add_subdirectory(devices)
+  add_subdirectory(ui)
+  add_subdirectory(app)
+endif()
+if(LAPSURGIE_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(LAPSURGIE_BUILD_BENCH AND NOT LAPSURGIE_CORE_ONLY)
+  add_subdirectory(bench)
+endif()

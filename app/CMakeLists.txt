@@ -1,0 +1,6 @@
+# app: executables and their composition roots.
+add_executable(lapsurgie-kin kin/main.cpp)
+target_link_libraries(lapsurgie-kin PRIVATE lapsurgie::core)
+lapsurgie_strict_warnings(lapsurgie-kin)
+
+add_subdirectory(console)

@@ -1,0 +1,170 @@
+// lapsurgie-console: the surgeon console. This file only composes: it reads
+// the options, loads the instrument profile and builds the window.
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QFile>
+#include <QTimer>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <variant>
+
+#include "lapsurgie/build_info.hpp"
+#include "lapsurgie/kinematics/instrument_profile.hpp"
+#include "lapsurgie/ui/about_dialog.hpp"
+#include "lapsurgie/ui/instrument_panel_controller.hpp"
+#include "lapsurgie/ui/main_window.hpp"
+
+namespace {
+
+namespace kin = lapsurgie::kinematics;
+
+constexpr int kUsageError = 2;    // as lapsurgie-kin
+constexpr int kProfileError = 1;
+
+const QCommandLineOption kProfileOption(
+    QStringLiteral("profile"),
+    QStringLiteral("Instrument profile (JSON). Default: the shipped ArtiSential profile."),
+    QStringLiteral("FILE"));
+const QCommandLineOption kQuitAfterOption(
+    QStringLiteral("quit-after"),
+    QStringLiteral("Close the window after SECONDS (for smoke runs)."), QStringLiteral("SECONDS"));
+const QCommandLineOption kVersionOption(QStringLiteral("version"),
+                                        QStringLiteral("Print the versions of every component."));
+
+struct Launch {
+  kin::InstrumentProfile profile;
+  std::optional<double> quit_after_s;
+};
+
+void add_options(QCommandLineParser& parser) {
+  parser.setApplicationDescription(
+      QStringLiteral("LapSurgie surgeon console for humanoid laparoscopy."));
+  parser.addHelpOption();
+  parser.addOption(kVersionOption);
+  parser.addOption(kProfileOption);
+  parser.addOption(kQuitAfterOption);
+}
+
+// Qt's GUI options are single-dash words (-platform, -style …); ours are not.
+bool has_qt_gui_option(const QStringList& arguments) {
+  return std::any_of(arguments.begin() + 1, arguments.end(), [](const QString& argument) {
+    return argument.size() > 2 && argument.startsWith(QLatin1Char('-')) &&
+           !argument.startsWith(QLatin1String("--"));
+  });
+}
+
+int usage_error(const QCommandLineParser& parser) {
+  std::cerr << "lapsurgie-console: " << parser.errorText().toStdString() << " (see --help)\n";
+  return kUsageError;
+}
+
+// Either an exit code (answered or refused) or what to launch with.
+std::variant<int, Launch> prepare(const QCommandLineParser& parser) {
+  if (parser.isSet(QStringLiteral("help"))) {
+    std::cout << parser.helpText().toStdString();
+    return 0;
+  }
+  if (parser.isSet(kVersionOption)) {
+    std::cout << "lapsurgie-console\n"
+              << lapsurgie::ui::AboutDialog::version_report().toStdString() << "\n";
+    return 0;
+  }
+  if (!parser.positionalArguments().isEmpty()) {
+    std::cerr << "lapsurgie-console: unexpected argument '"
+              << parser.positionalArguments().constFirst().toStdString() << "' (see --help)\n";
+    return kUsageError;
+  }
+  Launch launch;
+  if (parser.isSet(kQuitAfterOption)) {
+    bool number = false;
+    const double seconds = parser.value(kQuitAfterOption).toDouble(&number);
+    if (!number || !std::isfinite(seconds) || seconds < 0.0) {
+      std::cerr << "lapsurgie-console: --quit-after: must be a number of seconds >= 0 (got '"
+                << parser.value(kQuitAfterOption).toStdString() << "')\n";
+      return kUsageError;
+    }
+    launch.quit_after_s = seconds;
+  }
+  if (parser.isSet(kProfileOption)) {
+    auto loaded = kin::load_profile(QFile::encodeName(parser.value(kProfileOption)).toStdString());
+    if (!loaded) {
+      std::cerr << "lapsurgie-console: " << loaded.error().message << "\n";
+      return kProfileError;
+    }
+    launch.profile = std::move(loaded).value();
+  } else {
+    launch.profile = kin::shipped_profile();
+  }
+  return launch;
+}
+
+// One line on stdout so that a headless smoke run shows the model works.
+std::string startup_line(const kin::InstrumentProfile& profile,
+                         const lapsurgie::ui::InverseDisplay& sample) {
+  std::ostringstream line;
+  line.setf(std::ios::fixed);
+  line.precision(2);
+  line << "lapsurgie-console: profile '" << profile.name << "' loaded; sample inverse: status "
+       << kin::to_string(sample.status) << ", theta1 " << sample.theta1_deg << " deg, theta2 "
+       << sample.theta2_deg << " deg, insertion " << sample.insertion_mm << " mm";
+  if (!sample.message.isEmpty()) line << " (" << sample.message.toStdString() << ")";
+  return line.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QCoreApplication::setApplicationName(QStringLiteral("lapsurgie-console"));
+  QCoreApplication::setApplicationVersion(
+      QString::fromStdString(lapsurgie::core_build_info().project_version));
+  QCommandLineParser parser;
+  add_options(parser);
+
+  // First parsed under a QCoreApplication, which needs no display, so that
+  // --help, --version and a bad profile are answered headless. Qt's GUI
+  // options (-platform …) fail this parse; QApplication strips them, and the
+  // arguments are parsed again below. --help-all lists those options, so it
+  // is left to the second parse as well.
+  std::optional<Launch> launch;
+  {
+    const QCoreApplication probe(argc, argv);
+    const QStringList arguments = QCoreApplication::arguments();
+    const bool parsed = parser.parse(arguments);
+    if (!parsed && !has_qt_gui_option(arguments)) return usage_error(parser);
+    if (parsed && !parser.isSet(QStringLiteral("help-all"))) {
+      auto prepared = prepare(parser);
+      if (const int* exit_code = std::get_if<int>(&prepared)) return *exit_code;
+      launch = std::get<Launch>(std::move(prepared));
+    }
+  }
+
+  QApplication app(argc, argv);
+  if (!launch) {
+    if (!parser.parse(QCoreApplication::arguments())) return usage_error(parser);
+    if (parser.isSet(QStringLiteral("help-all"))) parser.process(app);  // prints, exits 0
+    auto prepared = prepare(parser);
+    if (const int* exit_code = std::get_if<int>(&prepared)) return *exit_code;
+    launch = std::get<Launch>(std::move(prepared));
+  }
+
+  lapsurgie::ui::InstrumentPanelController instrument(launch->profile);
+  std::cout << startup_line(instrument.profile(), instrument.result()) << std::endl;
+
+  lapsurgie::ui::MainWindow window(instrument);
+  window.resize(1280, 800);
+  window.show();
+
+  if (launch->quit_after_s) {
+    const auto delay = std::chrono::milliseconds(std::llround(*launch->quit_after_s * 1000.0));
+    QTimer::singleShot(delay, &window, [&window] {
+      window.close();
+      QCoreApplication::quit();
+    });
+  }
+  return QApplication::exec();
+}

@@ -1,0 +1,17 @@
+# Benchmarks: not tests. `bench_kinematics` (Google Benchmark) times the
+# instrument model; `compare_scipy.py` runs the paper's SciPy solver on the
+# same targets as lapsurgie-kin and prints both medians and their ratio.
+find_package(benchmark REQUIRED)
+
+add_executable(bench_kinematics bench_kinematics.cpp)
+target_link_libraries(bench_kinematics PRIVATE lapsurgie::core benchmark::benchmark)
+lapsurgie_strict_warnings(bench_kinematics)
+
+find_program(LAPSURGIE_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_custom_target(bench-compare
+  COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_scipy.py
+          --kin $<TARGET_FILE:lapsurgie-kin>
+          --profile ${LAPSURGIE_DEFAULT_PROFILE}
+  DEPENDS lapsurgie-kin
+  USES_TERMINAL
+  COMMENT "C++ inverse map vs the paper's SciPy TRF on the same targets")

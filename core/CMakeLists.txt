@@ -1,0 +1,29 @@
+# core: the Qt-free heart of the console. Eigen, Ceres, OpenCV (core, calib3d,
+# aruco) and nlohmann_json only; never Qt, Fast DDS or GStreamer.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core calib3d aruco)
+find_package(nlohmann_json 3.11 REQUIRED)
+
+add_library(lapsurgie_core STATIC
+  src/common/build_info.cpp
+  src/math/validation.cpp
+  src/io/pose_json.cpp
+  src/kinematics/instrument_profile.cpp
+  src/kinematics/forward_map.cpp
+  src/kinematics/closed_form.cpp
+  src/kinematics/soft_limit_solver.cpp
+  src/kinematics/inverse_map.cpp
+  src/tools/kin_protocol.cpp
+  ${LAPSURGIE_SHIPPED_PROFILES_SOURCE}
+)
+add_library(lapsurgie::core ALIAS lapsurgie_core)
+target_include_directories(lapsurgie_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(lapsurgie_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(lapsurgie_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Ceres::ceres
+  PRIVATE opencv_core opencv_calib3d opencv_aruco)
+target_compile_definitions(lapsurgie_core PRIVATE
+  LAPSURGIE_PROJECT_VERSION="${PROJECT_VERSION}")
+lapsurgie_strict_warnings(lapsurgie_core)

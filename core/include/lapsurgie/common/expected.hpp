@@ -1,0 +1,36 @@
+#pragma once
+// A value or an explanation of why there is none. C++20 has no std::expected;
+// this is the small part of it the project needs.
+
+#include <string>
+#include <utility>
+#include <variant>
+
+namespace lapsurgie {
+
+struct Error {
+  std::string message;
+};
+
+template <typename T>
+class Expected {
+ public:
+  Expected(T value) : state_(std::move(value)) {}          // NOLINT(google-explicit-constructor)
+  Expected(Error error) : state_(std::move(error)) {}      // NOLINT(google-explicit-constructor)
+
+  [[nodiscard]] bool has_value() const noexcept { return std::holds_alternative<T>(state_); }
+  explicit operator bool() const noexcept { return has_value(); }
+
+  [[nodiscard]] const T& value() const& { return std::get<T>(state_); }
+  [[nodiscard]] T& value() & { return std::get<T>(state_); }
+  [[nodiscard]] T&& value() && { return std::get<T>(std::move(state_)); }
+  [[nodiscard]] const T& operator*() const& { return value(); }
+  [[nodiscard]] const T* operator->() const { return &value(); }
+
+  [[nodiscard]] const Error& error() const& { return std::get<Error>(state_); }
+
+ private:
+  std::variant<T, Error> state_;
+};
+
+}  // namespace lapsurgie

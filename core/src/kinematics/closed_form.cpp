@@ -1,0 +1,76 @@
+#include "closed_form.hpp"
+
+#include <cmath>
+
+#include "lapsurgie/math/rotations.hpp"
+
+namespace lapsurgie::kinematics::detail {
+namespace {
+
+// cos(kθ1) below which the X-Y-Z decomposition is treated as gimbal-locked.
+constexpr double kGimbalLockCosine = 1e-9;
+
+// Any frame with x = s: y from the base axis least aligned with s.
+Eigen::Matrix3d frame_with_x_axis(const Eigen::Vector3d& s) {
+  Eigen::Index least_aligned = 0;
+  s.cwiseAbs().minCoeff(&least_aligned);
+  const Eigen::Vector3d reference = Eigen::Vector3d::Unit(least_aligned);
+  const Eigen::Vector3d y = reference.cross(s).normalized();
+  Eigen::Matrix3d frame;
+  frame.col(0) = s;
+  frame.col(1) = y;
+  frame.col(2) = s.cross(y);
+  return frame;
+}
+
+}  // namespace
+
+ShaftGeometry shaft_geometry(const InstrumentProfile& profile, const Eigen::Vector3d& base_p_tt,
+                             const Eigen::Vector3d& base_p_rcm) {
+  const Eigen::Vector3d rcm_to_tip = base_p_tt - base_p_rcm;
+  const double depth = rcm_to_tip.norm();
+  const Eigen::Vector3d s = rcm_to_tip / depth;
+  ShaftGeometry shaft;
+  shaft.base_R_s0 = frame_with_x_axis(s);
+  shaft.base_p_h2 = base_p_tt - profile.l1 * s;
+  shaft.l0 = profile.l1 - depth;
+  return shaft;
+}
+
+ExactAngles principal_angles(const InstrumentProfile& profile, const Eigen::Matrix3d& m,
+                             double preferred_theta2) {
+  // m = Rx(a) Ry(b) Rz(c): m(0,2) = sin b, m(0,0) = cos b cos c, m(0,1) = −cos b sin c.
+  const double cos_b = std::hypot(m(0, 0), m(0, 1));
+  const double b = std::atan2(m(0, 2), cos_b);
+  const double c = cos_b > kGimbalLockCosine ? std::atan2(-m(0, 1), m(0, 0))
+                                             : -profile.k * preferred_theta2;
+  // ψ from what is left once b and c are taken out, so that the three angles
+  // always reproduce m, including near the gimbal edge.
+  const Eigen::Matrix3d rx = m * math::rot_z(-c) * math::rot_y(-b);
+  const double a = std::atan2(rx(2, 1), rx(1, 1));
+  return ExactAngles{a, -b / profile.k, -c / profile.k};
+}
+
+std::array<ExactAngles, 2> exact_branches(const InstrumentProfile& profile,
+                                          const Eigen::Matrix3d& s0_R_tt,
+                                          double preferred_theta2) {
+  const ExactAngles principal = principal_angles(profile, s0_R_tt, preferred_theta2);
+  const double b = -profile.k * principal.theta1;
+  const double c = -profile.k * principal.theta2;
+  const ExactAngles other{math::wrap_angle(principal.psi + M_PI),
+                          -math::wrap_angle(M_PI - b) / profile.k,
+                          -math::wrap_angle(c + M_PI) / profile.k};
+  return {principal, other};
+}
+
+Eigen::Isometry3d handle_pose(const InstrumentProfile& profile, const ShaftGeometry& shaft,
+                              const ExactAngles& angles) {
+  const Eigen::Matrix3d base_R_v =
+      shaft.base_R_s0 * math::rot_x(angles.psi) * math::rot_y(-angles.theta1);
+  Eigen::Isometry3d base_T_h1 = Eigen::Isometry3d::Identity();
+  base_T_h1.linear() = base_R_v * math::rot_z(-angles.theta2);
+  base_T_h1.translation() = shaft.base_p_h2 + profile.l12 * base_R_v.col(0);
+  return base_T_h1;
+}
+
+}  // namespace lapsurgie::kinematics::detail

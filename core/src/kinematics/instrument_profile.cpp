@@ -1,0 +1,154 @@
+#include "lapsurgie/kinematics/instrument_profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "lapsurgie/kinematics/shipped_profiles.hpp"
+#include "lapsurgie/math/rotations.hpp"
+
+namespace lapsurgie::kinematics {
+namespace {
+
+using nlohmann::json;
+
+std::string describe(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+// Each rule: a check on the SI value and the words that explain it.
+std::optional<std::string> positive_finite(const char* key, double value, const char* what) {
+  if (std::isfinite(value) && value > 0.0) return std::nullopt;
+  return std::string("key '") + key + "': must be " + what + " (got " + describe(value) + ")";
+}
+
+std::optional<std::string> angle_in(const char* key, double radians, double low_deg,
+                                    double high_deg, bool high_inclusive) {
+  const double degrees = math::rad_to_deg(radians);
+  const bool ok = std::isfinite(degrees) && degrees > low_deg &&
+                  (high_inclusive ? degrees <= high_deg : degrees < high_deg);
+  if (ok) return std::nullopt;
+  return std::string("key '") + key + "': must be an angle in (" + describe(low_deg) + ", " +
+         describe(high_deg) + (high_inclusive ? "]" : ")") + " degrees (got " +
+         describe(degrees) + ")";
+}
+
+const std::set<std::string>& known_keys() {
+  static const std::set<std::string> keys{"name", "note", "l12", "l1", "k", "theta_max_deg",
+                                          "t_offset", "w_t", "w_a", "jaw_max_deg"};
+  return keys;
+}
+
+// Reads a required number; the message names the key and the rule.
+double require_number(const json& document, const char* key) {
+  if (!document.contains(key)) throw std::runtime_error(std::string("key '") + key + "': missing");
+  const json& value = document.at(key);
+  if (!value.is_number()) {
+    throw std::runtime_error(std::string("key '") + key + "': must be a number (got " +
+                             value.type_name() + ")");
+  }
+  return value.get<double>();
+}
+
+InstrumentProfile profile_from_json(const json& document) {
+  if (!document.is_object()) throw std::runtime_error("the document must be a JSON object");
+  for (const auto& item : document.items()) {
+    if (!known_keys().contains(item.key())) {
+      throw std::runtime_error("key '" + item.key() +
+                               "': unknown (allowed: name, note, l12, l1, k, theta_max_deg, "
+                               "t_offset, w_t, w_a, jaw_max_deg)");
+    }
+  }
+  InstrumentProfile profile;
+  if (!document.contains("name")) throw std::runtime_error("key 'name': missing");
+  if (!document.at("name").is_string()) throw std::runtime_error("key 'name': must be a string");
+  profile.name = document.at("name").get<std::string>();
+  if (document.contains("note")) {
+    if (!document.at("note").is_string()) throw std::runtime_error("key 'note': must be a string");
+    profile.note = document.at("note").get<std::string>();
+  }
+  profile.l12 = require_number(document, "l12");
+  profile.l1 = require_number(document, "l1");
+  profile.k = require_number(document, "k");
+  profile.theta_max = math::deg_to_rad(require_number(document, "theta_max_deg"));
+  profile.w_t = require_number(document, "w_t");
+  profile.w_a = require_number(document, "w_a");
+  profile.jaw_max = math::deg_to_rad(require_number(document, "jaw_max_deg"));
+
+  if (!document.contains("t_offset")) throw std::runtime_error("key 't_offset': missing");
+  const json& offset = document.at("t_offset");
+  if (!offset.is_array() || offset.size() != 3 ||
+      !std::all_of(offset.begin(), offset.end(), [](const json& v) { return v.is_number(); })) {
+    throw std::runtime_error("key 't_offset': must be an array of 3 numbers [x, y, z] in m");
+  }
+  profile.t_offset = {offset[0].get<double>(), offset[1].get<double>(), offset[2].get<double>()};
+  return profile;
+}
+
+}  // namespace
+
+std::optional<std::string> find_profile_violation(const InstrumentProfile& p) {
+  if (p.name.empty()) return "key 'name': must not be empty";
+  if (auto v = positive_finite("l12", p.l12, "a positive length in m")) return v;
+  if (auto v = positive_finite("l1", p.l1, "a positive length in m")) return v;
+  if (!(p.l1 > p.l12)) {
+    return "key 'l1': must be longer than l12 (" + describe(p.l12) +
+           " m), or no configuration is valid (got " + describe(p.l1) + ")";
+  }
+  if (auto v = positive_finite("k", p.k, "a positive gearing ratio")) return v;
+  if (auto v = angle_in("theta_max_deg", p.theta_max, 0.0, 90.0, false)) return v;
+  // At k θmax = 90° the decomposition reaches its gimbal edge; beyond it, two
+  // exact in-limit solutions exist and the inverse is no longer unique.
+  if (!(p.k * p.theta_max <= M_PI / 2.0 + 1e-12)) {
+    return "key 'theta_max_deg': k · theta_max must not exceed 90 degrees for a unique inverse "
+           "(got " + describe(math::rad_to_deg(p.k * p.theta_max)) + ")";
+  }
+  if (!p.t_offset.allFinite()) return "key 't_offset': must be finite";
+  if (auto v = positive_finite("w_t", p.w_t, "a positive weight in 1/m")) return v;
+  if (auto v = positive_finite("w_a", p.w_a, "a positive weight in 1/rad")) return v;
+  if (auto v = angle_in("jaw_max_deg", p.jaw_max, 0.0, 90.0, true)) return v;
+  return std::nullopt;
+}
+
+Expected<InstrumentProfile> parse_profile(std::string_view json_text, std::string_view source) {
+  const std::string prefix = std::string(source) + ": ";
+  json document;
+  try {
+    document = json::parse(json_text);
+  } catch (const json::exception& error) {
+    return Error{prefix + "not valid JSON: " + error.what()};
+  }
+  try {
+    InstrumentProfile profile = profile_from_json(document);
+    if (auto violation = find_profile_violation(profile)) return Error{prefix + *violation};
+    return profile;
+  } catch (const std::exception& error) {
+    return Error{prefix + error.what()};
+  }
+}
+
+Expected<InstrumentProfile> load_profile(const std::filesystem::path& file) {
+  std::ifstream stream(file);
+  if (!stream) return Error{file.string() + ": cannot be opened for reading"};
+  std::ostringstream text;
+  text << stream.rdbuf();
+  return parse_profile(text.str(), file.string());
+}
+
+const InstrumentProfile& shipped_profile() {
+  // The shipped file is checked by the tests; failing here is a build defect.
+  static const InstrumentProfile profile = [] {
+    auto parsed = parse_profile(shipped_profile_json(), shipped_profile_name());
+    if (!parsed) throw std::logic_error(parsed.error().message);
+    return parsed.value();
+  }();
+  return profile;
+}
+
+}  // namespace lapsurgie::kinematics

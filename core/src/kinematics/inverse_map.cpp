@@ -1,0 +1,180 @@
+#include "lapsurgie/kinematics/inverse_map.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+
+#include "closed_form.hpp"
+#include "lapsurgie/kinematics/forward_map.hpp"
+#include "lapsurgie/math/rotations.hpp"
+#include "lapsurgie/math/validation.hpp"
+#include "soft_limit_solver.hpp"
+
+namespace lapsurgie::kinematics {
+namespace {
+
+InverseResult failure(Status status, std::string message) {
+  InverseResult result;
+  result.status = status;
+  result.error = std::move(message);
+  return result;
+}
+
+std::string format_degrees(double radians) {
+  std::ostringstream out;
+  out.precision(4);
+  out << math::rad_to_deg(radians) << " deg";
+  return out.str();
+}
+
+bool within(double theta, double limit) { return std::abs(theta) <= limit + 1e-12; }
+
+detail::SoftLimitResidual residual_from(const InstrumentProfile& profile,
+                                        const Eigen::Isometry3d& base_T_h1_start,
+                                        const Eigen::Isometry3d& base_T_tt_target,
+                                        const Eigen::Vector3d& base_p_rcm) {
+  return detail::SoftLimitResidual{base_T_h1_start.linear(),  base_T_h1_start.translation(),
+                                   base_p_rcm,                base_T_tt_target.linear(),
+                                   base_T_tt_target.translation(), chain_geometry(profile),
+                                   profile.theta_max,         profile.w_t,
+                                   profile.w_a};
+}
+
+// Where limits bind, the soft-limit cost has one basin per Euler branch (for
+// k = 2: θ1 clipped, or θ2 clipped after ψ+π); the lower of the start costs
+// does not tell which basin holds the lower minimum, so each valid start is
+// minimised and the lowest final cost wins. `iterations` counts them all.
+std::optional<detail::SoftLimitSolution> minimise_from_every_start(
+    const InstrumentProfile& profile, const detail::ShaftGeometry& shaft,
+    const std::array<detail::ExactAngles, 2>& branches, const Eigen::Isometry3d& base_T_tt_target,
+    const Eigen::Vector3d& base_p_rcm, const std::optional<Eigen::Isometry3d>& base_T_h1_seed) {
+  std::optional<detail::SoftLimitSolution> best;
+  int iterations = 0;
+  auto minimise_from = [&](const Eigen::Isometry3d& start) {
+    if (!forward_map(profile, start, base_p_rcm).ok()) return;
+    detail::SoftLimitSolution solution = detail::minimise_soft_limit(
+        residual_from(profile, start, base_T_tt_target, base_p_rcm));
+    iterations += solution.iterations;
+    if (!best || solution.final_cost < best->final_cost) best = solution;
+  };
+  for (const detail::ExactAngles& branch : branches) {
+    detail::ExactAngles clipped = branch;
+    clipped.theta1 = std::clamp(branch.theta1, -profile.theta_max, profile.theta_max);
+    clipped.theta2 = std::clamp(branch.theta2, -profile.theta_max, profile.theta_max);
+    minimise_from(detail::handle_pose(profile, shaft, clipped));
+  }
+  if (base_T_h1_seed) minimise_from(*base_T_h1_seed);
+  if (best) best->iterations = iterations;
+  return best;
+}
+
+}  // namespace
+
+InverseMap::InverseMap(InstrumentProfile profile, InverseTolerances tolerances)
+    : profile_(std::move(profile)),
+      tolerances_(tolerances),
+      profile_violation_(find_profile_violation(profile_)) {}
+
+InverseResult InverseMap::solve(const Eigen::Isometry3d& base_T_tt_target,
+                                const Eigen::Vector3d& base_p_rcm,
+                                const std::optional<Eigen::Isometry3d>& base_T_h1_seed) const
+    noexcept {
+  try {
+    return solve_checked(base_T_tt_target, base_p_rcm, base_T_h1_seed);
+  } catch (const std::exception& error) {
+    return failure(Status::invalid, std::string("inverse map failed: ") + error.what());
+  } catch (...) {
+    return failure(Status::invalid, "inverse map failed with an unknown error");
+  }
+}
+
+InverseResult InverseMap::solve_checked(
+    const Eigen::Isometry3d& base_T_tt_target, const Eigen::Vector3d& base_p_rcm,
+    const std::optional<Eigen::Isometry3d>& base_T_h1_seed) const {
+  if (profile_violation_) return failure(Status::invalid, "bad instrument profile: " + *profile_violation_);
+  if (!math::is_valid_transform(base_T_tt_target, 1e-6)) {
+    return failure(Status::invalid, "tip target is not a finite rigid transform");
+  }
+  if (!base_p_rcm.allFinite()) return failure(Status::invalid, "rcm is not finite");
+  const double depth = (base_T_tt_target.translation() - base_p_rcm).norm();
+  if (depth <= tolerances_.at_port) {
+    return failure(Status::invalid, "tip target at the port: the shaft direction is undefined");
+  }
+  if (depth >= profile_.l1) {
+    std::ostringstream message;
+    message << "tip target " << depth << " m past the port: deeper than the shaft allows (l1 = "
+            << profile_.l1 << " m)";
+    return failure(Status::unreachable, message.str());
+  }
+
+  // A usable seed must itself be a valid chain; it then steers θ2 at the gimbal edge.
+  std::optional<ForwardResult> seed_chain;
+  if (base_T_h1_seed) {
+    ForwardResult chain = forward_map(profile_, *base_T_h1_seed, base_p_rcm);
+    if (chain.ok()) seed_chain = chain;
+  }
+  const double preferred_theta2 =
+      seed_chain ? std::clamp(seed_chain->theta2, -profile_.theta_max, profile_.theta_max) : 0.0;
+
+  const detail::ShaftGeometry shaft =
+      detail::shaft_geometry(profile_, base_T_tt_target.translation(), base_p_rcm);
+  const Eigen::Matrix3d s0_R_tt = shaft.base_R_s0.transpose() * base_T_tt_target.linear();
+  const auto branches = detail::exact_branches(profile_, s0_R_tt, preferred_theta2);
+  const detail::ExactAngles& exact = branches[0];
+
+  InverseResult result;
+  Eigen::Isometry3d base_T_h1;
+  if (within(exact.theta1, profile_.theta_max) && within(exact.theta2, profile_.theta_max)) {
+    if (!(shaft.l0 * std::cos(exact.theta1) > profile_.l12)) {
+      return failure(Status::unreachable,
+                     "l0 cos(theta1) <= l12: handle 2 cannot reach the shaft at this insertion");
+    }
+    base_T_h1 = detail::handle_pose(profile_, shaft, exact);
+    result.status = Status::ok;
+  } else {
+    const auto solution = minimise_from_every_start(profile_, shaft, branches, base_T_tt_target,
+                                                    base_p_rcm, seed_chain ? base_T_h1_seed : std::nullopt);
+    if (!solution) {
+      return failure(Status::unreachable,
+                     "no valid chain within the limits reaches this target (l0 cos(theta1) <= l12)");
+    }
+    base_T_h1 = solution->base_T_h1;
+    result.iterations = solution->iterations;
+    result.limit_active = true;
+    result.status = Status::limited;
+    result.error = "exact solution needs theta1 = " + format_degrees(exact.theta1) +
+                   ", theta2 = " + format_degrees(exact.theta2) + " beyond the limit of " +
+                   format_degrees(profile_.theta_max);
+  }
+
+  // Verification: the returned figures are those of the forward map of the
+  // returned pose, never the solver's own.
+  const ForwardResult check = forward_map(profile_, base_T_h1, base_p_rcm);
+  if (!check.ok()) return failure(Status::unreachable, "verification failed: " + check.error);
+  result.theta1 = check.theta1;
+  result.theta2 = check.theta2;
+  result.insertion = check.insertion;
+  result.position_residual = (check.base_T_tt.translation() - base_T_tt_target.translation()).norm();
+  result.orientation_residual =
+      math::rotation_distance(check.base_T_tt.linear(), base_T_tt_target.linear());
+  if (result.status == Status::ok &&
+      (result.position_residual > tolerances_.exact_position ||
+       result.orientation_residual > tolerances_.exact_orientation)) {
+    std::ostringstream message;
+    message << "verification failed: closed-form residual " << result.position_residual << " m, "
+            << result.orientation_residual << " rad";
+    return failure(Status::unreachable, message.str());
+  }
+  const double overshoot_limit = profile_.theta_max + tolerances_.limit_overshoot;
+  if (!within(result.theta1, overshoot_limit) || !within(result.theta2, overshoot_limit)) {
+    return failure(Status::unreachable, "verification failed: soft-limit answer has theta1 = " +
+                                            format_degrees(result.theta1) + ", theta2 = " +
+                                            format_degrees(result.theta2));
+  }
+  result.base_T_h1 = base_T_h1;
+  result.base_T_ee = ee_from_handle(profile_, base_T_h1);
+  return result;
+}
+
+}  // namespace lapsurgie::kinematics

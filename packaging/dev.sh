@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine: installs the Debian packages
+# (packaging/setup-debian.sh), configures with the CMake presets, builds, then
+#   demo   starts the console (offscreen smoke run when there is no display)
+#   test   runs every test (dev preset) and proves core builds without Qt
+#   bench  builds the release preset and runs the benchmarks
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+command=${1:-}
+shift || true
+
+bash packaging/setup-debian.sh
+
+configure_and_build() {
+  local preset=$1
+  shift
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" "$@"
+}
+
+case "$command" in
+  demo)
+    configure_and_build dev --target lapsurgie-console
+    if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ] && [ -z "${QT_QPA_PLATFORM:-}" ]; then
+      echo "dev.sh: no display (DISPLAY and WAYLAND_DISPLAY unset): running the console" \
+           "offscreen for 5 s as a smoke run. Run it under X/Wayland (or xvfb-run) to see it."
+      exec env QT_QPA_PLATFORM=offscreen build/dev/app/console/lapsurgie-console --quit-after 5 "$@"
+    fi
+    exec build/dev/app/console/lapsurgie-console "$@"
+    ;;
+  test)
+    configure_and_build dev
+    ctest --preset dev --output-on-failure "$@"
+    # core and tests/core alone, with Qt, Fast DDS and GStreamer disabled.
+    configure_and_build core-only
+    ctest --preset core-only --output-on-failure
+    ;;
+  bench)
+    configure_and_build release --target bench_kinematics lapsurgie-kin
+    build/release/bench/bench_kinematics --benchmark_min_time=1 "$@"
+    /usr/bin/python3 bench/compare_scipy.py --kin build/release/app/lapsurgie-kin \
+      --profile resources/instruments/artisential-fenestrated.json
+    ;;
+  *)
+    echo "usage: bash packaging/dev.sh demo|test|bench [extra arguments]" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,18 @@
+# One GoogleTest binary for core; each test is its own CTest test (label unit).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(lapsurgie_core_tests
+  chain_fixtures.cpp
+  instrument_profile_test.cpp
+  forward_map_test.cpp
+  inverse_map_test.cpp
+  inverse_map_limits_test.cpp
+  kin_protocol_test.cpp
+)
+target_link_libraries(lapsurgie_core_tests PRIVATE lapsurgie::core GTest::gtest_main)
+target_compile_definitions(lapsurgie_core_tests PRIVATE
+  LAPSURGIE_SHIPPED_PROFILE_FILE="${LAPSURGIE_DEFAULT_PROFILE}")
+lapsurgie_strict_warnings(lapsurgie_core_tests)
+gtest_discover_tests(lapsurgie_core_tests TEST_PREFIX "unit." PROPERTIES LABELS unit
+                     DISCOVERY_TIMEOUT 60)
