@@ -10,7 +10,13 @@ namespace {
 
 using nlohmann::json;
 
-std::string quoted(std::string_view key) { return "'" + std::string(key) + "'"; }
+// Built by appending: GCC 12 at -O3 reports a false -Wrestrict for "'" + string.
+std::string quoted(std::string_view key) {
+  std::string text(1, '\'');
+  text.append(key);
+  text.push_back('\'');
+  return text;
+}
 
 // Fills `out` with `size` finite numbers from a JSON array, or says why not.
 std::optional<std::string> read_numbers(const json& value, std::size_t size, double* out) {

@@ -14,6 +14,9 @@
 namespace lapsurgie::kinematics {
 namespace {
 
+// How far past θmax (rad) the soft-limit starts are clipped.
+constexpr double kSoftLimitStartMargin = 0.005;
+
 InverseResult failure(Status status, std::string message) {
   InverseResult result;
   result.status = status;
@@ -58,10 +61,14 @@ std::optional<detail::SoftLimitSolution> minimise_from_every_start(
     iterations += solution.iterations;
     if (!best || solution.final_cost < best->final_cost) best = solution;
   };
+  // Each branch starts clipped just past θmax: there the limit residual already
+  // has a gradient, where exactly at θmax its hinge stalls Levenberg-Marquardt
+  // (measured: half the iterations).
+  const double start_edge = profile.theta_max + kSoftLimitStartMargin;
   for (const detail::ExactAngles& branch : branches) {
     detail::ExactAngles clipped = branch;
-    clipped.theta1 = std::clamp(branch.theta1, -profile.theta_max, profile.theta_max);
-    clipped.theta2 = std::clamp(branch.theta2, -profile.theta_max, profile.theta_max);
+    clipped.theta1 = std::clamp(branch.theta1, -start_edge, start_edge);
+    clipped.theta2 = std::clamp(branch.theta2, -start_edge, start_edge);
     minimise_from(detail::handle_pose(profile, shaft, clipped));
   }
   if (base_T_h1_seed) minimise_from(*base_T_h1_seed);
