@@ -37,13 +37,18 @@ ShaftGeometry shaft_geometry(const InstrumentProfile& profile, const Eigen::Vect
   return shaft;
 }
 
+// cos b of m = Rx(a) Ry(b) Rz(c), from the first row (entries ≤ 1: no hypot needed).
+double cos_pitch(const Eigen::Matrix3d& m) { return std::sqrt(m(0, 0) * m(0, 0) + m(0, 1) * m(0, 1)); }
+
+bool at_gimbal_edge(const Eigen::Matrix3d& m) { return cos_pitch(m) <= kGimbalLockCosine; }
+
 ExactAngles principal_angles(const InstrumentProfile& profile, const Eigen::Matrix3d& m,
                              double preferred_theta2) {
   // m = Rx(a) Ry(b) Rz(c): m(0,2) = sin b, m(0,0) = cos b cos c, m(0,1) = −cos b sin c.
-  const double cos_b = std::hypot(m(0, 0), m(0, 1));
+  const double cos_b = cos_pitch(m);
   const double b = std::atan2(m(0, 2), cos_b);
-  const double c = cos_b > kGimbalLockCosine ? std::atan2(-m(0, 1), m(0, 0))
-                                             : -profile.k * preferred_theta2;
+  const double c = cos_b <= kGimbalLockCosine ? -profile.k * preferred_theta2
+                                     : std::atan2(-m(0, 1), m(0, 0));
   // ψ from what is left once b and c are taken out, so that the three angles
   // always reproduce m, including near the gimbal edge.
   const Eigen::Matrix3d rx = m * math::rot_z(-c) * math::rot_y(-b);
@@ -51,26 +56,37 @@ ExactAngles principal_angles(const InstrumentProfile& profile, const Eigen::Matr
   return ExactAngles{a, -b / profile.k, -c / profile.k};
 }
 
-std::array<ExactAngles, 2> exact_branches(const InstrumentProfile& profile,
-                                          const Eigen::Matrix3d& s0_R_tt,
-                                          double preferred_theta2) {
-  const ExactAngles principal = principal_angles(profile, s0_R_tt, preferred_theta2);
+ExactAngles other_branch(const InstrumentProfile& profile, const ExactAngles& principal) {
   const double b = -profile.k * principal.theta1;
   const double c = -profile.k * principal.theta2;
   const ExactAngles other{math::wrap_angle(principal.psi + M_PI),
                           -math::wrap_angle(M_PI - b) / profile.k,
                           -math::wrap_angle(c + M_PI) / profile.k};
-  return {principal, other};
+  return other;
+}
+
+ShaftState shaft_state(const InstrumentProfile& profile, const ShaftGeometry& shaft,
+                       const ExactAngles& angles) {
+  return ShaftState{shaft.base_R_s0 * math::rot_x(angles.psi), profile.l1 - shaft.l0,
+                    angles.theta1, angles.theta2};
+}
+
+Eigen::Isometry3d handle_pose(const InstrumentProfile& profile, const Eigen::Vector3d& base_p_rcm,
+                              const ShaftState& state) {
+  const Eigen::Vector3d s = state.base_R_shaft.col(0);
+  const Eigen::Matrix3d base_R_v = state.base_R_shaft * math::rot_y(-state.theta1);
+  Eigen::Isometry3d base_T_h1 = Eigen::Isometry3d::Identity();
+  base_T_h1.linear() = base_R_v * math::rot_z(-state.theta2);
+  base_T_h1.translation() =
+      base_p_rcm - (profile.l1 - state.depth) * s + profile.l12 * base_R_v.col(0);
+  return base_T_h1;
 }
 
 Eigen::Isometry3d handle_pose(const InstrumentProfile& profile, const ShaftGeometry& shaft,
                               const ExactAngles& angles) {
-  const Eigen::Matrix3d base_R_v =
-      shaft.base_R_s0 * math::rot_x(angles.psi) * math::rot_y(-angles.theta1);
-  Eigen::Isometry3d base_T_h1 = Eigen::Isometry3d::Identity();
-  base_T_h1.linear() = base_R_v * math::rot_z(-angles.theta2);
-  base_T_h1.translation() = shaft.base_p_h2 + profile.l12 * base_R_v.col(0);
-  return base_T_h1;
+  // x_rcm = x_h2 + l0 s.
+  const ShaftState state = shaft_state(profile, shaft, angles);
+  return handle_pose(profile, shaft.base_p_h2 + shaft.l0 * state.base_R_shaft.col(0), state);
 }
 
 }  // namespace lapsurgie::kinematics::detail

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "forward_chain.hpp"
 #include "lapsurgie/kinematics/chain.hpp"
 #include "lapsurgie/math/validation.hpp"
 
@@ -45,6 +46,14 @@ ForwardResult forward_map(const InstrumentProfile& profile, const Eigen::Isometr
   }
   if (!base_p_rcm.allFinite()) return failure(Status::invalid, "rcm is not finite");
 
+  return detail::forward_map_unchecked(profile, base_T_h1, base_p_rcm);
+}
+
+namespace detail {
+
+ForwardResult forward_map_unchecked(const InstrumentProfile& profile,
+                                    const Eigen::Isometry3d& base_T_h1,
+                                    const Eigen::Vector3d& base_p_rcm) noexcept {
   const ChainState<double> chain = evaluate_chain<double>(
       base_T_h1.linear(), base_T_h1.translation(), base_p_rcm, chain_geometry(profile));
   if (!(chain.q_norm > kMinPerpendicularDistance)) {
@@ -75,4 +84,5 @@ ForwardResult forward_map(const InstrumentProfile& profile, const Eigen::Isometr
   return result;
 }
 
+}  // namespace detail
 }  // namespace lapsurgie::kinematics

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "closed_form.hpp"
+#include "forward_chain.hpp"
 #include "lapsurgie/kinematics/forward_map.hpp"
 #include "lapsurgie/math/rotations.hpp"
 #include "lapsurgie/math/validation.hpp"
@@ -33,17 +34,6 @@ std::string format_degrees(double radians) {
 
 bool within(double theta, double limit) { return std::abs(theta) <= limit + 1e-12; }
 
-detail::SoftLimitResidual residual_from(const InstrumentProfile& profile,
-                                        const Eigen::Isometry3d& base_T_h1_start,
-                                        const Eigen::Isometry3d& base_T_tt_target,
-                                        const Eigen::Vector3d& base_p_rcm) {
-  return detail::SoftLimitResidual{base_T_h1_start.linear(),  base_T_h1_start.translation(),
-                                   base_p_rcm,                base_T_tt_target.linear(),
-                                   base_T_tt_target.translation(), chain_geometry(profile),
-                                   profile.theta_max,         profile.w_t,
-                                   profile.w_a};
-}
-
 // Where limits bind, the soft-limit cost has one basin per Euler branch (for
 // k = 2: θ1 clipped, or θ2 clipped after ψ+π); the lower of the start costs
 // does not tell which basin holds the lower minimum, so each valid start is
@@ -51,13 +41,15 @@ detail::SoftLimitResidual residual_from(const InstrumentProfile& profile,
 std::optional<detail::SoftLimitSolution> minimise_from_every_start(
     const InstrumentProfile& profile, const detail::ShaftGeometry& shaft,
     const std::array<detail::ExactAngles, 2>& branches, const Eigen::Isometry3d& base_T_tt_target,
-    const Eigen::Vector3d& base_p_rcm, const std::optional<Eigen::Isometry3d>& base_T_h1_seed) {
+    const Eigen::Vector3d& base_p_rcm, const std::optional<detail::ShaftState>& seed) {
   std::optional<detail::SoftLimitSolution> best;
   int iterations = 0;
-  auto minimise_from = [&](const Eigen::Isometry3d& start) {
-    if (!forward_map(profile, start, base_p_rcm).ok()) return;
-    detail::SoftLimitSolution solution = detail::minimise_soft_limit(
-        residual_from(profile, start, base_T_tt_target, base_p_rcm));
+  auto minimise_from = [&](const detail::ShaftState& start) {
+    // Only starts that are valid chains: l0 cos θ1 > l12 with l0 = l1 − depth.
+    if (!((profile.l1 - start.depth) * std::cos(start.theta1) > profile.l12)) return;
+    const detail::SoftLimitResidual problem(start.base_R_shaft, base_p_rcm, base_T_tt_target,
+                                            profile.k, profile.theta_max, profile.w_t, profile.w_a);
+    detail::SoftLimitSolution solution = detail::minimise_soft_limit(problem, start);
     iterations += solution.iterations;
     if (!best || solution.final_cost < best->final_cost) best = solution;
   };
@@ -69,9 +61,9 @@ std::optional<detail::SoftLimitSolution> minimise_from_every_start(
     detail::ExactAngles clipped = branch;
     clipped.theta1 = std::clamp(branch.theta1, -start_edge, start_edge);
     clipped.theta2 = std::clamp(branch.theta2, -start_edge, start_edge);
-    minimise_from(detail::handle_pose(profile, shaft, clipped));
+    minimise_from(detail::shaft_state(profile, shaft, clipped));
   }
-  if (base_T_h1_seed) minimise_from(*base_T_h1_seed);
+  if (seed) minimise_from(*seed);
   if (best) best->iterations = iterations;
   return best;
 }
@@ -115,24 +107,31 @@ InverseResult InverseMap::solve_checked(
     return failure(Status::unreachable, message.str());
   }
 
-  // A usable seed must itself be a valid chain; it then steers θ2 at the gimbal edge.
-  std::optional<ForwardResult> seed_chain;
-  if (base_T_h1_seed) {
-    ForwardResult chain = forward_map(profile_, *base_T_h1_seed, base_p_rcm);
-    if (chain.ok()) seed_chain = chain;
-  }
-  const double preferred_theta2 =
-      seed_chain ? std::clamp(seed_chain->theta2, -profile_.theta_max, profile_.theta_max) : 0.0;
-
   const detail::ShaftGeometry shaft =
       detail::shaft_geometry(profile_, base_T_tt_target.translation(), base_p_rcm);
   const Eigen::Matrix3d s0_R_tt = shaft.base_R_s0.transpose() * base_T_tt_target.linear();
-  const auto branches = detail::exact_branches(profile_, s0_R_tt, preferred_theta2);
-  const detail::ExactAngles& exact = branches[0];
+  detail::ExactAngles exact = detail::principal_angles(profile_, s0_R_tt, 0.0);
+  const auto in_limits = [&](const detail::ExactAngles& angles) {
+    return within(angles.theta1, profile_.theta_max) && within(angles.theta2, profile_.theta_max);
+  };
+
+  // The seed is used, and so mapped forward, only where it matters: as a start
+  // for the soft-limit solve, and to pick θ2 at the gimbal edge. It must be a
+  // valid chain itself.
+  const bool at_edge = detail::at_gimbal_edge(s0_R_tt);
+  std::optional<ForwardResult> seed_chain;
+  if (base_T_h1_seed && (at_edge || !in_limits(exact))) {
+    ForwardResult chain = detail::forward_map_unchecked(profile_, *base_T_h1_seed, base_p_rcm);
+    if (chain.ok() && math::is_valid_transform(*base_T_h1_seed, 1e-6)) seed_chain = chain;
+  }
+  if (at_edge && seed_chain) {
+    exact = detail::principal_angles(
+        profile_, s0_R_tt, std::clamp(seed_chain->theta2, -profile_.theta_max, profile_.theta_max));
+  }
 
   InverseResult result;
   Eigen::Isometry3d base_T_h1;
-  if (within(exact.theta1, profile_.theta_max) && within(exact.theta2, profile_.theta_max)) {
+  if (in_limits(exact)) {
     if (!(shaft.l0 * std::cos(exact.theta1) > profile_.l12)) {
       return failure(Status::unreachable,
                      "l0 cos(theta1) <= l12: handle 2 cannot reach the shaft at this insertion");
@@ -140,13 +139,20 @@ InverseResult InverseMap::solve_checked(
     base_T_h1 = detail::handle_pose(profile_, shaft, exact);
     result.status = Status::ok;
   } else {
+    std::optional<detail::ShaftState> seed;
+    if (seed_chain) {
+      seed = detail::ShaftState{base_T_h1_seed->linear() * math::rot_z(seed_chain->theta2) *
+                                    math::rot_y(seed_chain->theta1),
+                                seed_chain->insertion, seed_chain->theta1, seed_chain->theta2};
+    }
+    const std::array<detail::ExactAngles, 2> branches{exact, detail::other_branch(profile_, exact)};
     const auto solution = minimise_from_every_start(profile_, shaft, branches, base_T_tt_target,
-                                                    base_p_rcm, seed_chain ? base_T_h1_seed : std::nullopt);
+                                                    base_p_rcm, seed);
     if (!solution) {
       return failure(Status::unreachable,
                      "no valid chain within the limits reaches this target (l0 cos(theta1) <= l12)");
     }
-    base_T_h1 = solution->base_T_h1;
+    base_T_h1 = detail::handle_pose(profile_, base_p_rcm, solution->state);
     result.iterations = solution->iterations;
     result.limit_active = true;
     result.status = Status::limited;
@@ -157,7 +163,7 @@ InverseResult InverseMap::solve_checked(
 
   // Verification: the returned figures are those of the forward map of the
   // returned pose, never the solver's own.
-  const ForwardResult check = forward_map(profile_, base_T_h1, base_p_rcm);
+  const ForwardResult check = detail::forward_map_unchecked(profile_, base_T_h1, base_p_rcm);
   if (!check.ok()) return failure(Status::unreachable, "verification failed: " + check.error);
   result.theta1 = check.theta1;
   result.theta2 = check.theta2;
