@@ -7,6 +7,10 @@ add_executable(bench_kinematics bench_kinematics.cpp)
 target_link_libraries(bench_kinematics PRIVATE lapsurgie::core benchmark::benchmark)
 lapsurgie_strict_warnings(bench_kinematics)
 
+add_executable(bench_teleop bench_teleop.cpp)
+target_link_libraries(bench_teleop PRIVATE lapsurgie::core)
+lapsurgie_strict_warnings(bench_teleop)
+
 find_program(LAPSURGIE_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_custom_target(bench-compare
   COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_scipy.py

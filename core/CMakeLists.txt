@@ -4,18 +4,35 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core calib3d aruco)
 find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(lapsurgie_core STATIC
   src/common/build_info.cpp
   src/math/validation.cpp
   src/io/pose_json.cpp
+  src/io/text_file.cpp
   src/kinematics/instrument_profile.cpp
   src/kinematics/forward_map.cpp
   src/kinematics/closed_form.cpp
   src/kinematics/soft_limit_solver.cpp
   src/kinematics/inverse_map.cpp
   src/tools/kin_protocol.cpp
+  src/teleop/types.cpp
+  src/teleop/config_file.cpp
+  src/teleop/master_mapping.cpp
+  src/teleop/grasper.cpp
+  src/teleop/speed_limiter.cpp
+  src/teleop/supervisor.cpp
+  src/teleop/supervisor_validation.cpp
+  src/teleop/supervisor_reports.cpp
+  src/teleop/loop_clock.cpp
+  src/teleop/latency_histogram.cpp
+  src/teleop/fixed_rate_loop.cpp
+  src/teleop/teleop_cycle.cpp
+  src/teleop/teleop_loop_thread.cpp
+  src/tools/replay_session.cpp
   ${LAPSURGIE_SHIPPED_PROFILES_SOURCE}
+  ${LAPSURGIE_SHIPPED_CONFIG_SOURCE}
 )
 add_library(lapsurgie::core ALIAS lapsurgie_core)
 target_include_directories(lapsurgie_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -23,7 +40,7 @@ target_include_directories(lapsurgie_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_include_directories(lapsurgie_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(lapsurgie_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Ceres::ceres
-  PRIVATE opencv_core opencv_calib3d opencv_aruco)
+  PRIVATE opencv_core opencv_calib3d opencv_aruco Threads::Threads)
 target_compile_definitions(lapsurgie_core PRIVATE
   LAPSURGIE_PROJECT_VERSION="${PROJECT_VERSION}")
 lapsurgie_strict_warnings(lapsurgie_core)

@@ -37,10 +37,13 @@ case "$command" in
     ctest --preset core-only --output-on-failure
     ;;
   bench)
-    configure_and_build release --target bench_kinematics lapsurgie-kin
+    configure_and_build release --target bench_kinematics bench_teleop lapsurgie-kin
     build/release/bench/bench_kinematics --benchmark_min_time=1 "$@"
     /usr/bin/python3 bench/compare_scipy.py --kin build/release/app/lapsurgie-kin \
       --profile resources/instruments/artisential-fenestrated.json
+    build/release/bench/bench_teleop cycle
+    build/release/bench/bench_teleop loop --seconds 60 --rate 1000
+    build/release/bench/bench_teleop loop --seconds 60 --rate 500
     ;;
   *)
     echo "usage: bash packaging/dev.sh demo|test|bench [extra arguments]" >&2

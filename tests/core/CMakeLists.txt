@@ -9,10 +9,21 @@ add_executable(lapsurgie_core_tests
   inverse_map_test.cpp
   inverse_map_limits_test.cpp
   kin_protocol_test.cpp
+  teleop_config_test.cpp
+  teleop_mapping_test.cpp
+  teleop_grasper_speed_test.cpp
+  teleop_supervisor_test.cpp
+  teleop_supervisor_property_test.cpp
+  teleop_loop_test.cpp
+  teleop_replay_test.cpp
+  teleop_cycle_test.cpp
 )
 target_link_libraries(lapsurgie_core_tests PRIVATE lapsurgie::core GTest::gtest_main)
 target_compile_definitions(lapsurgie_core_tests PRIVATE
-  LAPSURGIE_SHIPPED_PROFILE_FILE="${LAPSURGIE_DEFAULT_PROFILE}")
+  LAPSURGIE_SHIPPED_PROFILE_FILE="${LAPSURGIE_DEFAULT_PROFILE}"
+  LAPSURGIE_REPLAY_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/../fixtures/replay")
 lapsurgie_strict_warnings(lapsurgie_core_tests)
+# GoogleTest's EXPECT_* macros expand to if/else: "if (c) EXPECT_..." is idiomatic.
+target_compile_options(lapsurgie_core_tests PRIVATE -Wno-dangling-else)
 gtest_discover_tests(lapsurgie_core_tests TEST_PREFIX "unit." PROPERTIES LABELS unit
                      DISCOVERY_TIMEOUT 60)

@@ -6,3 +6,11 @@ add_test(NAME integration.kin_cli_vs_reference
                  --kin $<TARGET_FILE:lapsurgie-kin> --profile ${LAPSURGIE_DEFAULT_PROFILE}
                  --check-optimum)
 set_tests_properties(integration.kin_cli_vs_reference PROPERTIES LABELS integration TIMEOUT 300)
+
+# lapsurgie-replay as a program: output shape, --config, refusal of a bad file.
+add_test(NAME integration.replay_cli
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/replay_cli_check.py
+                 --replay $<TARGET_FILE:lapsurgie-replay>
+                 --fixtures ${PROJECT_SOURCE_DIR}/tests/fixtures/replay
+                 --config ${LAPSURGIE_DEFAULT_CONFIG})
+set_tests_properties(integration.replay_cli PROPERTIES LABELS integration TIMEOUT 300)

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "lapsurgie/io/text_file.hpp"
 #include "lapsurgie/kinematics/shipped_profiles.hpp"
 #include "lapsurgie/math/rotations.hpp"
 
@@ -134,11 +134,9 @@ Expected<InstrumentProfile> parse_profile(std::string_view json_text, std::strin
 }
 
 Expected<InstrumentProfile> load_profile(const std::filesystem::path& file) {
-  std::ifstream stream(file);
-  if (!stream) return Error{file.string() + ": cannot be opened for reading"};
-  std::ostringstream text;
-  text << stream.rdbuf();
-  return parse_profile(text.str(), file.string());
+  const auto text = io::read_text_file(file);
+  if (!text) return text.error();
+  return parse_profile(*text, file.string());
 }
 
 const InstrumentProfile& shipped_profile() {

@@ -55,15 +55,24 @@ std::optional<detail::SoftLimitSolution> minimise_from_every_start(
   };
   // Each branch starts clipped just past θmax: there the limit residual already
   // has a gradient, where exactly at θmax its hinge stalls Levenberg-Marquardt
-  // (measured: half the iterations).
+  // (measured: half the iterations). A valid seed (the last cycle's answer)
+  // replaces the start of the branch it lies in, so both basins are still
+  // searched but one of them from next to its minimum.
   const double start_edge = profile.theta_max + kSoftLimitStartMargin;
-  for (const detail::ExactAngles& branch : branches) {
-    detail::ExactAngles clipped = branch;
-    clipped.theta1 = std::clamp(branch.theta1, -start_edge, start_edge);
-    clipped.theta2 = std::clamp(branch.theta2, -start_edge, start_edge);
-    minimise_from(detail::shaft_state(profile, shaft, clipped));
+  std::array<detail::ShaftState, 2> starts;
+  for (std::size_t i = 0; i < branches.size(); ++i) {
+    detail::ExactAngles clipped = branches[i];
+    clipped.theta1 = std::clamp(branches[i].theta1, -start_edge, start_edge);
+    clipped.theta2 = std::clamp(branches[i].theta2, -start_edge, start_edge);
+    starts[i] = detail::shaft_state(profile, shaft, clipped);
   }
-  if (seed) minimise_from(*seed);
+  if (seed) {
+    const auto distance = [&](const detail::ShaftState& start) {
+      return std::abs(start.theta1 - seed->theta1) + std::abs(start.theta2 - seed->theta2);
+    };
+    starts[distance(starts[0]) <= distance(starts[1]) ? 0 : 1] = *seed;
+  }
+  for (const detail::ShaftState& start : starts) minimise_from(start);
   if (best) best->iterations = iterations;
   return best;
 }

@@ -1,0 +1,61 @@
+// lapsurgie-replay: the teleoperation core, offline, on a recorded master
+// stream (interfaces.md). Reads JSON Lines events on stdin, writes one line
+// per arm per cycle on stdout.
+#include <iostream>
+#include <string>
+#include <string_view>
+
+#include "lapsurgie/teleop/config_file.hpp"
+#include "lapsurgie/tools/replay_session.hpp"
+
+namespace {
+
+constexpr std::string_view kUsage =
+    "usage: lapsurgie-replay [--config FILE] < master.jsonl > cycles.jsonl\n"
+    "  input  {\"t\", \"arm\":\"left|right\", \"pose\":POSE?, \"gripper\"?, \"clutch\"?,\n"
+    "          \"operator_present\"?, \"camera\"?, \"robot_link\"?, \"engage\"?, \"acknowledge\"?}\n"
+    "  output {\"t\", \"arm\", \"state\", \"published\", \"tip\"?, \"ee\"?, \"jaw\"?, \"theta1\"?,\n"
+    "          \"theta2\"?, \"ik_status\"?, \"events\":[..], \"event_messages\":[..]}\n"
+    "  --config FILE  console configuration (default: the shipped one, matching lapsurgie-sim)\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config_file;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (arg == "--config" && i + 1 < argc) {
+      config_file = argv[++i];
+    } else {
+      std::cerr << "lapsurgie-replay: unexpected argument '" << arg << "'\n" << kUsage;
+      return 2;
+    }
+  }
+
+  lapsurgie::teleop::TeleopConfig config = lapsurgie::teleop::default_config();
+  if (!config_file.empty()) {
+    auto loaded = lapsurgie::teleop::load_config(config_file);
+    if (!loaded) {
+      std::cerr << "lapsurgie-replay: " << loaded.error().message << "\n";
+      return 1;
+    }
+    config = loaded.value();
+  }
+
+  std::ios::sync_with_stdio(false);
+  lapsurgie::tools::ReplaySession session(config, [](const std::string& line) {
+    std::cout << line << '\n';
+  });
+  std::string line;
+  while (std::getline(std::cin, line)) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank lines carry no event
+    session.feed(line);
+  }
+  session.finish();
+  std::cout.flush();
+  return 0;
+}

@@ -1,0 +1,54 @@
+#pragma once
+// The console configuration (teleop.md, interfaces.md): every value of the
+// teleoperation core, SI inside. The JSON file form (degrees and ms where a
+// person edits it) and its validation are in config_file.hpp.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <string>
+
+#include "lapsurgie/kinematics/instrument_profile.hpp"
+#include "lapsurgie/teleop/types.hpp"
+
+namespace lapsurgie::teleop {
+
+struct ArmConfig {
+  std::string profile_source;                  ///< file the profile came from, or "shipped"
+  kinematics::InstrumentProfile profile;
+  Eigen::Vector3d base_p_rcm = Eigen::Vector3d::Zero();       ///< port, m
+  Eigen::Isometry3d base_T_tt_neutral = Eigen::Isometry3d::Identity();  ///< start tip pose
+};
+
+struct GrasperConfig {
+  double g_zero = 0.0;                        ///< master gripper angle for a closed jaw, rad
+  double g_max = 60.0 * 3.14159265358979323846 / 180.0;  ///< master angle for a fully open jaw, rad
+  double jaw_rate = 720.0 * 3.14159265358979323846 / 180.0;       ///< rad/s
+  double jaw_rate_slow = 36.0 * 3.14159265358979323846 / 180.0;   ///< rad/s, after engage/release
+  double slow_period = 1.0;                   ///< s
+};
+
+struct LimitsConfig {
+  double master_staleness = 0.020;            ///< s
+  double master_jump = 0.020;                 ///< m between consecutive samples
+  double tip_speed = 0.15;                    ///< m/s
+  double tip_angular_speed = 3.0;             ///< rad/s
+  double robot_link_deadline = 0.050;         ///< s
+  double absolute_orientation_gate = 5.0 * 3.14159265358979323846 / 180.0;  ///< rad
+  double gripper_min = -0.5;                  ///< rad: valid master gripper range
+  double gripper_max = 1.6;                   ///< rad
+};
+
+struct TeleopConfig {
+  double loop_rate = 500.0;                   ///< Hz
+  std::array<ArmConfig, 2> arms;              ///< indexed by index_of(Arm)
+  Eigen::Isometry3d base_T_cam = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d view_R_master = Eigen::Matrix3d::Identity();
+  double scale = 0.2;
+  bool absolute_orientation = false;
+  GrasperConfig grasper;
+  LimitsConfig limits;
+
+  [[nodiscard]] const ArmConfig& arm(Arm a) const { return arms[index_of(a)]; }
+};
+
+}  // namespace lapsurgie::teleop

@@ -1,0 +1,222 @@
+#pragma once
+// The safety supervisor of teleop.md: the per-arm state machine
+//
+//   disabled ──(robot link up ∧ robot enabled ∧ calibration valid)──▶ ready
+//   ready ──(operator present ∧ master fresh ∧ engage requested)──▶ engaged
+//   engaged ◀──clutch──▶ clutched
+//   any ──(latched fault)──▶ fault ──(every cause cleared ∧ acknowledge)──▶ ready
+//   engaged/clutched ──(operator absent, master stale, disengage request)──▶ ready
+//   any but fault ──(robot FAULT/DISABLED, calibration invalid)──▶ disabled
+//
+// and the fault table (fault_table.hpp). It is the only place that decides
+// whether a command is published. Deterministic: no clock, no threads; every
+// call takes the loop time t in seconds. Not thread-safe (the loop owns it).
+//
+// One cycle:
+//   sup.set_pedals(p); sup.note_measured_state(arm, t_meas); ...   inputs (levels)
+//   sup.request_engage(arm, on); sup.acknowledge();                 operator actions (events)
+//   sup.check_master_sample(arm, sample, t);                        for each new sample
+//   CycleEdges edges = sup.update(t);                               transitions
+//   if (edges.arm(a).needs_reanchor()) mapping.reanchor(...);        the caller re-anchors
+//   ... mapping → speed limiter → inverse map ...
+//   PublishDecision d = sup.decide(a, inverse_result, clamped, t);  publish d.base_T_ee or not
+//   for (Event& e : sup.drain_events()) ...
+
+#include <Eigen/Geometry>
+#include <array>
+#include <bitset>
+#include <utility>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lapsurgie/kinematics/inverse_map.hpp"
+#include "lapsurgie/teleop/config.hpp"
+#include "lapsurgie/teleop/fault_table.hpp"
+#include "lapsurgie/teleop/types.hpp"
+
+namespace lapsurgie::teleop {
+
+/// The robot's own operating state, as it reports it (one robot for both arms).
+enum class RobotOperatingState { enabled, disabled, fault };
+constexpr std::string_view to_string(RobotOperatingState state) {
+  switch (state) {
+    case RobotOperatingState::enabled: return "ENABLED";
+    case RobotOperatingState::disabled: return "DISABLED";
+    case RobotOperatingState::fault: return "FAULT";
+  }
+  return "FAULT";
+}
+
+/// Names of the events that are state transitions rather than rows of the fault table.
+namespace transition_events {
+inline constexpr std::string_view arm_ready = "arm_ready";                   ///< disabled → ready
+inline constexpr std::string_view engaged = "engaged";                       ///< ready → engaged (re-anchor)
+inline constexpr std::string_view clutch_pressed = "clutch_pressed";         ///< engaged → clutched
+inline constexpr std::string_view clutch_released = "clutch_released";       ///< clutched → engaged (re-anchor)
+inline constexpr std::string_view disengaged = "disengaged";                 ///< operator's disengage request
+inline constexpr std::string_view operator_left = "operator_left";           ///< operator no longer present
+inline constexpr std::string_view calibration_invalid = "calibration_invalid";  ///< → disabled
+inline constexpr std::string_view engage_waiting = "engage_waiting";         ///< request pending: why
+inline constexpr std::string_view engage_refused = "engage_refused";         ///< request dropped (fault)
+inline constexpr std::string_view fault_cause_cleared = "fault_cause_cleared";  ///< acknowledge now possible
+inline constexpr std::string_view fault_acknowledged = "fault_acknowledged";    ///< fault → ready/disabled
+inline constexpr std::string_view acknowledge_refused = "acknowledge_refused";  ///< a cause persists
+}  // namespace transition_events
+
+enum class SampleRejection {
+  none,                  ///< accepted
+  invalid,               ///< non-finite pose, gripper or time, or non-unit rotation (fault)
+  gripper_out_of_range,  ///< fault
+  jump,                  ///< position step above the limit (fault)
+  stale,                 ///< older than the staleness limit at t (disengage, not a fault)
+  out_of_order,          ///< not newer than the previous sample: ignored (no fault, no event)
+};
+std::string_view to_string(SampleRejection reason);
+
+struct SampleCheck {
+  bool accepted = false;
+  SampleRejection reason = SampleRejection::none;
+  std::string message;  ///< empty when accepted
+};
+
+/// Per-arm edges of one update(); the caller re-anchors the mapping on them.
+struct ArmEdges {
+  bool entered_engaged = false;  ///< ready → engaged: anchor
+  bool clutch_pressed = false;   ///< engaged → clutched: freeze the target
+  bool clutch_released = false;  ///< clutched → engaged: anchor
+  bool disengaged = false;       ///< left engaged/clutched for any reason
+  [[nodiscard]] bool needs_reanchor() const { return entered_engaged || clutch_released; }
+};
+struct CycleEdges {
+  std::array<ArmEdges, 2> arms;
+  [[nodiscard]] const ArmEdges& arm(Arm a) const { return arms[index_of(a)]; }
+};
+
+/// Whether to send a command this cycle, and which one.
+struct PublishDecision {
+  bool publish = false;
+  /// True: this cycle's validated inverse solution; false: a re-publish of the
+  /// last good command (hold). Meaningless when publish is false.
+  bool fresh = false;
+  /// Valid when publish: a finite, orthonormal pose that passed validation.
+  Eigen::Isometry3d base_T_ee = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d base_T_h1 = Eigen::Isometry3d::Identity();
+  double theta1 = 0.0;  ///< rad, of the published command
+  double theta2 = 0.0;  ///< rad
+  kinematics::Status inverse_status = kinematics::Status::invalid;  ///< of this cycle's solve
+};
+
+struct ConsoleState {
+  ArmState worst = ArmState::disabled;  ///< fault > disabled > ready > clutched > engaged
+  std::array<ArmState, 2> arms{ArmState::disabled, ArmState::disabled};
+  bool operator_present = false;
+  bool clutch = false;
+  RobotOperatingState robot = RobotOperatingState::disabled;
+  bool any_fault_latched = false;
+};
+
+class Supervisor {
+ public:
+  /// Starts with both arms disabled, no robot link, the robot DISABLED and
+  /// calibration invalid: the caller reports each before anything engages.
+  explicit Supervisor(LimitsConfig limits = {});
+
+  // ---- inputs (levels; take effect in update) -------------------------------
+  void set_pedals(const Pedals& pedals);
+  /// Time (loop clock) of the last measured robot state received for the arm.
+  void note_measured_state(Arm arm, double measured_t);
+  void set_robot_operating_state(RobotOperatingState state);
+  void set_calibration_valid(Arm arm, bool valid);
+
+  // ---- operator actions (events; take effect in the next update) ------------
+  /// Call when the operator asks, not every cycle: true requests engage (kept
+  /// pending in ready/disabled until the conditions hold; dropped with an
+  /// event in fault); false withdraws it and disengages. Any disengage the
+  /// supervisor makes itself consumes the request.
+  void request_engage(Arm arm, bool engage);
+  /// Acknowledge latched faults of both arms (processed in update, after the
+  /// robot link check and before every other transition).
+  void acknowledge();
+
+  // ---- the cycle ------------------------------------------------------------
+  /// Validation at the edge. A rejected sample is never used; the latched
+  /// reasons fault the arm at once, stale disengages it.
+  SampleCheck check_master_sample(Arm arm, const MasterSample& sample, double t);
+  /// Applies acknowledge, inputs and timeouts; returns the edges of this cycle.
+  CycleEdges update(double t);
+  /// After the inverse mapping of this cycle's (speed-limited) target.
+  PublishDecision decide(Arm arm, const kinematics::InverseResult& inverse, bool speed_clamped,
+                         double t);
+
+  // ---- outputs --------------------------------------------------------------
+  [[nodiscard]] ArmState state(Arm arm) const { return arms_[index_of(arm)].state; }
+  [[nodiscard]] ConsoleState console_state() const;
+  [[nodiscard]] bool master_fresh(Arm arm, double t) const;
+  [[nodiscard]] bool robot_link_up(Arm arm, double t) const;
+  /// Causes latched and not yet acknowledged, and whether each has cleared.
+  [[nodiscard]] std::vector<FaultCause> latched_faults(Arm arm) const;
+  [[nodiscard]] std::vector<FaultCause> active_latched_faults(Arm arm) const;
+  [[nodiscard]] const std::optional<PublishDecision>& last_good_command(Arm arm) const {
+    return arms_[index_of(arm)].last_good;
+  }
+  /// Events since the last drain, in order.
+  std::vector<Event> drain_events();
+  [[nodiscard]] const LimitsConfig& limits() const { return limits_; }
+
+ private:
+  struct ReportedSample {
+    double t = 0.0;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  };
+  struct RateLimitedReport {
+    bool ongoing = false;
+    double last_reported_t = 0.0;
+    long suppressed = 0;
+  };
+  struct ArmSupervision {
+    ArmState state = ArmState::disabled;
+    std::optional<ReportedSample> last_accepted;    ///< freshness and the mapping's input
+    std::optional<ReportedSample> last_consistent;  ///< jump reference (valid, in order)
+    bool stale_reported = false;                    ///< inside a stale episode
+    std::optional<double> last_measured_t;
+    bool link_was_up = false;
+    bool calibration_valid = false;
+    bool engage_requested = false;
+    bool engage_request_new = false;
+    std::bitset<kFaultCauseCount> latched;  ///< awaiting acknowledge
+    std::bitset<kFaultCauseCount> active;   ///< latched and the cause persists
+    std::array<RateLimitedReport, kFaultCauseCount> reports{};
+    std::optional<PublishDecision> last_good;
+    ArmEdges pending_edges;  ///< since the last update
+  };
+
+  ArmSupervision& arm_data(Arm arm) { return arms_[index_of(arm)]; }
+  void emit(Event event) { events_.push_back(std::move(event)); }
+  void emit_transition(std::string_view name, std::optional<Arm> arm, std::string message,
+                       double t);
+  static std::string fault_message_or_plain(Arm arm, std::optional<FaultCause> cause,
+                                            std::string_view details);
+  void latch_fault(Arm arm, FaultCause cause, std::string_view details, double t);
+  void clear_cause(Arm arm, FaultCause cause, double t);
+  /// Moves the arm to `next`, consuming the engage request; from engaged or
+  /// clutched it also drops the last good command and records a disengage edge.
+  void leave_engagement(Arm arm, ArmState next);
+  void report_rate_limited(Arm arm, FaultCause cause, std::string_view details, double t);
+  void end_rate_limited(Arm arm, FaultCause cause);
+  void report_stale(Arm arm, std::string_view details, double t);
+  [[nodiscard]] bool ready_conditions_hold(Arm arm, double t) const;
+  [[nodiscard]] std::string why_not_engaging(Arm arm, double t) const;
+  void process_acknowledge(Arm arm, double t);
+  void update_arm(Arm arm, double t);
+
+  LimitsConfig limits_;
+  Pedals pedals_;
+  RobotOperatingState robot_ = RobotOperatingState::disabled;
+  bool acknowledge_pending_ = false;
+  std::array<ArmSupervision, 2> arms_;
+  std::vector<Event> events_;
+};
+
+}  // namespace lapsurgie::teleop

@@ -1,0 +1,60 @@
+#pragma once
+// One cycle's telemetry, as the loop writes it to the ring buffer for the
+// GUI, plots and reports (teleop.md "Loop"). Plain data, trivially copyable.
+
+#include <array>
+#include <cstdint>
+
+#include "lapsurgie/teleop/teleop_cycle.hpp"
+
+namespace lapsurgie::teleop {
+
+struct ArmTelemetry {
+  ArmState state = ArmState::disabled;
+  bool published = false;
+  bool fresh = false;
+  bool speed_clamped = false;
+  bool inverse_ran = false;
+  kinematics::Status inverse_status = kinematics::Status::invalid;
+  double theta1 = 0.0;  ///< rad, of the published command
+  double theta2 = 0.0;
+  double insertion = 0.0;             ///< m
+  double position_residual = 0.0;     ///< m
+  double orientation_residual = 0.0;  ///< rad
+  double jaw = 0.0;                   ///< rad
+};
+
+struct TelemetryRecord {
+  double t = 0.0;         ///< s, loop clock
+  double lateness = 0.0;  ///< s
+  double compute = 0.0;   ///< s, of the previous cycle (this one is still running when written)
+  std::uint64_t cycle = 0;
+  std::uint32_t events = 0;  ///< events this cycle (their text goes to the event queue)
+  std::array<ArmTelemetry, 2> arms{};
+};
+
+/// The telemetry of one cycle result.
+inline TelemetryRecord make_telemetry(const CycleResult& result) {
+  TelemetryRecord record;
+  record.t = result.t;
+  record.events = static_cast<std::uint32_t>(result.events.size());
+  for (Arm arm : kArms) {
+    const ArmCycle& in = result.arm(arm);
+    ArmTelemetry& out = record.arms[index_of(arm)];
+    out.state = in.state;
+    out.published = in.published;
+    out.fresh = in.fresh;
+    out.speed_clamped = in.speed_clamped;
+    out.inverse_ran = in.inverse_status.has_value();
+    out.inverse_status = in.inverse_status.value_or(kinematics::Status::invalid);
+    out.theta1 = in.theta1;
+    out.theta2 = in.theta2;
+    out.insertion = in.insertion;
+    out.position_residual = in.position_residual;
+    out.orientation_residual = in.orientation_residual;
+    out.jaw = in.jaw;
+  }
+  return record;
+}
+
+}  // namespace lapsurgie::teleop

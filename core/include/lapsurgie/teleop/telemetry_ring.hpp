@@ -1,0 +1,75 @@
+#pragma once
+// Lock-free single-producer ring of telemetry records. The loop pushes
+// without ever waiting; any number of readers copy what they have not seen
+// yet, newest `Capacity` at most. Each slot carries a sequence number
+// (seqlock): a reader keeps a copy only if the slot was not rewritten while
+// it copied, so it never sees a torn record. Old records are overwritten:
+// a slow reader loses history, never blocks the writer.
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+#include <vector>
+
+namespace lapsurgie::teleop {
+
+template <typename Record, std::size_t Capacity>
+class TelemetryRing {
+  static_assert(std::is_trivially_copyable_v<Record>, "records are copied byte-wise");
+  static_assert(Capacity > 0 && (Capacity & (Capacity - 1)) == 0, "capacity must be a power of 2");
+
+ public:
+  /// Producer only (the loop thread). Wait-free.
+  void push(const Record& record) noexcept {
+    const std::uint64_t index = written_.load(std::memory_order_relaxed);
+    Slot& slot = slots_[index & (Capacity - 1)];
+    slot.sequence.store(2 * index + 1, std::memory_order_relaxed);  // odd: being written
+    std::atomic_thread_fence(std::memory_order_release);
+    std::memcpy(slot.bytes, &record, sizeof(Record));
+    slot.sequence.store(2 * index + 2, std::memory_order_release);
+    written_.store(index + 1, std::memory_order_release);
+  }
+
+  /// Appends to `out` every record with index ≥ `cursor` still in the ring
+  /// and moves `cursor` past the newest. Returns how many were lost to
+  /// overwriting since the last call.
+  std::uint64_t read_since(std::uint64_t& cursor, std::vector<Record>& out) const {
+    const std::uint64_t end = written_.load(std::memory_order_acquire);
+    std::uint64_t begin = cursor;
+    std::uint64_t lost = 0;
+    if (end - begin > Capacity) {
+      lost = end - Capacity - begin;
+      begin = end - Capacity;
+    }
+    for (std::uint64_t index = begin; index < end; ++index) {
+      const Slot& slot = slots_[index & (Capacity - 1)];
+      const std::uint64_t before = slot.sequence.load(std::memory_order_acquire);
+      Record copy;
+      std::memcpy(&copy, slot.bytes, sizeof(Record));
+      std::atomic_thread_fence(std::memory_order_acquire);
+      const std::uint64_t after = slot.sequence.load(std::memory_order_relaxed);
+      if (before == 2 * index + 2 && after == before) {
+        out.push_back(copy);
+      } else {
+        ++lost;  // overwritten while we looked
+      }
+    }
+    cursor = end;
+    return lost;
+  }
+
+  /// Records pushed so far.
+  [[nodiscard]] std::uint64_t written() const { return written_.load(std::memory_order_acquire); }
+
+ private:
+  struct Slot {
+    std::atomic<std::uint64_t> sequence{0};
+    alignas(Record) unsigned char bytes[sizeof(Record)];
+  };
+  std::array<Slot, Capacity> slots_{};
+  std::atomic<std::uint64_t> written_{0};
+};
+
+}  // namespace lapsurgie::teleop

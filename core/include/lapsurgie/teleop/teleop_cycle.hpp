@@ -1,0 +1,102 @@
+#pragma once
+// One teleoperation cycle for both arms (architecture.md "Data flow"):
+//   master sample → validation → mapping (clutch anchoring, scale) → speed
+//   limit → inverse mapping → supervisor decision → command
+// The console loop, the replay tool and the tests all run exactly this code.
+// Inputs arrive through the on_* / set_* calls between cycles; step(t) runs
+// a cycle at loop time t. Single-threaded: the loop owns it.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "lapsurgie/kinematics/inverse_map.hpp"
+#include "lapsurgie/teleop/config.hpp"
+#include "lapsurgie/teleop/grasper.hpp"
+#include "lapsurgie/teleop/master_mapping.hpp"
+#include "lapsurgie/teleop/speed_limiter.hpp"
+#include "lapsurgie/teleop/supervisor.hpp"
+#include "lapsurgie/teleop/types.hpp"
+
+namespace lapsurgie::teleop {
+
+/// What one arm did in one cycle.
+struct ArmCycle {
+  ArmState state = ArmState::disabled;
+  bool published = false;  ///< a command goes out this cycle
+  bool fresh = false;      ///< it is this cycle's solution (false: re-published hold)
+  /// Valid when published: the commanded wrist pose, tip target and jaw.
+  Eigen::Isometry3d base_T_ee = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d base_T_tt = Eigen::Isometry3d::Identity();
+  double jaw = 0.0;  ///< rad
+  double theta1 = 0.0;
+  double theta2 = 0.0;
+  /// This cycle's inverse mapping, when one ran (engaged).
+  std::optional<kinematics::Status> inverse_status;
+  double insertion = 0.0;
+  double position_residual = 0.0;
+  double orientation_residual = 0.0;
+  bool speed_clamped = false;
+};
+
+struct CycleResult {
+  double t = 0.0;
+  std::array<ArmCycle, 2> arms;
+  std::vector<Event> events;  ///< in order; arm-less events are console-wide
+  [[nodiscard]] const ArmCycle& arm(Arm a) const { return arms[index_of(a)]; }
+};
+
+class TeleopCycle {
+ public:
+  /// The configuration must be valid (parse_config checks it); each arm
+  /// starts from its neutral tip pose. The RCM of the configuration counts
+  /// as a valid calibration.
+  explicit TeleopCycle(const TeleopConfig& config);
+
+  // ---- inputs, between cycles ------------------------------------------------
+  void on_master_sample(Arm arm, const MasterSample& sample);
+  void set_pedals(const Pedals& pedals);
+  void request_engage(Arm arm, bool engage);
+  void acknowledge();
+  /// A measured robot state for the arm arrived at loop time `t`.
+  void on_measured_state(Arm arm, double t);
+  void set_robot_operating_state(RobotOperatingState state);
+  /// Changes the motion scale for both arms without a jump (re-anchors).
+  /// Returns false (and changes nothing) outside the range 0.05–1.
+  bool set_scale(double scale);
+
+  /// Runs one cycle at loop time t.
+  CycleResult step(double t);
+
+  [[nodiscard]] const Supervisor& supervisor() const { return supervisor_; }
+  [[nodiscard]] const TeleopConfig& config() const { return config_; }
+  /// The current tip target of the arm (the last published, or neutral).
+  [[nodiscard]] const Eigen::Isometry3d& tip_target(Arm arm) const {
+    return arms_[index_of(arm)].base_T_tt;
+  }
+
+ private:
+  struct ArmPipeline {
+    ArmPipeline(const TeleopConfig& config, const ArmConfig& arm);
+    const ArmConfig* arm_config;
+    kinematics::InverseMap inverse_map;
+    MasterMapping mapping;
+    SpeedLimiter speed_limiter;
+    Grasper grasper;
+    std::optional<MasterSample> pending_sample;   ///< received, not yet validated
+    std::optional<MasterSample> master;           ///< the latest accepted sample
+    Eigen::Isometry3d base_T_tt;                  ///< last published tip target
+    std::optional<Eigen::Isometry3d> base_T_h1;   ///< last published handle pose (seed)
+    double jaw = 0.0;                             ///< last published jaw
+  };
+
+  void reanchor(ArmPipeline& arm, double t);
+  ArmCycle run_arm(Arm arm, const ArmEdges& edges, double t);
+
+  TeleopConfig config_;
+  Supervisor supervisor_;
+  std::array<ArmPipeline, 2> arms_;
+};
+
+}  // namespace lapsurgie::teleop

@@ -1,0 +1,87 @@
+#pragma once
+// The teleoperation loop in its own thread: FixedRateLoop running
+// TeleopCycle at the configured rate. Other threads (DDS callbacks, the GUI)
+// post inputs and read telemetry and events; none of them can block the
+// loop: it takes inputs with try_lock (an input that misses a cycle is taken
+// on the next), writes telemetry to a lock-free ring, and hands events over
+// with try_lock too (kept and retried, never dropped).
+
+#include <atomic>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "lapsurgie/teleop/fixed_rate_loop.hpp"
+#include "lapsurgie/teleop/telemetry.hpp"
+#include "lapsurgie/teleop/telemetry_ring.hpp"
+#include "lapsurgie/teleop/teleop_cycle.hpp"
+
+namespace lapsurgie::teleop {
+
+class TeleopLoopThread {
+ public:
+  using Telemetry = TelemetryRing<TelemetryRecord, 4096>;
+  /// Called in the loop thread after every cycle: where commands are sent.
+  using CommandSink = std::function<void(const CycleResult&)>;
+
+  TeleopLoopThread(const TeleopConfig& config, LoopClock& clock, CommandSink sink);
+  ~TeleopLoopThread();
+  TeleopLoopThread(const TeleopLoopThread&) = delete;
+  TeleopLoopThread& operator=(const TeleopLoopThread&) = delete;
+
+  void start();
+  /// Stops and joins; the statistics are final afterwards.
+  void stop();
+
+  // ---- inputs, from any thread ------------------------------------------------
+  void post_master_sample(Arm arm, const MasterSample& sample);
+  void post_pedals(const Pedals& pedals);
+  void post_engage(Arm arm, bool engage);
+  void post_acknowledge();
+  void post_measured_state(Arm arm, double t);
+  void post_robot_operating_state(RobotOperatingState state);
+
+  // ---- outputs, from any thread -------------------------------------------------
+  [[nodiscard]] const Telemetry& telemetry() const { return *telemetry_; }
+  /// Events the loop has handed over since the last call.
+  std::vector<Event> take_events();
+  /// Loop statistics; read after stop() (the loop thread writes them).
+  [[nodiscard]] const LoopStatistics& statistics() const { return loop_.statistics(); }
+  [[nodiscard]] double now() const { return clock_.now(); }
+  /// Whether the loop thread got SCHED_FIFO (valid once it has started).
+  [[nodiscard]] bool realtime() const { return realtime_; }
+
+ private:
+  struct PendingInputs {
+    std::array<std::optional<MasterSample>, 2> samples;
+    std::optional<Pedals> pedals;
+    std::array<std::optional<bool>, 2> engage;
+    bool acknowledge = false;
+    std::array<std::optional<double>, 2> measured;
+    std::optional<RobotOperatingState> robot;
+  };
+
+  void run_cycle(const CycleTiming& timing);
+  void take_inputs();
+  void hand_over_events(std::vector<Event>&& events);
+
+  LoopClock& clock_;
+  TeleopCycle cycle_;
+  CommandSink sink_;
+  FixedRateLoop loop_;
+  std::unique_ptr<Telemetry> telemetry_;
+  std::mutex inputs_mutex_;
+  PendingInputs inputs_;
+  std::mutex events_mutex_;
+  std::deque<Event> events_;
+  std::vector<Event> unsent_events_;  ///< loop thread only
+  double last_compute_ = 0.0;         ///< loop thread only
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> realtime_{false};
+  std::thread thread_;
+};
+
+}  // namespace lapsurgie::teleop

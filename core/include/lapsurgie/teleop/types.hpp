@@ -1,0 +1,55 @@
+#pragma once
+// Vocabulary of the teleoperation core (teleop.md): arms, master samples,
+// pedals, arm states and supervisor events. SI units; time in seconds on the
+// loop's clock (double: the replay and tests inject it).
+
+#include <Eigen/Geometry>
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace lapsurgie::teleop {
+
+enum class Arm { left = 0, right = 1 };
+inline constexpr std::array<Arm, 2> kArms{Arm::left, Arm::right};
+inline constexpr std::size_t index_of(Arm arm) { return static_cast<std::size_t>(arm); }
+inline constexpr std::string_view to_string(Arm arm) { return arm == Arm::left ? "left" : "right"; }
+std::optional<Arm> arm_from_string(std::string_view name);
+
+/// One sample of one master manipulator, as received (not yet validated).
+struct MasterSample {
+  double t = 0.0;                 ///< s, receive time on the loop clock
+  Eigen::Isometry3d master_T_m = Eigen::Isometry3d::Identity();  ///< pose in the master base frame
+  double gripper = 0.0;           ///< rad
+};
+
+/// Foot pedals (dVRK console buttons or their keyboard stand-ins).
+struct Pedals {
+  bool clutch = false;
+  bool operator_present = false;
+  bool camera = false;
+};
+
+enum class ArmState { disabled, ready, engaged, clutched, fault };
+constexpr std::string_view to_string(ArmState state) {
+  switch (state) {
+    case ArmState::disabled: return "disabled";
+    case ArmState::ready: return "ready";
+    case ArmState::engaged: return "engaged";
+    case ArmState::clutched: return "clutched";
+    case ArmState::fault: return "fault";
+  }
+  return "fault";
+}
+
+/// Something the supervisor reports: a name for machines, a message for people.
+struct Event {
+  double t = 0.0;
+  std::optional<Arm> arm;  ///< none for console-wide events
+  std::string name;        ///< e.g. "master_stale"
+  std::string message;     ///< e.g. "left master sample 32 ms old (limit 20 ms): holding"
+  bool latches = false;    ///< a fault that needs an acknowledge
+};
+
+}  // namespace lapsurgie::teleop

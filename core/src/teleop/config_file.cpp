@@ -1,0 +1,304 @@
+#include "lapsurgie/teleop/config_file.hpp"
+
+#include <cmath>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "lapsurgie/io/text_file.hpp"
+#include "lapsurgie/kinematics/instrument_profile.hpp"
+#include "lapsurgie/kinematics/inverse_map.hpp"
+#include "lapsurgie/math/rotations.hpp"
+#include "lapsurgie/math/validation.hpp"
+#include "lapsurgie/teleop/shipped_config.hpp"
+
+namespace lapsurgie::teleop {
+namespace {
+
+using nlohmann::json;
+
+// A refusal: "key '<dotted path>': <rule> (got <value>)"; the file name is
+// prefixed by parse_config.
+class Refusal : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string describe(double value) {
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+// Built by appending: GCC 12 at -O3 reports a false -Wrestrict for "'" + string.
+[[noreturn]] void refuse(const std::string& path, const std::string& rule) {
+  std::string text("key '");
+  text.append(path);
+  text.append("': ");
+  text.append(rule);
+  throw Refusal(text);
+}
+
+std::string join(const std::string& path, std::string_view key) {
+  std::string joined = path;
+  if (!joined.empty()) joined.push_back('.');
+  joined.append(key);
+  return joined;
+}
+
+// An object whose keys are exactly `required` (plus `optional`), or a refusal.
+void check_object(const json& value, const std::string& path,
+                  std::initializer_list<const char*> required,
+                  std::initializer_list<const char*> optional = {}) {
+  std::string allowed;
+  for (const char* key : required) allowed += (allowed.empty() ? "" : ", ") + std::string(key);
+  for (const char* key : optional) allowed += (allowed.empty() ? "" : ", ") + std::string(key);
+  if (!value.is_object()) {
+    if (path.empty()) throw Refusal("the document must be a JSON object");
+    refuse(path, std::string("must be an object with keys ") + allowed + " (got " +
+                     value.type_name() + ")");
+  }
+  for (const auto& item : value.items()) {
+    bool known = false;
+    for (const char* key : required) known = known || item.key() == key;
+    for (const char* key : optional) known = known || item.key() == key;
+    if (!known) refuse(join(path, item.key()), "unknown key (allowed: " + allowed + ")");
+  }
+  for (const char* key : required) {
+    if (!value.contains(key)) refuse(join(path, key), "missing (every key is required)");
+  }
+}
+
+double number(const json& object, const std::string& path, const char* key) {
+  const json& value = object.at(key);
+  if (!value.is_number()) {
+    refuse(join(path, key), std::string("must be a number (got ") + value.type_name() + ")");
+  }
+  const double number_value = value.get<double>();
+  if (!std::isfinite(number_value)) refuse(join(path, key), "must be a finite number");
+  return number_value;
+}
+
+// An interval with open or closed ends, and the unit the file uses.
+struct Range {
+  double low;
+  double high;
+  bool low_closed;
+  bool high_closed;
+  const char* unit;
+
+  [[nodiscard]] bool contains(double v) const {
+    return (low_closed ? v >= low : v > low) && (high_closed ? v <= high : v < high);
+  }
+  [[nodiscard]] std::string text() const {
+    std::string out = std::string(low_closed ? "[" : "(") + describe(low) + ", " + describe(high) +
+                      (high_closed ? "]" : ")");
+    if (*unit != '\0') out += std::string(" ") + unit;
+    return out;
+  }
+};
+
+double ranged(const json& object, const std::string& path, const char* key, const Range& range) {
+  const double value = number(object, path, key);
+  if (!range.contains(value)) {
+    refuse(join(path, key), "must be in " + range.text() + " (got " + describe(value) + ")");
+  }
+  return value;
+}
+
+bool boolean(const json& object, const std::string& path, const char* key) {
+  const json& value = object.at(key);
+  if (!value.is_boolean()) {
+    refuse(join(path, key), std::string("must be true or false (got ") + value.type_name() + ")");
+  }
+  return value.get<bool>();
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> numbers(const json& object, const std::string& path, const char* key,
+                                    const std::string& rule) {
+  const json& value = object.at(key);
+  if (!value.is_array() || value.size() != static_cast<std::size_t>(N)) refuse(join(path, key), rule);
+  Eigen::Matrix<double, N, 1> out;
+  for (int i = 0; i < N; ++i) {
+    const json& element = value[static_cast<std::size_t>(i)];
+    if (!element.is_number()) refuse(join(path, key), rule);
+    out[i] = element.get<double>();
+    if (!std::isfinite(out[i])) refuse(join(path, key), rule);
+  }
+  return out;
+}
+
+Eigen::Vector3d point(const json& object, const std::string& path, const char* key) {
+  return numbers<3>(object, path, key, "must be an array of 3 finite numbers in m");
+}
+
+Eigen::Quaterniond quaternion(const json& object, const std::string& path, const char* key) {
+  const Eigen::Vector4d q = numbers<4>(object, path, key,
+                                       "must be an array of 4 finite numbers [x, y, z, w]");
+  const double norm = q.norm();
+  if (!(std::abs(norm - 1.0) <= math::kUnitQuaternionTolerance)) {
+    refuse(join(path, key), "must be a unit quaternion [x, y, z, w], |q| within " +
+                                describe(math::kUnitQuaternionTolerance) + " of 1 (got |q| = " +
+                                describe(norm) + ")");
+  }
+  return Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+}
+
+Eigen::Isometry3d pose(const json& object, const std::string& path, const char* key) {
+  const std::string here = join(path, key);
+  check_object(object.at(key), here, {"p", "q"});
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.translation() = point(object.at(key), here, "p");
+  out.linear() = quaternion(object.at(key), here, "q").toRotationMatrix();
+  return out;
+}
+
+ArmConfig read_arm(const json& arms, Arm arm, const std::filesystem::path& base_dir) {
+  const std::string path = join("arms", to_string(arm));
+  const json& object = arms.at(std::string(to_string(arm)));
+  check_object(object, path, {"profile", "rcm", "neutral_tip"});
+  ArmConfig out;
+
+  const json& profile = object.at("profile");
+  if (!profile.is_string() || profile.get<std::string>().empty()) {
+    refuse(join(path, "profile"),
+           "must be the word \"shipped\" or the path of an instrument profile, relative to the "
+           "configuration file's directory");
+  }
+  const std::string name = profile.get<std::string>();
+  if (name == "shipped") {
+    out.profile_source = "shipped";
+    out.profile = kinematics::shipped_profile();
+  } else {
+    const std::filesystem::path file = base_dir / std::filesystem::path(name);
+    auto loaded = kinematics::load_profile(file);
+    if (!loaded) refuse(join(path, "profile"), "must name a valid instrument profile: " +
+                                                   loaded.error().message);
+    out.profile_source = file.string();
+    out.profile = std::move(loaded).value();
+  }
+
+  out.base_p_rcm = point(object, path, "rcm");
+  out.base_T_tt_neutral = pose(object, path, "neutral_tip");
+  const kinematics::InverseResult solved =
+      kinematics::InverseMap(out.profile).solve(out.base_T_tt_neutral, out.base_p_rcm);
+  if (solved.status != kinematics::Status::ok) {
+    refuse(join(path, "neutral_tip"),
+           "must be reachable through this arm's rcm by the inverse map with status ok (got " +
+               std::string(kinematics::to_string(solved.status)) +
+               (solved.error.empty() ? std::string() : ": " + solved.error) + ")");
+  }
+  return out;
+}
+
+GrasperConfig read_grasper(const json& object, const LimitsConfig& limits) {
+  const std::string path = "grasper";
+  check_object(object, path,
+               {"g_zero_deg", "g_max_deg", "jaw_rate_deg_s", "jaw_rate_slow_deg_s", "slow_period_s"});
+  const double gripper_min = math::rad_to_deg(limits.gripper_min);
+  const double gripper_max = math::rad_to_deg(limits.gripper_max);
+  GrasperConfig out;
+  const double g_zero = ranged(object, path, "g_zero_deg",
+                               {gripper_min, gripper_max, true, false,
+                                "deg (limits.gripper_min_deg to below limits.gripper_max_deg)"});
+  const double g_max = ranged(object, path, "g_max_deg",
+                              {g_zero, gripper_max, false, true,
+                               "deg (above g_zero_deg, at most limits.gripper_max_deg)"});
+  const double rate = ranged(object, path, "jaw_rate_deg_s", {0.0, 3600.0, false, true, "deg/s"});
+  const double slow = ranged(object, path, "jaw_rate_slow_deg_s",
+                             {0.0, rate, false, true, "deg/s (at most jaw_rate_deg_s)"});
+  out.g_zero = math::deg_to_rad(g_zero);
+  out.g_max = math::deg_to_rad(g_max);
+  out.jaw_rate = math::deg_to_rad(rate);
+  out.jaw_rate_slow = math::deg_to_rad(slow);
+  out.slow_period = ranged(object, path, "slow_period_s", {0.0, 5.0, true, true, "s"});
+  return out;
+}
+
+LimitsConfig read_limits(const json& object) {
+  const std::string path = "limits";
+  check_object(object, path,
+               {"master_staleness_ms", "master_jump_mm", "tip_speed_m_s", "tip_angular_speed_deg_s",
+                "robot_link_deadline_ms", "absolute_orientation_gate_deg", "gripper_min_deg",
+                "gripper_max_deg"});
+  LimitsConfig out;
+  out.master_staleness = 1e-3 * ranged(object, path, "master_staleness_ms",
+                                       {0.0, 200.0, false, true, "ms"});
+  out.master_jump = 1e-3 * ranged(object, path, "master_jump_mm", {0.0, 100.0, false, true, "mm"});
+  out.tip_speed = ranged(object, path, "tip_speed_m_s", {0.0, 0.5, false, true, "m/s"});
+  out.tip_angular_speed = math::deg_to_rad(
+      ranged(object, path, "tip_angular_speed_deg_s", {0.0, 720.0, false, true, "deg/s"}));
+  out.robot_link_deadline = 1e-3 * ranged(object, path, "robot_link_deadline_ms",
+                                          {0.0, 500.0, false, true, "ms"});
+  out.absolute_orientation_gate = math::deg_to_rad(
+      ranged(object, path, "absolute_orientation_gate_deg", {0.0, 30.0, false, true, "deg"}));
+  const double gripper_min =
+      ranged(object, path, "gripper_min_deg", {-180.0, 180.0, true, false, "deg"});
+  const double gripper_max = ranged(object, path, "gripper_max_deg",
+                                    {gripper_min, 180.0, false, true,
+                                     "deg (above gripper_min_deg)"});
+  out.gripper_min = math::deg_to_rad(gripper_min);
+  out.gripper_max = math::deg_to_rad(gripper_max);
+  return out;
+}
+
+TeleopConfig config_from_json(const json& document, const std::filesystem::path& base_dir) {
+  check_object(document, "",
+               {"loop_rate_hz", "scale", "absolute_orientation", "base_T_cam", "view_R_master",
+                "arms", "grasper", "limits"},
+               {"note"});
+  if (document.contains("note") && !document.at("note").is_string()) {
+    refuse("note", "must be a string");
+  }
+  TeleopConfig out;
+  out.loop_rate = ranged(document, "", "loop_rate_hz", {100.0, 2000.0, true, true, "Hz"});
+  out.scale = ranged(document, "", "scale", {0.05, 1.0, true, true, ""});
+  out.absolute_orientation = boolean(document, "", "absolute_orientation");
+  out.base_T_cam = pose(document, "", "base_T_cam");
+  out.view_R_master = quaternion(document, "", "view_R_master").toRotationMatrix();
+  check_object(document.at("arms"), "arms", {"left", "right"});
+  for (Arm arm : kArms) out.arms[index_of(arm)] = read_arm(document.at("arms"), arm, base_dir);
+  out.limits = read_limits(document.at("limits"));
+  out.grasper = read_grasper(document.at("grasper"), out.limits);
+  return out;
+}
+
+}  // namespace
+
+Expected<TeleopConfig> parse_config(std::string_view json_text, std::string_view source,
+                                    const std::filesystem::path& base_dir) {
+  const std::string prefix = std::string(source) + ": ";
+  json document;
+  try {
+    document = json::parse(json_text);
+  } catch (const json::exception& error) {
+    return Error{prefix + "not valid JSON: " + error.what()};
+  }
+  try {
+    return config_from_json(document, base_dir);
+  } catch (const std::exception& error) {
+    return Error{prefix + error.what()};
+  }
+}
+
+Expected<TeleopConfig> load_config(const std::filesystem::path& file) {
+  const auto text = io::read_text_file(file);
+  if (!text) return text.error();
+  return parse_config(*text, file.string(), file.parent_path());
+}
+
+const TeleopConfig& default_config() {
+  // The shipped file is checked by the tests; failing here is a build defect.
+  static const TeleopConfig config = [] {
+    auto parsed = parse_config(shipped_config_json(), shipped_config_name(), {});
+    if (!parsed) throw std::logic_error(parsed.error().message);
+    return parsed.value();
+  }();
+  return config;
+}
+
+}  // namespace lapsurgie::teleop

@@ -1,0 +1,269 @@
+// The supervisor's state machine: inputs, latching and clearing faults,
+// acknowledge, the per-arm transitions of update(), and the outputs.
+// Sample and command validation: supervisor_validation.cpp; wording and
+// rate-limited reporting: supervisor_reports.cpp.
+#include "lapsurgie/teleop/supervisor.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include "teleop/supervisor_internal.hpp"
+
+namespace lapsurgie::teleop {
+
+using detail::index_of;
+using detail::is_engaged_or_clutched;
+using detail::kMillisecondsPerSecond;
+using detail::list_subjects;
+using detail::printf_string;
+
+namespace {
+
+int severity(ArmState state) {
+  switch (state) {
+    case ArmState::engaged: return 0;
+    case ArmState::clutched: return 1;
+    case ArmState::ready: return 2;
+    case ArmState::disabled: return 3;
+    case ArmState::fault: return 4;
+  }
+  return 4;
+}
+
+}  // namespace
+
+Supervisor::Supervisor(LimitsConfig limits) : limits_(limits) {}
+
+// ---- inputs -----------------------------------------------------------------
+
+void Supervisor::set_pedals(const Pedals& pedals) { pedals_ = pedals; }
+
+void Supervisor::note_measured_state(Arm arm, double measured_t) {
+  if (std::isfinite(measured_t)) arm_data(arm).last_measured_t = measured_t;
+}
+
+void Supervisor::set_robot_operating_state(RobotOperatingState state) { robot_ = state; }
+
+void Supervisor::set_calibration_valid(Arm arm, bool valid) {
+  arm_data(arm).calibration_valid = valid;
+}
+
+void Supervisor::request_engage(Arm arm, bool engage) {
+  ArmSupervision& a = arm_data(arm);
+  a.engage_requested = engage;
+  a.engage_request_new = engage;
+}
+
+void Supervisor::acknowledge() { acknowledge_pending_ = true; }
+
+// ---- faults and transitions -------------------------------------------------
+
+void Supervisor::latch_fault(Arm arm, FaultCause cause, std::string_view details, double t) {
+  ArmSupervision& a = arm_data(arm);
+  const bool newly_active = !a.active.test(index_of(cause));
+  a.latched.set(index_of(cause));
+  a.active.set(index_of(cause));
+  leave_engagement(arm, ArmState::fault);
+  if (newly_active) emit(fault_event(cause, arm, details, t));
+}
+
+void Supervisor::clear_cause(Arm arm, FaultCause cause, double t) {
+  ArmSupervision& a = arm_data(arm);
+  if (!a.active.test(index_of(cause))) return;
+  a.active.reset(index_of(cause));
+  if (a.state == ArmState::fault && a.active.none()) {
+    emit_transition(transition_events::fault_cause_cleared, arm,
+                    std::string(to_string(arm)) + " fault cleared (" + list_subjects(a.latched) +
+                        "): acknowledge to resume",
+                    t);
+  }
+}
+
+void Supervisor::leave_engagement(Arm arm, ArmState next) {
+  ArmSupervision& a = arm_data(arm);
+  if (is_engaged_or_clutched(a.state)) {
+    a.pending_edges.disengaged = true;
+    a.last_good.reset();
+  }
+  for (RateLimitedReport& report : a.reports) report.ongoing = false;
+  a.state = next;
+  a.engage_requested = false;
+  a.engage_request_new = false;
+}
+
+bool Supervisor::master_fresh(Arm arm, double t) const {
+  const ArmSupervision& a = arms_[index_of(arm)];
+  return a.last_accepted && !a.stale_reported &&
+         t - a.last_accepted->t <= limits_.master_staleness;
+}
+
+bool Supervisor::robot_link_up(Arm arm, double t) const {
+  const ArmSupervision& a = arms_[index_of(arm)];
+  return a.last_measured_t && t - *a.last_measured_t <= limits_.robot_link_deadline;
+}
+
+bool Supervisor::ready_conditions_hold(Arm arm, double t) const {
+  return robot_link_up(arm, t) && robot_ == RobotOperatingState::enabled &&
+         arms_[index_of(arm)].calibration_valid;
+}
+
+void Supervisor::process_acknowledge(Arm arm, double t) {
+  ArmSupervision& a = arm_data(arm);
+  if (a.state != ArmState::fault) return;
+  const std::string arm_name(to_string(arm));
+  if (a.active.any()) {
+    emit_transition(transition_events::acknowledge_refused, arm,
+                    arm_name + " acknowledge refused: " + list_subjects(a.active) + " persists",
+                    t);
+    return;
+  }
+  const std::string cleared = list_subjects(a.latched);
+  a.latched.reset();
+  a.state = ready_conditions_hold(arm, t) ? ArmState::ready : ArmState::disabled;
+  emit_transition(transition_events::fault_acknowledged, arm,
+                  arm_name + " fault acknowledged (" + cleared + "); now " +
+                      std::string(to_string(a.state)),
+                  t);
+}
+
+CycleEdges Supervisor::update(double t) {
+  CycleEdges edges;
+  for (Arm arm : kArms) {
+    update_arm(arm, t);
+    ArmSupervision& a = arm_data(arm);
+    edges.arms[index_of(arm)] = std::exchange(a.pending_edges, ArmEdges{});
+  }
+  acknowledge_pending_ = false;
+  return edges;
+}
+
+void Supervisor::update_arm(Arm arm, double t) {
+  ArmSupervision& a = arm_data(arm);
+  const std::string arm_name(to_string(arm));
+
+  const bool link_up = robot_link_up(arm, t);
+  if (link_up) {
+    clear_cause(arm, FaultCause::robot_link_lost, t);
+  } else if (a.link_was_up && a.state != ArmState::disabled) {
+    latch_fault(arm, FaultCause::robot_link_lost,
+                printf_string("no measured state for %.1f ms (deadline %.1f ms)",
+                              (t - a.last_measured_t.value_or(t)) * kMillisecondsPerSecond,
+                              limits_.robot_link_deadline * kMillisecondsPerSecond),
+                t);
+  }
+  a.link_was_up = link_up;
+  // After the link check, so that a link lost in this cycle cannot be acknowledged unseen.
+  if (acknowledge_pending_) process_acknowledge(arm, t);
+
+  const bool active_state = a.state != ArmState::disabled && a.state != ArmState::fault;
+  if (active_state && robot_ != RobotOperatingState::enabled) {
+    leave_engagement(arm, ArmState::disabled);
+    const FaultCause cause = robot_ == RobotOperatingState::fault ? FaultCause::robot_fault
+                                                                  : FaultCause::robot_disabled;
+    emit(fault_event(cause, arm, "robot operating state " + std::string(to_string(robot_)), t));
+  } else if (active_state && !a.calibration_valid) {
+    leave_engagement(arm, ArmState::disabled);
+    emit_transition(transition_events::calibration_invalid, arm,
+                    arm_name + " calibration invalid; disengaged, disabled", t);
+  }
+
+  if (a.last_accepted && !a.stale_reported && t - a.last_accepted->t > limits_.master_staleness) {
+    report_stale(arm, printf_string("last sample %.1f ms old (limit %.1f ms)",
+                                    (t - a.last_accepted->t) * kMillisecondsPerSecond,
+                                    limits_.master_staleness * kMillisecondsPerSecond),
+                 t);
+  }
+  if (is_engaged_or_clutched(a.state) && !master_fresh(arm, t)) {
+    // Engaged without ever being fresh cannot happen; kept as a guard.
+    report_stale(arm, "no fresh master sample", t);
+  }
+  if (is_engaged_or_clutched(a.state) && !pedals_.operator_present) {
+    leave_engagement(arm, ArmState::ready);
+    emit_transition(transition_events::operator_left, arm,
+                    arm_name + " operator not present; disengaged", t);
+  } else if (is_engaged_or_clutched(a.state) && !a.engage_requested) {
+    leave_engagement(arm, ArmState::ready);
+    emit_transition(transition_events::disengaged, arm,
+                    arm_name + " disengaged on request", t);
+  }
+
+  if (a.state == ArmState::disabled && ready_conditions_hold(arm, t)) {
+    a.state = ArmState::ready;
+    emit_transition(transition_events::arm_ready, arm,
+                    arm_name + " ready (robot link up, robot ENABLED, calibration valid)", t);
+  }
+
+  if (a.engage_request_new) {
+    a.engage_request_new = false;
+    if (a.state == ArmState::fault) {
+      a.engage_requested = false;
+      emit_transition(transition_events::engage_refused, arm,
+                      arm_name + " engage refused: latched fault (" + list_subjects(a.latched) +
+                          "); acknowledge first",
+                      t);
+    } else if (!is_engaged_or_clutched(a.state)) {
+      const std::string missing = why_not_engaging(arm, t);
+      if (!missing.empty()) {
+        emit_transition(transition_events::engage_waiting, arm,
+                        arm_name + " engage pending: " + missing, t);
+      }
+    }
+  }
+  if (a.state == ArmState::ready && a.engage_requested && pedals_.operator_present &&
+      master_fresh(arm, t)) {
+    a.state = ArmState::engaged;
+    a.last_good.reset();
+    for (RateLimitedReport& report : a.reports) report.ongoing = false;
+    a.pending_edges.entered_engaged = true;
+    emit_transition(transition_events::engaged, arm, arm_name + " engaged", t);
+  }
+
+  if (a.state == ArmState::engaged && pedals_.clutch) {
+    a.state = ArmState::clutched;
+    a.pending_edges.clutch_pressed = true;
+    emit_transition(transition_events::clutch_pressed, arm,
+                    arm_name + " clutch pressed: target frozen", t);
+  } else if (a.state == ArmState::clutched && !pedals_.clutch) {
+    a.state = ArmState::engaged;
+    a.pending_edges.clutch_released = true;
+    emit_transition(transition_events::clutch_released, arm,
+                    arm_name + " clutch released: re-anchored", t);
+  }
+}
+
+// ---- outputs ----------------------------------------------------------------
+
+ConsoleState Supervisor::console_state() const {
+  ConsoleState console;
+  console.operator_present = pedals_.operator_present;
+  console.clutch = pedals_.clutch;
+  console.robot = robot_;
+  console.worst = ArmState::engaged;
+  for (Arm arm : kArms) {
+    const ArmSupervision& a = arms_[index_of(arm)];
+    console.arms[index_of(arm)] = a.state;
+    if (severity(a.state) > severity(console.worst)) console.worst = a.state;
+    console.any_fault_latched = console.any_fault_latched || a.latched.any();
+  }
+  return console;
+}
+
+std::vector<FaultCause> Supervisor::latched_faults(Arm arm) const {
+  std::vector<FaultCause> causes;
+  for (const FaultRow& row : kFaultTable) {
+    if (arms_[index_of(arm)].latched.test(index_of(row.cause))) causes.push_back(row.cause);
+  }
+  return causes;
+}
+
+std::vector<FaultCause> Supervisor::active_latched_faults(Arm arm) const {
+  std::vector<FaultCause> causes;
+  for (const FaultRow& row : kFaultTable) {
+    if (arms_[index_of(arm)].active.test(index_of(row.cause))) causes.push_back(row.cause);
+  }
+  return causes;
+}
+
+std::vector<Event> Supervisor::drain_events() { return std::exchange(events_, {}); }
+
+}  // namespace lapsurgie::teleop

@@ -1,0 +1,115 @@
+// The supervisor's wording and reporting: messages of transitions and
+// rejections, the stale report, rate-limited repeats of sustained conditions,
+// and why an engage request is still pending.
+#include "lapsurgie/teleop/supervisor.hpp"
+
+#include <algorithm>
+#include <cstdarg>
+#include <cstdio>
+#include <utility>
+
+#include "teleop/supervisor_internal.hpp"
+
+namespace lapsurgie::teleop {
+
+namespace detail {
+
+std::string printf_string(const char* format, ...) {
+  char buffer[256];
+  va_list arguments;
+  va_start(arguments, format);
+  const int length = std::vsnprintf(buffer, sizeof buffer, format, arguments);
+  va_end(arguments);
+  if (length <= 0) return {};
+  return std::string(buffer, std::min(static_cast<std::size_t>(length), sizeof buffer - 1));
+}
+
+std::string list_subjects(const std::bitset<kFaultCauseCount>& causes) {
+  std::string text;
+  for (const FaultRow& row : kFaultTable) {
+    if (!causes.test(index_of(row.cause))) continue;
+    if (!text.empty()) text.append(", ");
+    text.append(row.subject);
+  }
+  return text;
+}
+
+}  // namespace detail
+
+using detail::index_of;
+using detail::is_engaged_or_clutched;
+using detail::printf_string;
+
+namespace {
+
+void append_reason(std::string& reasons, std::string_view reason) {
+  if (!reasons.empty()) reasons.append(", ");
+  reasons.append(reason);
+}
+
+}  // namespace
+
+std::string_view to_string(SampleRejection reason) {
+  switch (reason) {
+    case SampleRejection::none: return "none";
+    case SampleRejection::invalid: return "invalid";
+    case SampleRejection::gripper_out_of_range: return "gripper_out_of_range";
+    case SampleRejection::jump: return "jump";
+    case SampleRejection::stale: return "stale";
+    case SampleRejection::out_of_order: return "out_of_order";
+  }
+  return "invalid";
+}
+
+std::string Supervisor::fault_message_or_plain(Arm arm, std::optional<FaultCause> cause,
+                                               std::string_view details) {
+  if (cause) return fault_message(*cause, arm, details);
+  return std::string(to_string(arm)).append(" ").append(details);
+}
+
+void Supervisor::report_stale(Arm arm, std::string_view details, double t) {
+  ArmSupervision& a = arm_data(arm);
+  if (!a.stale_reported) emit(fault_event(FaultCause::master_stale, arm, details, t));
+  a.stale_reported = true;
+  if (is_engaged_or_clutched(a.state)) leave_engagement(arm, ArmState::ready);
+}
+
+void Supervisor::emit_transition(std::string_view name, std::optional<Arm> arm,
+                                 std::string message, double t) {
+  emit(Event{t, arm, std::string(name), std::move(message), false});
+}
+
+void Supervisor::report_rate_limited(Arm arm, FaultCause cause, std::string_view details,
+                                     double t) {
+  RateLimitedReport& report = arm_data(arm).reports[index_of(cause)];
+  if (!report.ongoing || t - report.last_reported_t >= kRepeatReportInterval) {
+    std::string text(details);
+    if (report.ongoing && report.suppressed > 0) {
+      text += printf_string(" (%ld more cycles since the last report)", report.suppressed);
+    }
+    emit(fault_event(cause, arm, text, t));
+    report.last_reported_t = t;
+    report.suppressed = 0;
+  } else {
+    ++report.suppressed;
+  }
+  report.ongoing = true;
+}
+
+void Supervisor::end_rate_limited(Arm arm, FaultCause cause) {
+  arm_data(arm).reports[index_of(cause)].ongoing = false;
+}
+
+std::string Supervisor::why_not_engaging(Arm arm, double t) const {
+  std::string reasons;
+  if (!robot_link_up(arm, t)) append_reason(reasons, "robot link down");
+  if (robot_ != RobotOperatingState::enabled) {
+    append_reason(reasons, std::string("robot ") + std::string(to_string(robot_)));
+  }
+  if (!arms_[index_of(arm)].calibration_valid) append_reason(reasons, "calibration invalid");
+  if (!pedals_.operator_present) append_reason(reasons, "operator not present");
+  if (!master_fresh(arm, t)) append_reason(reasons, "master not fresh");
+  return reasons;
+}
+
+}  // namespace lapsurgie::teleop

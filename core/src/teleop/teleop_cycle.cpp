@@ -1,0 +1,138 @@
+#include "lapsurgie/teleop/teleop_cycle.hpp"
+
+#include <cmath>
+
+namespace lapsurgie::teleop {
+namespace {
+
+constexpr double kMinScale = 0.05;
+constexpr double kMaxScale = 1.0;
+
+kinematics::InverseResult not_solved() {
+  kinematics::InverseResult result;
+  result.status = kinematics::Status::invalid;
+  result.error = "not engaged: no inverse mapping this cycle";
+  return result;
+}
+
+}  // namespace
+
+TeleopCycle::ArmPipeline::ArmPipeline(const TeleopConfig& config, const ArmConfig& arm)
+    : arm_config(&arm),
+      inverse_map(arm.profile),
+      mapping(config),
+      speed_limiter(config.limits),
+      grasper(config.grasper, arm.profile.jaw_max),
+      base_T_tt(arm.base_T_tt_neutral) {}
+
+TeleopCycle::TeleopCycle(const TeleopConfig& config)
+    : config_(config),
+      supervisor_(config_.limits),
+      arms_{ArmPipeline(config_, config_.arm(Arm::left)), ArmPipeline(config_, config_.arm(Arm::right))} {
+  for (Arm arm : kArms) supervisor_.set_calibration_valid(arm, true);
+}
+
+void TeleopCycle::on_master_sample(Arm arm, const MasterSample& sample) {
+  arms_[index_of(arm)].pending_sample = sample;
+}
+
+void TeleopCycle::set_pedals(const Pedals& pedals) { supervisor_.set_pedals(pedals); }
+
+void TeleopCycle::request_engage(Arm arm, bool engage) { supervisor_.request_engage(arm, engage); }
+
+void TeleopCycle::acknowledge() { supervisor_.acknowledge(); }
+
+void TeleopCycle::on_measured_state(Arm arm, double t) { supervisor_.note_measured_state(arm, t); }
+
+void TeleopCycle::set_robot_operating_state(RobotOperatingState state) {
+  supervisor_.set_robot_operating_state(state);
+}
+
+bool TeleopCycle::set_scale(double scale) {
+  if (!(std::isfinite(scale) && scale >= kMinScale && scale <= kMaxScale)) return false;
+  config_.scale = scale;
+  for (ArmPipeline& arm : arms_) {
+    if (arm.master && arm.mapping.anchored()) {
+      arm.mapping.set_scale(scale, arm.master->master_T_m, arm.base_T_tt);
+    } else {
+      arm.mapping = MasterMapping(config_);  // not anchored yet: the next anchor uses it
+    }
+  }
+  return true;
+}
+
+void TeleopCycle::reanchor(ArmPipeline& arm, double t) {
+  // At the last published target: the first target after the edge equals it.
+  arm.mapping.anchor(arm.master->master_T_m, arm.base_T_tt);
+  arm.speed_limiter.reset(arm.base_T_tt, t);
+  arm.grasper.reset(arm.jaw, t);
+  arm.grasper.restart_slow(t);
+}
+
+CycleResult TeleopCycle::step(double t) {
+  CycleResult result;
+  result.t = t;
+  for (Arm arm : kArms) {
+    ArmPipeline& pipeline = arms_[index_of(arm)];
+    if (pipeline.pending_sample) {
+      if (supervisor_.check_master_sample(arm, *pipeline.pending_sample, t).accepted) {
+        pipeline.master = pipeline.pending_sample;
+      }
+      pipeline.pending_sample.reset();
+    }
+  }
+  const CycleEdges edges = supervisor_.update(t);
+  for (Arm arm : kArms) result.arms[index_of(arm)] = run_arm(arm, edges.arm(arm), t);
+  result.events = supervisor_.drain_events();
+  return result;
+}
+
+ArmCycle TeleopCycle::run_arm(Arm arm, const ArmEdges& edges, double t) {
+  ArmPipeline& pipeline = arms_[index_of(arm)];
+  if (edges.needs_reanchor() && pipeline.master) reanchor(pipeline, t);
+
+  ArmCycle out;
+  PublishDecision decision;
+  const bool can_map = supervisor_.state(arm) == ArmState::engaged && pipeline.master &&
+                       pipeline.mapping.anchored();
+  Eigen::Isometry3d base_T_tt_limited = pipeline.base_T_tt;
+  if (can_map) {
+    const auto requested = pipeline.mapping.target(pipeline.master->master_T_m);
+    base_T_tt_limited = pipeline.speed_limiter.limit(requested.value_or(pipeline.base_T_tt), t);
+    out.speed_clamped = pipeline.speed_limiter.clamped();
+    const kinematics::InverseResult inverse = pipeline.inverse_map.solve(
+        base_T_tt_limited, pipeline.arm_config->base_p_rcm, pipeline.base_T_h1);
+    out.inverse_status = inverse.status;
+    out.insertion = inverse.insertion;
+    out.position_residual = inverse.position_residual;
+    out.orientation_residual = inverse.orientation_residual;
+    decision = supervisor_.decide(arm, inverse, out.speed_clamped, t);
+  } else {
+    decision = supervisor_.decide(arm, not_solved(), false, t);
+  }
+
+  if (decision.publish && decision.fresh) {
+    pipeline.base_T_tt = base_T_tt_limited;
+    pipeline.base_T_h1 = decision.base_T_h1;
+    pipeline.jaw = pipeline.grasper.update(pipeline.master->gripper, t);
+  } else if (can_map) {
+    // Held: the next step starts again from what the robot was last sent,
+    // the jaw included (no catch-up jump when solutions resume).
+    pipeline.speed_limiter.reset(pipeline.base_T_tt, t);
+    pipeline.grasper.reset(pipeline.jaw, t);
+  }
+
+  out.state = supervisor_.state(arm);
+  out.published = decision.publish;
+  out.fresh = decision.publish && decision.fresh;
+  if (decision.publish) {
+    out.base_T_ee = decision.base_T_ee;
+    out.base_T_tt = pipeline.base_T_tt;
+    out.jaw = pipeline.jaw;
+    out.theta1 = decision.theta1;
+    out.theta2 = decision.theta2;
+  }
+  return out;
+}
+
+}  // namespace lapsurgie::teleop

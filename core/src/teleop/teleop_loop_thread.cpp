@@ -1,0 +1,124 @@
+#include "lapsurgie/teleop/teleop_loop_thread.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/prctl.h>
+
+namespace lapsurgie::teleop {
+namespace {
+
+// Wake-ups on time: no timer slack (default 50 µs), and SCHED_FIFO when the
+// process may have it (root or CAP_SYS_NICE; otherwise the loop still runs,
+// with ordinary scheduling, and says so).
+bool make_current_thread_realtime() {
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  sched_param parameters{};
+  parameters.sched_priority = 80;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters) == 0;
+}
+
+}  // namespace
+
+TeleopLoopThread::TeleopLoopThread(const TeleopConfig& config, LoopClock& clock, CommandSink sink)
+    : clock_(clock),
+      cycle_(config),
+      sink_(std::move(sink)),
+      loop_(clock, config.loop_rate),
+      telemetry_(std::make_unique<Telemetry>()) {}
+
+TeleopLoopThread::~TeleopLoopThread() { stop(); }
+
+void TeleopLoopThread::start() {
+  if (thread_.joinable()) return;
+  stop_ = false;
+  thread_ = std::thread([this] {
+    realtime_ = make_current_thread_realtime();
+    loop_.run([this](const CycleTiming& timing) { run_cycle(timing); }, stop_);
+  });
+}
+
+void TeleopLoopThread::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+void TeleopLoopThread::post_master_sample(Arm arm, const MasterSample& sample) {
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.samples[index_of(arm)] = sample;
+}
+
+void TeleopLoopThread::post_pedals(const Pedals& pedals) {
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.pedals = pedals;
+}
+
+void TeleopLoopThread::post_engage(Arm arm, bool engage) {
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.engage[index_of(arm)] = engage;
+}
+
+void TeleopLoopThread::post_acknowledge() {
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.acknowledge = true;
+}
+
+void TeleopLoopThread::post_measured_state(Arm arm, double t) {
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.measured[index_of(arm)] = t;
+}
+
+void TeleopLoopThread::post_robot_operating_state(RobotOperatingState state) {
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.robot = state;
+}
+
+std::vector<Event> TeleopLoopThread::take_events() {
+  const std::lock_guard lock(events_mutex_);
+  std::vector<Event> taken(std::make_move_iterator(events_.begin()),
+                           std::make_move_iterator(events_.end()));
+  events_.clear();
+  return taken;
+}
+
+void TeleopLoopThread::take_inputs() {
+  PendingInputs taken;
+  {
+    const std::unique_lock lock(inputs_mutex_, std::try_to_lock);
+    if (!lock.owns_lock()) return;  // a poster holds it: take them next cycle
+    taken = std::move(inputs_);
+    inputs_ = PendingInputs{};
+  }
+  if (taken.robot) cycle_.set_robot_operating_state(*taken.robot);
+  if (taken.pedals) cycle_.set_pedals(*taken.pedals);
+  for (Arm arm : kArms) {
+    const std::size_t i = index_of(arm);
+    if (taken.measured[i]) cycle_.on_measured_state(arm, *taken.measured[i]);
+    if (taken.samples[i]) cycle_.on_master_sample(arm, *taken.samples[i]);
+    if (taken.engage[i]) cycle_.request_engage(arm, *taken.engage[i]);
+  }
+  if (taken.acknowledge) cycle_.acknowledge();
+}
+
+void TeleopLoopThread::hand_over_events(std::vector<Event>&& events) {
+  for (Event& event : events) unsent_events_.push_back(std::move(event));
+  if (unsent_events_.empty()) return;
+  const std::unique_lock lock(events_mutex_, std::try_to_lock);
+  if (!lock.owns_lock()) return;  // a reader holds it: hand them over next cycle
+  for (Event& event : unsent_events_) events_.push_back(std::move(event));
+  unsent_events_.clear();
+}
+
+void TeleopLoopThread::run_cycle(const CycleTiming& timing) {
+  take_inputs();
+  CycleResult result = cycle_.step(timing.started);
+  if (sink_) sink_(result);
+  TelemetryRecord record = make_telemetry(result);
+  record.cycle = timing.index;
+  record.lateness = timing.lateness;
+  record.compute = last_compute_;
+  telemetry_->push(record);
+  hand_over_events(std::move(result.events));
+  last_compute_ = clock_.now() - timing.started;
+}
+
+}  // namespace lapsurgie::teleop

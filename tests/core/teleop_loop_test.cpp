@@ -1,0 +1,183 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include "lapsurgie/teleop/fixed_rate_loop.hpp"
+#include "lapsurgie/teleop/telemetry_ring.hpp"
+#include "lapsurgie/teleop/config_file.hpp"
+#include "lapsurgie/teleop/teleop_loop_thread.hpp"
+
+namespace lapsurgie::teleop {
+namespace {
+
+TEST(TeleopLoop, CyclesRunAtAbsoluteDeadlinesOnTheManualClock) {
+  ManualClock clock(100.0);
+  FixedRateLoop loop(clock, 500.0);
+  std::vector<double> due;
+  std::atomic<bool> stop{false};
+  loop.run([&](const CycleTiming& timing) {
+    due.push_back(timing.due);
+    EXPECT_DOUBLE_EQ(timing.lateness, 0.0);
+    clock.advance(0.0005);  // 0.5 ms of compute, inside the 2 ms period
+  }, stop, 1000);
+  ASSERT_EQ(due.size(), 1000u);
+  for (std::size_t k = 0; k < due.size(); ++k) {
+    EXPECT_NEAR(due[k], 100.0 + 0.002 * static_cast<double>(k), 1e-9);
+  }
+  EXPECT_EQ(loop.statistics().cycles, 1000u);
+  EXPECT_EQ(loop.statistics().missed_deadlines, 0u);
+  EXPECT_NEAR(loop.statistics().compute.quantile(0.5), 0.0005, 1.1e-6);
+}
+
+TEST(TeleopLoop, OverrunsCountMissedDeadlinesAndSkipAhead) {
+  ManualClock clock;
+  FixedRateLoop loop(clock, 1000.0);
+  std::vector<double> due;
+  std::atomic<bool> stop{false};
+  loop.run([&](const CycleTiming& timing) {
+    due.push_back(timing.due);
+    clock.advance(timing.index == 3 ? 0.0035 : 0.0001);  // cycle 3 takes 3.5 periods
+  }, stop, 6);
+  EXPECT_EQ(loop.statistics().missed_deadlines, 3u);
+  // After the overrun the loop resumes at the first deadline still ahead, no burst.
+  EXPECT_NEAR(due[4], 0.007, 1e-12);
+  EXPECT_NEAR(due[5], 0.008, 1e-12);
+}
+
+TEST(TeleopLoop, LatenessIsMeasuredAgainstTheDeadline) {
+  ManualClock clock;
+  FixedRateLoop loop(clock, 100.0);
+  std::atomic<bool> stop{false};
+  double worst = 0.0;
+  loop.run([&](const CycleTiming& timing) {
+    worst = std::max(worst, timing.lateness);
+    clock.advance(0.001);
+  }, stop, 10);
+  EXPECT_DOUBLE_EQ(worst, 0.0);
+  EXPECT_EQ(loop.statistics().lateness.count(), 10u);
+}
+
+TEST(TeleopLoop, StopEndsTheLoop) {
+  ManualClock clock;
+  FixedRateLoop loop(clock, 1000.0);
+  std::atomic<bool> stop{false};
+  loop.run([&](const CycleTiming& timing) {
+    if (timing.index == 41) stop = true;
+  }, stop);
+  EXPECT_EQ(loop.statistics().cycles, 42u);
+}
+
+TEST(TeleopLoop, RejectsNonPositiveRates) {
+  ManualClock clock;
+  EXPECT_THROW(FixedRateLoop(clock, 0.0), std::invalid_argument);
+  EXPECT_THROW(FixedRateLoop(clock, -5.0), std::invalid_argument);
+}
+
+TEST(LatencyHistogram, QuantilesToTheBinWidth) {
+  LatencyHistogram histogram;
+  for (int i = 1; i <= 1000; ++i) histogram.add(i * 1e-6);
+  EXPECT_NEAR(histogram.quantile(0.5), 500e-6, 1.1e-6);
+  EXPECT_NEAR(histogram.quantile(0.99), 990e-6, 1.1e-6);
+  EXPECT_NEAR(histogram.quantile(1.0), 1000e-6, 1e-12);
+  histogram.add(1.0);  // overflow bin
+  EXPECT_DOUBLE_EQ(histogram.quantile(1.0), 1.0);
+}
+
+struct Record {
+  std::uint64_t index;
+  double values[6];
+  std::uint64_t check;  // index repeated: a torn copy would disagree
+};
+
+TEST(TelemetryRing, ReadersGetEveryRecordInOrderUntilOverwritten) {
+  TelemetryRing<Record, 8> ring;
+  std::uint64_t cursor = 0;
+  std::vector<Record> out;
+  for (std::uint64_t i = 0; i < 5; ++i) ring.push(Record{i, {}, i});
+  EXPECT_EQ(ring.read_since(cursor, out), 0u);
+  ASSERT_EQ(out.size(), 5u);
+  EXPECT_EQ(out.back().index, 4u);
+  for (std::uint64_t i = 5; i < 25; ++i) ring.push(Record{i, {}, i});
+  out.clear();
+  EXPECT_EQ(ring.read_since(cursor, out), 12u);  // 20 new, 8 kept
+  ASSERT_EQ(out.size(), 8u);
+  EXPECT_EQ(out.front().index, 17u);
+  EXPECT_EQ(out.back().index, 24u);
+}
+
+TEST(TelemetryRing, ConcurrentReaderNeverSeesATornRecord) {
+  static TelemetryRing<Record, 64> ring;
+  constexpr std::uint64_t kRecords = 200000;
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    for (std::uint64_t i = 0; i < kRecords; ++i) {
+      Record r{i, {}, i};
+      for (double& v : r.values) v = static_cast<double>(i);
+      ring.push(r);
+    }
+    done = true;
+  });
+  std::uint64_t cursor = 0;
+  std::uint64_t last = 0;
+  std::uint64_t received = 0;
+  std::vector<Record> out;
+  while (!done || cursor < ring.written()) {
+    out.clear();
+    ring.read_since(cursor, out);
+    for (const Record& r : out) {
+      ASSERT_EQ(r.check, r.index);
+      for (double v : r.values) ASSERT_EQ(v, static_cast<double>(r.index));
+      if (received > 0) {
+        ASSERT_GT(r.index, last);
+      }
+      last = r.index;
+      ++received;
+    }
+  }
+  writer.join();
+  EXPECT_GT(received, 0u);
+  EXPECT_EQ(last, kRecords - 1);
+}
+
+}  // namespace
+}  // namespace lapsurgie::teleop
+
+namespace lapsurgie::teleop {
+namespace {
+
+// The real thread on the real clock: inputs posted from another thread reach
+// the cycle, telemetry and events come back, and stop() ends it. Waits poll
+// with a generous timeout; nothing asserts on timing.
+TEST(TeleopLoopThread, RunsTheCycleInItsOwnThreadOnTheMonotonicClock) {
+  MonotonicClock clock;
+  std::atomic<std::uint64_t> sunk{0};
+  TeleopLoopThread loop(default_config(), clock, [&](const CycleResult&) { ++sunk; });
+  loop.post_robot_operating_state(RobotOperatingState::enabled);
+  loop.post_pedals(Pedals{false, true, false});
+  loop.start();
+  std::vector<Event> events;
+  std::uint64_t cursor = 0;
+  std::vector<TelemetryRecord> records;
+  const double give_up = clock.now() + 10.0;
+  bool ready = false;
+  while (!ready && clock.now() < give_up) {
+    for (Arm arm : kArms) loop.post_measured_state(arm, loop.now());
+    for (Event& e : loop.take_events()) {
+      ready = ready || e.name == "arm_ready";
+      events.push_back(std::move(e));
+    }
+    loop.telemetry().read_since(cursor, records);
+    clock.sleep_until(clock.now() + 0.002);
+  }
+  loop.stop();
+  EXPECT_TRUE(ready) << "the posted robot state and link must make the arms ready";
+  ASSERT_FALSE(records.empty());
+  EXPECT_EQ(sunk.load(), loop.statistics().cycles);
+  for (std::size_t i = 1; i < records.size(); ++i) EXPECT_GT(records[i].cycle, records[i - 1].cycle);
+  EXPECT_EQ(records.back().arms[0].state, ArmState::ready);
+}
+
+}  // namespace
+}  // namespace lapsurgie::teleop

@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""lapsurgie-replay as a program: reads a shipped recording, prints one JSON
+line per arm per cycle, loads a configuration file, and refuses a bad one
+naming the key and the rule."""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+
+def fail(message):
+    print("replay_cli_check: FAIL:", message)
+    sys.exit(1)
+
+
+def run(replay, fixture, config=None):
+    command = [replay] + (["--config", config] if config else [])
+    with open(fixture, "rb") as stdin:
+        return subprocess.run(command, stdin=stdin, capture_output=True, timeout=120)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--replay", required=True)
+    parser.add_argument("--fixtures", required=True)
+    parser.add_argument("--config", required=True, help="the shipped default configuration file")
+    args = parser.parse_args()
+    fixture = os.path.join(args.fixtures, "engage_move_clutch.jsonl")
+
+    result = run(args.replay, fixture)
+    if result.returncode != 0:
+        fail(f"exit {result.returncode}: {result.stderr.decode()}")
+    lines = [json.loads(line) for line in result.stdout.decode().splitlines()]
+    arms = [line["arm"] for line in lines]
+    if arms[0::2] != ["left"] * (len(lines) // 2) or arms[1::2] != ["right"] * (len(lines) // 2):
+        fail("expected one left and one right line per cycle, in that order")
+    # 1.5 s of recording at the default 500 Hz.
+    if not 740 <= len(lines) // 2 <= 760:
+        fail(f"{len(lines) // 2} cycles for 1.5 s at 500 Hz")
+    states = {line["state"] for line in lines if line["arm"] == "left"}
+    if not {"ready", "engaged", "clutched"} <= states:
+        fail(f"left arm states {sorted(states)}")
+
+    same = run(args.replay, fixture, args.config)
+    if same.stdout != result.stdout:
+        fail("--config with the shipped file must give exactly the default's output")
+
+    with open(args.config, encoding="utf-8") as source:
+        config = json.load(source)
+    config["limits"]["master_staleness_ms"] = 300
+    with tempfile.TemporaryDirectory() as folder:
+        bad = os.path.join(folder, "console.json")
+        with open(bad, "w", encoding="utf-8") as out:
+            json.dump(config, out)
+        refused = run(args.replay, fixture, bad)
+        message = refused.stderr.decode()
+        if refused.returncode == 0 or "limits.master_staleness_ms" not in message or bad not in message:
+            fail(f"a bad configuration must be refused naming file and key; got exit "
+                 f"{refused.returncode}: {message!r}")
+    print(f"replay_cli_check: all checks passed ({len(lines) // 2} cycles)")
+
+
+if __name__ == "__main__":
+    main()
