@@ -155,5 +155,38 @@ TEST(TeleopCycle, ScaleChangeCausesNoJump) {
   EXPECT_FALSE(cycle.set_scale(std::nan("")));
 }
 
+TEST(TeleopCycle, CameraPedalHoldsTheInstrumentsLikeTheClutch) {
+  const TeleopConfig& config = default_config();
+  TeleopCycle cycle(config);
+  cycle.set_robot_operating_state(RobotOperatingState::enabled);
+  Pedals pedals{false, true, false};
+  cycle.set_pedals(pedals);
+  Eigen::Isometry3d master = Eigen::Isometry3d::Identity();
+  double t = 0.0;
+  auto run = [&](double dx) {
+    master.translation().x() += dx;
+    cycle.on_master_sample(Arm::left, MasterSample{t, master, 0.0});
+    for (Arm arm : kArms) cycle.on_measured_state(arm, t);
+    const CycleResult result = cycle.step(t);
+    t += 1.0 / config.loop_rate;
+    return result.arm(Arm::left);
+  };
+  run(0.0);
+  cycle.request_engage(Arm::left, true);
+  for (int i = 0; i < 20; ++i) run(0.0001);
+  const Eigen::Vector3d held = run(0.0001).base_T_tt.translation();
+  pedals.camera = true;
+  cycle.set_pedals(pedals);
+  for (int i = 0; i < 20; ++i) {
+    const ArmCycle out = run(0.0002);
+    EXPECT_EQ(out.state, ArmState::clutched);
+    EXPECT_LT((out.base_T_tt.translation() - held).norm(), 1e-12);
+  }
+  pedals.camera = false;
+  cycle.set_pedals(pedals);
+  EXPECT_LT((run(0.0).base_T_tt.translation() - held).norm(), 1e-12) << "release re-anchors";
+  EXPECT_EQ(run(0.0001).state, ArmState::engaged);
+}
+
 }  // namespace
 }  // namespace lapsurgie::teleop

@@ -36,7 +36,13 @@ void TeleopCycle::on_master_sample(Arm arm, const MasterSample& sample) {
   arms_[index_of(arm)].pending_sample = sample;
 }
 
-void TeleopCycle::set_pedals(const Pedals& pedals) { supervisor_.set_pedals(pedals); }
+void TeleopCycle::set_pedals(const Pedals& pedals) {
+  // As on the dVRK, the camera pedal suspends the instruments like the clutch:
+  // they hold while the masters move the view, and re-anchor on release.
+  Pedals effective = pedals;
+  effective.clutch = pedals.clutch || pedals.camera;
+  supervisor_.set_pedals(effective);
+}
 
 void TeleopCycle::request_engage(Arm arm, bool engage) { supervisor_.request_engage(arm, engage); }
 
