@@ -1,6 +1,6 @@
 // Teleoperation benchmarks (issue: teleoperation core):
 //   bench_teleop cycle [--cycles N]           compute time of one bimanual cycle
-//   bench_teleop loop [--seconds S] [--rate HZ] the real loop thread on the
+//   bench_teleop loop [--seconds S] [--rate HZ] [--spin-us US]  the real loop thread on the
 //                                             monotonic clock, master fed at the loop rate
 // Prints medians, p99 and maxima; nothing here is asserted.
 #include <algorithm>
@@ -47,7 +47,7 @@ void bench_cycle(std::size_t cycles, double tilt, const char* label) {
   const double period = 1.0 / config.loop_rate;
   std::vector<double> times;
   times.reserve(cycles);
-  std::size_t limited = 0, engaged = 0;
+  std::size_t limited = 0, engaged = 0, held = 0;
   for (std::size_t k = 0; k < cycles + 100; ++k) {
     const double t = static_cast<double>(k) * period;
     for (Arm arm : kArms) {
@@ -64,19 +64,21 @@ void bench_cycle(std::size_t cycles, double tilt, const char* label) {
       const ArmCycle& out = result.arm(arm);
       engaged += out.state == ArmState::engaged ? 1 : 0;
       limited += out.inverse_status == lapsurgie::kinematics::Status::limited ? 1 : 0;
+      held += out.inverse_status && !out.fresh ? 1 : 0;
     }
   }
-  std::printf("bimanual cycle (%s): %zu cycles, arms engaged %.1f%%, limited solves %.1f%%\n", label,
-              cycles, 50.0 * static_cast<double>(engaged) / static_cast<double>(cycles),
-              50.0 * static_cast<double>(limited) / static_cast<double>(cycles));
+  std::printf("bimanual cycle (%s): %zu cycles, arms engaged %.1f%%, limited solves %.1f%%, held %.1f%%\n",
+              label, cycles, 50.0 * static_cast<double>(engaged) / static_cast<double>(cycles),
+              50.0 * static_cast<double>(limited) / static_cast<double>(cycles),
+              50.0 * static_cast<double>(held) / static_cast<double>(cycles));
   std::printf("  compute  median %.2f us  p99 %.2f us  max %.2f us\n", percentile(times, 0.5),
               percentile(times, 0.99), *std::max_element(times.begin(), times.end()));
 }
 
-void bench_loop(double seconds, double rate) {
+void bench_loop(double seconds, double rate, double spin_margin) {
   TeleopConfig config = default_config();
   config.loop_rate = rate;
-  MonotonicClock clock;
+  MonotonicClock clock(spin_margin);
   TeleopLoopThread loop(config, clock, nullptr);
   loop.post_robot_operating_state(RobotOperatingState::enabled);
   loop.post_pedals(Pedals{false, true, false});
@@ -100,8 +102,8 @@ void bench_loop(double seconds, double rate) {
   feeder.join();
   loop.stop();
   const LoopStatistics& stats = loop.statistics();
-  std::printf("real loop at %.0f Hz for %.0f s (%s): %llu cycles, %llu missed deadlines\n", rate,
-              seconds, loop.realtime() ? "SCHED_FIFO 80" : "ordinary scheduling",
+  std::printf("real loop at %.0f Hz for %.0f s (%s, spin margin %.0f us): %llu cycles, %llu missed deadlines\n",
+              rate, seconds, loop.realtime() ? "SCHED_FIFO 80" : "ordinary scheduling", 1e6 * spin_margin,
               static_cast<unsigned long long>(stats.cycles),
               static_cast<unsigned long long>(stats.missed_deadlines));
   std::printf("  lateness median %.1f us  p99 %.1f us  p99.9 %.1f us  max %.1f us\n",
@@ -118,17 +120,19 @@ int main(int argc, char** argv) {
   std::size_t cycles = 100000;
   double seconds = 60.0;
   double rate = 1000.0;
+  double spin_margin = 0.0;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string_view flag = argv[i];
     if (flag == "--cycles") cycles = std::stoul(argv[i + 1]);
     if (flag == "--seconds") seconds = std::stod(argv[i + 1]);
     if (flag == "--rate") rate = std::stod(argv[i + 1]);
+    if (flag == "--spin-us") spin_margin = 1e-6 * std::stod(argv[i + 1]);
   }
   if (mode == "cycle") {
     bench_cycle(cycles, 0.5, "in-limit motion");
     bench_cycle(cycles, 2.2, "motion into the limits");
   } else if (mode == "loop") {
-    bench_loop(seconds, rate);
+    bench_loop(seconds, rate, spin_margin);
   } else {
     std::fprintf(stderr, "usage: bench_teleop cycle [--cycles N] | loop [--seconds S] [--rate HZ]\n");
     return 2;

@@ -44,13 +44,20 @@ std::optional<detail::SoftLimitSolution> minimise_from_every_start(
     const Eigen::Vector3d& base_p_rcm, const std::optional<detail::ShaftState>& seed) {
   std::optional<detail::SoftLimitSolution> best;
   int iterations = 0;
+  // A valid chain: the tip past the port (0 < depth < l1) and l0 cos θ1 > l12,
+  // l0 = l1 − depth. Starts and answers must both be; an answer that is not
+  // (e.g. the mirror image through the port, depth < 0) is discarded.
+  const auto valid_chain = [&](const detail::ShaftState& state) {
+    return state.depth > 0.0 && state.depth < profile.l1 &&
+           (profile.l1 - state.depth) * std::cos(state.theta1) > profile.l12;
+  };
   auto minimise_from = [&](const detail::ShaftState& start) {
-    // Only starts that are valid chains: l0 cos θ1 > l12 with l0 = l1 − depth.
-    if (!((profile.l1 - start.depth) * std::cos(start.theta1) > profile.l12)) return;
+    if (!valid_chain(start)) return;
     const detail::SoftLimitResidual problem(start.base_R_shaft, base_p_rcm, base_T_tt_target,
                                             profile.k, profile.theta_max, profile.w_t, profile.w_a);
     detail::SoftLimitSolution solution = detail::minimise_soft_limit(problem, start);
     iterations += solution.iterations;
+    if (!valid_chain(solution.state)) return;
     if (!best || solution.final_cost < best->final_cost) best = solution;
   };
   // Each branch starts clipped just past θmax: there the limit residual already

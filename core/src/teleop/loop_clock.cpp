@@ -13,12 +13,15 @@ double MonotonicClock::now() const {
 }
 
 void MonotonicClock::sleep_until(double deadline) {
+  const double wake = deadline - spin_margin_;
   timespec ts{};
-  const double whole = std::floor(deadline);
+  const double whole = std::floor(wake);
   ts.tv_sec = static_cast<time_t>(whole);
-  ts.tv_nsec = static_cast<long>((deadline - whole) * 1e9);
+  ts.tv_nsec = static_cast<long>((wake - whole) * 1e9);
   // Restart after signals: the deadline is absolute, so nothing drifts.
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+  while (spin_margin_ > 0.0 && now() < deadline) {
   }
 }
 

@@ -15,10 +15,17 @@ class LoopClock {
 };
 
 /// CLOCK_MONOTONIC; sleeps to absolute deadlines so errors do not accumulate.
+/// With a spin margin it sleeps to `deadline − margin` and spins the rest,
+/// trading that much CPU per cycle for wake-ups on time where the kernel's
+/// (or a virtual machine's) timer is late.
 class MonotonicClock final : public LoopClock {
  public:
+  explicit MonotonicClock(double spin_margin = 0.0) : spin_margin_(spin_margin) {}
   [[nodiscard]] double now() const override;
   void sleep_until(double deadline) override;
+
+ private:
+  double spin_margin_;
 };
 
 /// Time that moves only when told: sleep_until jumps to the deadline, and
