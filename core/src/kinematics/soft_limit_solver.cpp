@@ -19,10 +19,10 @@ SoftLimitSolution minimise_soft_limit(const SoftLimitResidual& problem, const Sh
 
   Solver solver;
   // TinySolver's function tolerance is absolute; made relative to the start
-  // cost here, as SciPy's TRF ftol = 1e-8 is (the SciPy comparison checks that
-  // the answers are no worse than SciPy's).
-  solver.options.function_tolerance = 1e-8 * 0.5 * start_residual.squaredNorm();
-  solver.options.gradient_tolerance = 1e-8;
+  // cost here, 100× stricter than SciPy's TRF (ftol = 1e-8): at 1e-8 about 1%
+  // of the answers came out above SciPy's cost in the 7th digit.
+  solver.options.function_tolerance = 1e-10 * 0.5 * start_residual.squaredNorm();
+  solver.options.gradient_tolerance = 1e-10;
   solver.options.parameter_tolerance = 1e-10;
   solver.options.max_num_iterations = 100;
   const auto& summary = solver.Solve(function, &x);
