@@ -126,21 +126,32 @@ TEST(TeleopCycle, HundredThousandRandomCyclesPublishOnlyVerifiedCommands) {
   EXPECT_EQ(reported_faults, expected_faults);
 }
 
+// Drives the left master along x, one cycle per call, with the robot linked.
+class LeftArmDriver {
+ public:
+  explicit LeftArmDriver(TeleopCycle& cycle) : cycle_(cycle) {}
+  ArmCycle run(double dx) {
+    master_.translation().x() += dx;
+    cycle_.on_master_sample(Arm::left, MasterSample{t_, master_, 0.0});
+    for (Arm arm : kArms) cycle_.on_measured_state(arm, t_);
+    const CycleResult result = cycle_.step(t_);
+    t_ += 1.0 / cycle_.config().loop_rate;
+    return result.arm(Arm::left);
+  }
+
+ private:
+  TeleopCycle& cycle_;
+  Eigen::Isometry3d master_ = Eigen::Isometry3d::Identity();
+  double t_ = 0.0;
+};
+
 TEST(TeleopCycle, ScaleChangeCausesNoJump) {
   const TeleopConfig& config = default_config();
   TeleopCycle cycle(config);
   cycle.set_robot_operating_state(RobotOperatingState::enabled);
   cycle.set_pedals(Pedals{false, true, false});
-  Eigen::Isometry3d master = Eigen::Isometry3d::Identity();
-  double t = 0.0;
-  auto run = [&](double dx) {
-    master.translation().x() += dx;
-    cycle.on_master_sample(Arm::left, MasterSample{t, master, 0.0});
-    for (Arm arm : kArms) cycle.on_measured_state(arm, t);
-    const CycleResult result = cycle.step(t);
-    t += 1.0 / config.loop_rate;
-    return result.arm(Arm::left);
-  };
+  LeftArmDriver driver(cycle);
+  auto run = [&](double dx) { return driver.run(dx); };
   run(0.0);
   cycle.request_engage(Arm::left, true);
   for (int i = 0; i < 50; ++i) run(0.0001);
@@ -161,16 +172,8 @@ TEST(TeleopCycle, CameraPedalHoldsTheInstrumentsLikeTheClutch) {
   cycle.set_robot_operating_state(RobotOperatingState::enabled);
   Pedals pedals{false, true, false};
   cycle.set_pedals(pedals);
-  Eigen::Isometry3d master = Eigen::Isometry3d::Identity();
-  double t = 0.0;
-  auto run = [&](double dx) {
-    master.translation().x() += dx;
-    cycle.on_master_sample(Arm::left, MasterSample{t, master, 0.0});
-    for (Arm arm : kArms) cycle.on_measured_state(arm, t);
-    const CycleResult result = cycle.step(t);
-    t += 1.0 / config.loop_rate;
-    return result.arm(Arm::left);
-  };
+  LeftArmDriver driver(cycle);
+  auto run = [&](double dx) { return driver.run(dx); };
   run(0.0);
   cycle.request_engage(Arm::left, true);
   for (int i = 0; i < 20; ++i) run(0.0001);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "closed_form.hpp"
@@ -25,11 +26,11 @@ InverseResult failure(Status status, std::string message) {
   return result;
 }
 
+// snprintf, not a stream: this runs on every limited solve of the loop.
 std::string format_degrees(double radians) {
-  std::ostringstream out;
-  out.precision(4);
-  out << math::rad_to_deg(radians) << " deg";
-  return out.str();
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g deg", math::rad_to_deg(radians));
+  return text;
 }
 
 bool within(double theta, double limit) { return std::abs(theta) <= limit + 1e-12; }
