@@ -11,6 +11,7 @@ add_library(lapsurgie_core STATIC
   src/math/validation.cpp
   src/io/pose_json.cpp
   src/io/text_file.cpp
+  src/io/json_document.cpp
   src/kinematics/instrument_profile.cpp
   src/kinematics/forward_map.cpp
   src/kinematics/closed_form.cpp

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lapsurgie/io/json_document.hpp"
 #include "lapsurgie/io/text_file.hpp"
 #include "lapsurgie/kinematics/shipped_profiles.hpp"
 #include "lapsurgie/math/rotations.hpp"
@@ -118,12 +119,9 @@ std::optional<std::string> find_profile_violation(const InstrumentProfile& p) {
 
 Expected<InstrumentProfile> parse_profile(std::string_view json_text, std::string_view source) {
   const std::string prefix = std::string(source) + ": ";
-  json document;
-  try {
-    document = json::parse(json_text);
-  } catch (const json::exception& error) {
-    return Error{prefix + "not valid JSON: " + error.what()};
-  }
+  const auto parsed = io::parse_json_document(json_text, source);
+  if (!parsed) return parsed.error();
+  const json& document = parsed.value();
   try {
     InstrumentProfile profile = profile_from_json(document);
     if (auto violation = find_profile_violation(profile)) return Error{prefix + *violation};

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "lapsurgie/io/json_document.hpp"
 #include "lapsurgie/io/text_file.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
 #include "lapsurgie/kinematics/inverse_map.hpp"
@@ -272,12 +273,9 @@ TeleopConfig config_from_json(const json& document, const std::filesystem::path&
 Expected<TeleopConfig> parse_config(std::string_view json_text, std::string_view source,
                                     const std::filesystem::path& base_dir) {
   const std::string prefix = std::string(source) + ": ";
-  json document;
-  try {
-    document = json::parse(json_text);
-  } catch (const json::exception& error) {
-    return Error{prefix + "not valid JSON: " + error.what()};
-  }
+  const auto parsed = io::parse_json_document(json_text, source);
+  if (!parsed) return parsed.error();
+  const json& document = parsed.value();
   try {
     return config_from_json(document, base_dir);
   } catch (const std::exception& error) {
