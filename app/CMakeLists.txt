@@ -7,4 +7,5 @@ add_executable(lapsurgie-replay replay/main.cpp)
 target_link_libraries(lapsurgie-replay PRIVATE lapsurgie::core)
 lapsurgie_strict_warnings(lapsurgie-replay)
 
+add_subdirectory(sim)
 add_subdirectory(console)

@@ -6,14 +6,27 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSTREAMER REQUIRED IMPORTED_TARGET gstreamer-1.0>=1.22 gstreamer-app-1.0>=1.22)
 # fastddsgen generates the ROS 2 message types of devices/idl at build time.
 find_program(LAPSURGIE_FASTDDSGEN fastddsgen REQUIRED)
+add_subdirectory(idl)
 
 add_library(lapsurgie_devices STATIC
   src/runtime_info.cpp
+  # DDS link (interfaces.md)
+  src/dds/dds_settings.cpp
+  src/dds/messages.cpp
+  src/dds/participant.cpp
+  src/dds/conversions.cpp
+  src/dds/robot_link.cpp
+  src/dds/patient_side_link.cpp
+  src/dds/dvrk_master.cpp
+  # scripted master and the teleoperation session
+  src/master/scripted_master.cpp
+  src/session/teleop_session.cpp
+  src/session/session_report.cpp
 )
 add_library(lapsurgie::devices ALIAS lapsurgie_devices)
 target_include_directories(lapsurgie_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(lapsurgie_devices
   PUBLIC lapsurgie::core
-  PRIVATE fastrtps fastcdr PkgConfig::GSTREAMER)
+  PRIVATE lapsurgie_dds_types fastrtps fastcdr PkgConfig::GSTREAMER)
 lapsurgie_strict_warnings(lapsurgie_devices)

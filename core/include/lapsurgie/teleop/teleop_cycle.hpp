@@ -38,12 +38,18 @@ struct ArmCycle {
   double position_residual = 0.0;
   double orientation_residual = 0.0;
   bool speed_clamped = false;
+  /// Source stamp of the master sample behind the published command (0: none).
+  double master_stamp = 0.0;
+  /// Measured wrist pose against the last command, when both exist.
+  std::optional<double> tracking_position_error;     ///< m
+  std::optional<double> tracking_orientation_error;  ///< rad
 };
 
 struct CycleResult {
   double t = 0.0;
   std::array<ArmCycle, 2> arms;
   std::vector<Event> events;  ///< in order; arm-less events are console-wide
+  ConsoleState console;       ///< the supervisor's console-wide view after this cycle
   [[nodiscard]] const ArmCycle& arm(Arm a) const { return arms[index_of(a)]; }
 };
 

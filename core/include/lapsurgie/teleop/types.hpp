@@ -22,6 +22,9 @@ struct MasterSample {
   double t = 0.0;                 ///< s, receive time on the loop clock
   Eigen::Isometry3d master_T_m = Eigen::Isometry3d::Identity();  ///< pose in the master base frame
   double gripper = 0.0;           ///< rad
+  /// The source's own time of the sample (system clock, s since the epoch;
+  /// 0 if unknown): carried to the command it produces, for end-to-end latency.
+  double stamp = 0.0;
 };
 
 /// Foot pedals (dVRK console buttons or their keyboard stand-ins).

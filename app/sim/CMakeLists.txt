@@ -1,0 +1,1 @@
+# lapsurgie-sim: being written (issue 4)

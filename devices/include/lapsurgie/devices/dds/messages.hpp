@@ -1,0 +1,81 @@
+#pragma once
+// Plain C++ views of the DDS messages the devices exchange, SI units. Times
+// are header stamps: seconds since the Unix epoch (system clock), so that
+// two processes on one machine can measure latency between them.
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lapsurgie/teleop/supervisor.hpp"
+#include "lapsurgie/teleop/types.hpp"
+
+namespace lapsurgie::devices::dds {
+
+/// The system clock in seconds since the epoch (header stamps).
+double wall_clock_now();
+
+/// A pose as received: the quaternion is kept as sent (not normalised), so
+/// that validation downstream sees exactly what came in.
+struct ReceivedPose {
+  double stamp = 0.0;                 ///< header.stamp, s
+  std::string frame_id;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();   ///< m
+  Eigen::Vector4d quaternion_xyzw{0.0, 0.0, 0.0, 1.0};
+  /// The rotation the quaternion spells without normalising it: a
+  /// non-unit quaternion gives a non-orthonormal matrix.
+  [[nodiscard]] Eigen::Isometry3d raw_transform() const;
+  /// Empty when finite, unit within 1e-6 and, if `frame` is non-empty, in that frame.
+  [[nodiscard]] std::optional<std::string> problem(const std::string& frame = "") const;
+};
+
+/// One arm's measured state from the patient side.
+struct MeasuredArm {
+  double stamp = 0.0;
+  Eigen::Isometry3d base_T_ee = Eigen::Isometry3d::Identity();  ///< validated
+};
+
+/// /lapsurgie/robot/operating_state
+struct RobotOperatingReport {
+  double stamp = 0.0;
+  teleop::RobotOperatingState state = teleop::RobotOperatingState::disabled;
+  std::string state_text;  ///< as sent ("ENABLED", "PAUSED", …)
+  bool is_homed = false;
+  bool is_busy = false;
+};
+
+/// One arm's command, as the patient side receives it.
+struct ServoCommand {
+  double stamp = 0.0;     ///< header.stamp: the master sample it realises (end-to-end latency)
+  double received = 0.0;  ///< wall clock at reception
+  ReceivedPose pose;      ///< not yet validated: the patient side checks it
+};
+
+/// The console's published view of one arm (lapsurgie_msgs/ArmStatus).
+struct ArmStatusView {
+  teleop::ArmState state = teleop::ArmState::disabled;
+  double theta1 = 0.0, theta2 = 0.0, insertion = 0.0;
+  std::string ik_status;
+};
+/// lapsurgie_msgs/ConsoleState
+struct ConsoleStateView {
+  double stamp = 0.0;
+  std::array<ArmStatusView, 2> arms;
+  bool operator_present = false;
+  bool clutch = false;
+  std::string robot_state;
+  std::string status_text;
+};
+
+/// What the patient side publishes for one arm each measurement cycle.
+struct MeasuredArmOutput {
+  double stamp = 0.0;
+  Eigen::Isometry3d base_T_ee = Eigen::Isometry3d::Identity();  ///< wrist
+  Eigen::Isometry3d base_T_tt = Eigen::Isometry3d::Identity();  ///< simulated tool tip
+  std::vector<std::string> joint_names;
+  std::vector<double> joint_positions;
+  double jaw = 0.0;  ///< rad
+};
+
+}  // namespace lapsurgie::devices::dds

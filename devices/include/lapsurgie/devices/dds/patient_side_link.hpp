@@ -1,0 +1,44 @@
+#pragma once
+// The patient side of the humanoid link, as a robot bridge or lapsurgie-sim
+// speaks it: subscribes servo_cp and jaw/servo_jp per arm (and the console
+// state), publishes measured_cp, measured_js, jaw/measured_js,
+// tool/measured_cp per arm and operating_state. Commands are passed on as
+// received (with their problems named), the simulator decides what to do.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "lapsurgie/common/expected.hpp"
+#include "lapsurgie/devices/dds/dds_settings.hpp"
+#include "lapsurgie/devices/dds/messages.hpp"
+
+namespace lapsurgie::devices::dds {
+
+struct PatientSideCallbacks {
+  std::function<void(teleop::Arm, const ServoCommand&)> on_servo_cp;
+  /// Jaw opening command, rad, as received (stamp, value; may be out of range).
+  std::function<void(teleop::Arm, double stamp, double jaw)> on_jaw;
+  std::function<void(const ConsoleStateView&)> on_console_state;
+};
+
+struct PatientSideStatistics {
+  std::uint64_t servo_received = 0;
+  std::uint64_t measured_published = 0;
+  int matched_command_writers = 0;
+};
+
+class PatientSideLink {
+ public:
+  static Expected<std::unique_ptr<PatientSideLink>> create(const DdsSettings& settings,
+                                                           PatientSideCallbacks callbacks);
+  virtual ~PatientSideLink() = default;
+
+  /// measured_cp, tool/measured_cp, measured_js and jaw/measured_js of one arm.
+  virtual void publish_measured(teleop::Arm arm, const MeasuredArmOutput& measured) = 0;
+  virtual void publish_operating_state(const RobotOperatingReport& report) = 0;
+  [[nodiscard]] virtual PatientSideStatistics statistics() const = 0;
+};
+
+}  // namespace lapsurgie::devices::dds

@@ -1,0 +1,59 @@
+#pragma once
+// The console's side of the humanoid link (interfaces.md "Humanoid side"):
+// publishes servo_cp, jaw/servo_jp, tool/setpoint_cp per arm and the console
+// state; subscribes measured_cp, measured_js, jaw/measured_js per arm and
+// the robot's operating_state. Measured-state readers request the Deadline
+// QoS of the settings; a missed deadline is reported to the callbacks, which
+// feed the supervisor's link-loss fault. Incoming data is validated here
+// (finite, unit quaternions, frame "base"); what fails is counted and
+// reported, never passed on. No Fast DDS type appears in this header.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "lapsurgie/common/expected.hpp"
+#include "lapsurgie/devices/dds/dds_settings.hpp"
+#include "lapsurgie/devices/dds/messages.hpp"
+#include "lapsurgie/teleop/teleop_cycle.hpp"
+
+namespace lapsurgie::devices::dds {
+
+struct RobotLinkCallbacks {
+  /// A valid measured wrist pose (DDS thread).
+  std::function<void(teleop::Arm, const MeasuredArm&)> on_measured;
+  std::function<void(const RobotOperatingReport&)> on_operating_state;
+  /// No measured state within the deadline (DDS thread).
+  std::function<void(teleop::Arm)> on_deadline_missed;
+  /// A received message that failed validation: what and why (DDS thread).
+  std::function<void(const std::string& topic, const std::string& problem)> on_rejected;
+};
+
+struct RobotLinkStatistics {
+  std::uint64_t servo_published = 0;
+  std::uint64_t measured_received = 0;
+  std::uint64_t measured_rejected = 0;
+  std::uint64_t deadline_missed = 0;
+  std::uint64_t operating_state_received = 0;
+  int matched_command_readers = 0;  ///< servo_cp readers matched (both arms)
+  int matched_measured_writers = 0;
+};
+
+class RobotLink {
+ public:
+  static Expected<std::unique_ptr<RobotLink>> create(const DdsSettings& settings,
+                                                     RobotLinkCallbacks callbacks);
+  virtual ~RobotLink() = default;
+
+  /// Publishes the commands of one cycle: for each arm whose decision is
+  /// `published`, servo_cp (header stamp = the arm's `master_stamp`, the
+  /// source time of the master sample it realises; frame "base"),
+  /// jaw/servo_jp and tool/setpoint_cp. Called in the loop thread; never
+  /// blocks on the network.
+  virtual void publish_commands(const teleop::CycleResult& result) = 0;
+  virtual void publish_console_state(const ConsoleStateView& state) = 0;
+  [[nodiscard]] virtual RobotLinkStatistics statistics() const = 0;
+};
+
+}  // namespace lapsurgie::devices::dds

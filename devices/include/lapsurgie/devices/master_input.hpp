@@ -1,0 +1,39 @@
+#pragma once
+// A source of master input for the teleoperation loop: the dVRK over DDS, a
+// scripted master file, later the GUI's simulated master. It delivers raw
+// samples (not validated: the supervisor does that) and pedal changes to a
+// sink; the sink stamps them with the loop clock.
+
+#include <functional>
+#include <string>
+
+#include "lapsurgie/common/expected.hpp"
+#include "lapsurgie/teleop/types.hpp"
+
+namespace lapsurgie::devices {
+
+struct MasterSink {
+  /// A master sample; `sample.t` is left 0 (the sink stamps it with the
+  /// loop clock), `sample.stamp` is the source's time (system clock, s).
+  std::function<void(teleop::Arm, const teleop::MasterSample& sample)> sample;
+  /// The whole pedal state, on every change.
+  std::function<void(const teleop::Pedals&)> pedals;
+  /// Operator requests a script may carry (a dVRK master sends none).
+  std::function<void(teleop::Arm, bool engage)> engage;
+  std::function<void()> acknowledge;
+};
+
+class MasterInput {
+ public:
+  virtual ~MasterInput() = default;
+  /// Begins delivering to the sink (from the input's own thread or DDS thread).
+  virtual Expected<bool> start(MasterSink sink) = 0;
+  /// Stops delivering; no sink call happens after it returns.
+  virtual void stop() = 0;
+  /// For people: "dVRK over DDS domain 0 (MTML, MTMR)", "script FILE".
+  [[nodiscard]] virtual std::string describe() const = 0;
+  /// True once a script has played to its end (a live master never ends).
+  [[nodiscard]] virtual bool finished() const { return false; }
+};
+
+}  // namespace lapsurgie::devices

@@ -1,0 +1,1 @@
+# tests/devices: being written (issue 4)

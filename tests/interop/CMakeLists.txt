@@ -1,0 +1,1 @@
+# tests/interop: being written (issue 4)
