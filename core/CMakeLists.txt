@@ -31,8 +31,20 @@ add_library(lapsurgie_core STATIC
   src/teleop/fixed_rate_loop.cpp
   src/teleop/teleop_cycle.cpp
   src/teleop/teleop_loop_thread.cpp
+  src/teleop/master_script.cpp
   src/tools/replay_session.cpp
+  src/sim/json_rules.cpp
+  src/sim/trainer_box.cpp
+  src/sim/commands.cpp
+  src/sim/arm_follower.cpp
+  src/sim/jaw_servo.cpp
+  src/sim/simulated_instrument.cpp
+  src/sim/arm_statistics.cpp
+  src/sim/simulated_arm.cpp
+  src/sim/scene_snapshot.cpp
+  src/sim/patient_simulator.cpp
   ${LAPSURGIE_SHIPPED_PROFILES_SOURCE}
+  ${LAPSURGIE_SHIPPED_TRAINER_BOX_SOURCE}
   ${LAPSURGIE_SHIPPED_CONFIG_SOURCE}
 )
 add_library(lapsurgie::core ALIAS lapsurgie_core)

@@ -14,6 +14,8 @@ add_library(lapsurgie_devices STATIC
   src/dds/dds_settings.cpp
   src/dds/messages.cpp
   src/dds/participant.cpp
+  src/dds/endpoints.cpp
+  src/dds/qos.cpp
   src/dds/conversions.cpp
   src/dds/robot_link.cpp
   src/dds/patient_side_link.cpp

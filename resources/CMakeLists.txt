@@ -21,3 +21,10 @@ configure_file(shipped_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/shipp
 set(LAPSURGIE_SHIPPED_CONFIG_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_config.cpp
     CACHE INTERNAL "")
 
+# The simulator's trainer box, compiled in as well (lapsurgie::sim::shipped_trainer_box()),
+# so lapsurgie-sim runs without the source tree.
+file(READ ${LAPSURGIE_TRAINER_BOX} LAPSURGIE_TRAINER_BOX_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${LAPSURGIE_TRAINER_BOX})
+configure_file(shipped_trainer_box.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_trainer_box.cpp @ONLY)
+set(LAPSURGIE_SHIPPED_TRAINER_BOX_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_trainer_box.cpp
+    CACHE INTERNAL "")

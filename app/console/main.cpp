@@ -13,6 +13,7 @@
 #include <sstream>
 #include <variant>
 
+#include "headless.hpp"
 #include "lapsurgie/build_info.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
 #include "lapsurgie/ui/about_dialog.hpp"
@@ -33,6 +34,32 @@ const QCommandLineOption kProfileOption(
 const QCommandLineOption kQuitAfterOption(
     QStringLiteral("quit-after"),
     QStringLiteral("Close the window after SECONDS (for smoke runs)."), QStringLiteral("SECONDS"));
+// Headless: the teleoperation session without a window (issue 4).
+const QCommandLineOption kHeadlessOption(
+    QStringLiteral("headless"),
+    QStringLiteral("Run the teleoperation loop without a window: DDS robot link, a master, a report."));
+const QCommandLineOption kMasterOption(
+    QStringLiteral("master"), QStringLiteral("Master input: 'dvrk' (over DDS) or 'script:FILE'. Default dvrk."),
+    QStringLiteral("SPEC"), QStringLiteral("dvrk"));
+const QCommandLineOption kConfigOption(
+    QStringLiteral("config"), QStringLiteral("Console configuration (JSON). Default: the shipped one."),
+    QStringLiteral("FILE"));
+const QCommandLineOption kDomainOption(QStringLiteral("domain"),
+                                       QStringLiteral("DDS domain id (overrides the configuration)."),
+                                       QStringLiteral("ID"));
+const QCommandLineOption kLoopRateOption(QStringLiteral("loop-rate"),
+                                         QStringLiteral("Loop rate in Hz (overrides the configuration)."),
+                                         QStringLiteral("HZ"));
+const QCommandLineOption kRunForOption(QStringLiteral("run-for"),
+                                       QStringLiteral("Headless: stop after SECONDS (default: on SIGINT/SIGTERM)."),
+                                       QStringLiteral("SECONDS"));
+const QCommandLineOption kReportOption(QStringLiteral("report"),
+                                       QStringLiteral("Headless: write the session report (JSON) to FILE."),
+                                       QStringLiteral("FILE"));
+const QCommandLineOption kNoAutoEngageOption(
+    QStringLiteral("no-auto-engage"),
+    QStringLiteral("Headless: never request engage (by default each arm is asked to engage when ready)."));
+const QCommandLineOption kQuietOption(QStringLiteral("quiet"), QStringLiteral("Headless: do not print events."));
 const QCommandLineOption kVersionOption(QStringLiteral("version"),
                                         QStringLiteral("Print the versions of every component."));
 
@@ -48,6 +75,46 @@ void add_options(QCommandLineParser& parser) {
   parser.addOption(kVersionOption);
   parser.addOption(kProfileOption);
   parser.addOption(kQuitAfterOption);
+  for (const QCommandLineOption* option :
+       {&kHeadlessOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
+        &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kQuietOption}) {
+    parser.addOption(*option);
+  }
+}
+
+std::optional<double> number_option(const QCommandLineParser& parser, const QCommandLineOption& option,
+                                    double low, double high, bool& bad) {
+  if (!parser.isSet(option)) return std::nullopt;
+  bool number = false;
+  const double value = parser.value(option).toDouble(&number);
+  if (!number || !std::isfinite(value) || value < low || value > high) {
+    std::cerr << "lapsurgie-console: --" << option.names().constFirst().toStdString() << ": must be a number in ["
+              << low << ", " << high << "] (got '" << parser.value(option).toStdString() << "')\n";
+    bad = true;
+  }
+  return value;
+}
+
+// Headless runs need no display: answered before any QApplication exists.
+int run_headless(const QCommandLineParser& parser) {
+  lapsurgie::app::HeadlessOptions options;
+  options.master = parser.value(kMasterOption).toStdString();
+  if (parser.isSet(kConfigOption)) options.config_file = QFile::encodeName(parser.value(kConfigOption)).toStdString();
+  if (parser.isSet(kReportOption)) options.report_file = QFile::encodeName(parser.value(kReportOption)).toStdString();
+  bool bad = false;
+  if (const auto domain = number_option(parser, kDomainOption, 0, 232, bad)) {
+    if (*domain != std::floor(*domain)) {
+      std::cerr << "lapsurgie-console: --domain: must be an integer in [0, 232]\n";
+      bad = true;
+    }
+    options.domain_id = static_cast<int>(*domain);
+  }
+  options.loop_rate_hz = number_option(parser, kLoopRateOption, 100, 2000, bad);
+  options.run_for_s = number_option(parser, kRunForOption, 0, 1e7, bad);
+  if (bad) return kUsageError;
+  options.auto_engage = !parser.isSet(kNoAutoEngageOption);
+  options.quiet = parser.isSet(kQuietOption);
+  return lapsurgie::app::run_headless(options);
 }
 
 // Qt's GUI options are single-dash words (-platform, -style …); ours are not.
@@ -136,6 +203,10 @@ int main(int argc, char** argv) {
     const QStringList arguments = QCoreApplication::arguments();
     const bool parsed = parser.parse(arguments);
     if (!parsed && !has_qt_gui_option(arguments)) return usage_error(parser);
+    if (parsed && parser.isSet(kHeadlessOption) && !parser.isSet(QStringLiteral("help")) &&
+        !parser.isSet(kVersionOption)) {
+      return run_headless(parser);
+    }
     if (parsed && !parser.isSet(QStringLiteral("help-all"))) {
       auto prepared = prepare(parser);
       if (const int* exit_code = std::get_if<int>(&prepared)) return *exit_code;

@@ -1,1 +1,12 @@
-# lapsurgie-sim: being written (issue 4)
+# lapsurgie-sim: the patient-side simulator (core/sim model, DDS patient side).
+find_package(Threads REQUIRED)
+add_executable(lapsurgie-sim
+  main.cpp
+  sim_options.cpp
+  command_mailbox.cpp
+  sim_loop.cpp
+  sim_report.cpp
+  shutdown_signal.cpp
+)
+target_link_libraries(lapsurgie-sim PRIVATE lapsurgie::devices Threads::Threads)
+lapsurgie_strict_warnings(lapsurgie-sim)

@@ -17,6 +17,11 @@ add_executable(lapsurgie_core_tests
   teleop_loop_test.cpp
   teleop_replay_test.cpp
   teleop_cycle_test.cpp
+  teleop_measured_state_test.cpp
+  sim_trainer_box_test.cpp
+  sim_arm_follower_test.cpp
+  sim_instrument_test.cpp
+  sim_patient_simulator_test.cpp
 )
 target_link_libraries(lapsurgie_core_tests PRIVATE lapsurgie::core GTest::gtest_main)
 target_compile_definitions(lapsurgie_core_tests PRIVATE

@@ -50,11 +50,12 @@ bool has(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-// Every key path of the document (objects and leaves), dotted, except "note".
+// Every key path of the document (objects and leaves), dotted, except the
+// optional "note" and "dds" (tested on their own).
 void key_paths(const json& value, const std::string& prefix, std::vector<std::string>& out) {
   if (!value.is_object()) return;
   for (const auto& item : value.items()) {
-    if (prefix.empty() && item.key() == "note") continue;
+    if (prefix.empty() && (item.key() == "note" || item.key() == "dds")) continue;
     const std::string path = prefix.empty() ? item.key() : prefix + "." + item.key();
     out.push_back(path);
     key_paths(item.value(), path, out);
@@ -346,6 +347,51 @@ TEST(TeleopConfig, ProfilePathsAreRelativeToTheConfigFilesDirectory) {
   const auto missing = load_config(dir.path() / "absent.json");
   ASSERT_FALSE(missing);
   EXPECT_TRUE(has(missing.error().message, "absent.json: cannot be opened for reading"));
+}
+
+TEST(TeleopConfig, TheDdsSectionIsOptionalAndEachNameIsChecked) {
+  const TeleopConfig& shipped = default_config();
+  EXPECT_EQ(shipped.link.domain_id, 0);
+  EXPECT_EQ(shipped.link.topic_prefix, "/lapsurgie");
+  EXPECT_EQ(shipped.link.master_names[index_of(Arm::right)], "MTMR");
+  json without = reference_document();
+  without.erase("dds");
+  const auto defaults = parse_config(without.dump(), "ok.json", resources_dir());
+  ASSERT_TRUE(defaults) << defaults.error().message;
+  EXPECT_EQ(defaults->link.console_namespace, "/console");
+
+  json custom = reference_document();
+  custom["dds"] = json{{"domain_id", 42}, {"topic_prefix", "/g1/tools"}, {"master_names", {{"left", "MTML2"}, {"right", "MTMR2"}}}};
+  const auto parsed = parse_config(custom.dump(), "ok.json", resources_dir());
+  ASSERT_TRUE(parsed) << parsed.error().message;
+  EXPECT_EQ(parsed->link.domain_id, 42);
+  EXPECT_EQ(parsed->link.topic_prefix, "/g1/tools");
+  EXPECT_EQ(parsed->link.master_names[index_of(Arm::left)], "MTML2");
+  EXPECT_EQ(parsed->link.arm_names[index_of(Arm::left)], "left");
+
+  struct Case {
+    json dds;
+    const char* key;
+    const char* rule;
+  };
+  const std::vector<Case> cases{
+      {json{{"domain_id", 233}}, "'dds.domain_id'", "[0, 232]"},
+      {json{{"domain_id", 1.5}}, "'dds.domain_id'", "integer"},
+      {json{{"topic_prefix", "lapsurgie"}}, "'dds.topic_prefix'", "ROS namespace"},
+      {json{{"topic_prefix", "/a//b"}}, "'dds.topic_prefix'", "ROS namespace"},
+      {json{{"topic_prefix", "/lap-surgie"}}, "'dds.topic_prefix'", "ROS namespace"},
+      {json{{"console_namespace", "/"}}, "'dds.console_namespace'", "ROS namespace"},
+      {json{{"arm_names", {{"left", "1st"}, {"right", "right"}}}}, "'dds.arm_names.left'", "ROS name token"},
+      {json{{"arm_names", {{"left", "same"}, {"right", "same"}}}}, "'dds.arm_names'", "must differ"},
+      {json{{"master_names", {{"left", "MTML"}}}}, "'dds.master_names.right'", "missing"},
+      {json{{"qos", "fast"}}, "'dds.qos'", "unknown key"},
+  };
+  for (const Case& c : cases) {
+    json document = reference_document();
+    document["dds"] = c.dds;
+    const std::string message = refusal(document);
+    EXPECT_TRUE(has(message, c.key) && has(message, c.rule)) << c.dds.dump() << " → " << message;
+  }
 }
 
 }  // namespace

@@ -14,3 +14,36 @@ add_test(NAME integration.replay_cli
                  --fixtures ${PROJECT_SOURCE_DIR}/tests/fixtures/replay
                  --config ${LAPSURGIE_DEFAULT_CONFIG})
 set_tests_properties(integration.replay_cli PROPERTIES LABELS integration TIMEOUT 300)
+
+# The whole control loop on one machine over real Fast DDS (issue 4): the
+# headless console, lapsurgie-sim as the patient side and, for the master
+# side, scripts or the independent CycloneDDS peer. Each test has its own
+# DDS domain so that CTest may run them in parallel.
+set(lapsurgie_dds_programs --sim $<TARGET_FILE:lapsurgie-sim> --console $<TARGET_FILE:lapsurgie-console>
+                           --peer $<TARGET_FILE:lapsurgie-cyclone-peer>)
+add_test(NAME integration.console_sim
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/console_sim_check.py
+                 ${lapsurgie_dds_programs} --domain 61
+                 --script ${PROJECT_SOURCE_DIR}/tests/fixtures/master/drive.jsonl
+                 --config ${LAPSURGIE_DEFAULT_CONFIG})
+add_test(NAME integration.link_loss
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/link_loss_check.py
+                 ${lapsurgie_dds_programs} --domain 62
+                 --script ${PROJECT_SOURCE_DIR}/tests/fixtures/master/move_then_acknowledge.jsonl)
+set(lapsurgie_dds_tests integration.console_sim integration.link_loss)
+set(domain 63)
+foreach(scenario stale bad_quaternion nan)
+  add_test(NAME integration.master_faults.${scenario}
+           COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/master_faults_check.py
+                   ${lapsurgie_dds_programs} --domain ${domain} --scenario ${scenario})
+  list(APPEND lapsurgie_dds_tests integration.master_faults.${scenario})
+  math(EXPR domain "${domain} + 1")
+endforeach()
+add_test(NAME integration.interop_cyclone_drives_console
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interop_check.py
+                 ${lapsurgie_dds_programs} --domain 66 --config ${LAPSURGIE_DEFAULT_CONFIG})
+list(APPEND lapsurgie_dds_tests integration.interop_cyclone_drives_console)
+# Real-time processes: each takes a core's worth of loop while it runs, so
+# at most two of them at a time on a 2-core machine (RESOURCE_LOCK would
+# serialise them all; PROCESSORS lets CTest -j plan for it).
+set_tests_properties(${lapsurgie_dds_tests} PROPERTIES LABELS integration TIMEOUT 180 PROCESSORS 2)

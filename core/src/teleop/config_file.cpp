@@ -1,5 +1,7 @@
 #include "lapsurgie/teleop/config_file.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
@@ -247,11 +249,69 @@ LimitsConfig read_limits(const json& object) {
   return out;
 }
 
+// A ROS name: '/'-separated tokens of letters, digits and '_', not starting
+// with a digit (ROS 2 topic name rules, without substitutions).
+bool is_ros_token(std::string_view token) {
+  if (token.empty() || std::isdigit(static_cast<unsigned char>(token.front()))) return false;
+  for (char c : token) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  }
+  return true;
+}
+
+bool is_ros_namespace(std::string_view name) {
+  if (name.size() < 2 || name.front() != '/' || name.back() == '/') return false;
+  std::size_t start = 1;
+  while (start <= name.size()) {
+    const std::size_t end = std::min(name.find('/', start), name.size());
+    if (!is_ros_token(name.substr(start, end - start))) return false;
+    start = end + 1;
+  }
+  return true;
+}
+
+std::string ros_string(const json& object, const std::string& path, const char* key, bool is_namespace) {
+  const json& value = object.at(key);
+  const char* rule = is_namespace
+                         ? "must be a ROS namespace such as \"/lapsurgie\" ('/'-separated letters, digits, '_')"
+                         : "must be a ROS name token such as \"MTML\" (letters, digits, '_', not starting with a digit)";
+  if (!value.is_string()) refuse(join(path, key), rule);
+  const std::string text = value.get<std::string>();
+  if (!(is_namespace ? is_ros_namespace(text) : is_ros_token(text))) refuse(join(path, key), rule);
+  return text;
+}
+
+LinkConfig read_link(const json& object) {
+  const std::string path = "dds";
+  check_object(object, path, {}, {"domain_id", "topic_prefix", "arm_names", "master_names", "console_namespace"});
+  LinkConfig out;
+  if (object.contains("domain_id")) {
+    const double domain = ranged(object, path, "domain_id", {0.0, 232.0, true, true, ""});
+    if (domain != std::floor(domain)) refuse(join(path, "domain_id"), "must be an integer in [0, 232]");
+    out.domain_id = static_cast<int>(domain);
+  }
+  if (object.contains("topic_prefix")) out.topic_prefix = ros_string(object, path, "topic_prefix", true);
+  if (object.contains("console_namespace")) {
+    out.console_namespace = ros_string(object, path, "console_namespace", true);
+  }
+  for (const char* key : {"arm_names", "master_names"}) {
+    if (!object.contains(key)) continue;
+    const std::string here = join(path, key);
+    check_object(object.at(key), here, {"left", "right"});
+    auto& names = std::string_view(key) == "arm_names" ? out.arm_names : out.master_names;
+    for (Arm arm : kArms) {
+      names[index_of(arm)] = ros_string(object.at(key), here, std::string(to_string(arm)).c_str(), false);
+    }
+    if (names[0] == names[1]) refuse(here, "left and right must differ");
+  }
+  return out;
+}
+
 TeleopConfig config_from_json(const json& document, const std::filesystem::path& base_dir) {
   check_object(document, "",
                {"loop_rate_hz", "scale", "absolute_orientation", "base_T_cam", "view_R_master",
                 "arms", "grasper", "limits"},
-               {"note"});
+               {"note", "dds"});
   if (document.contains("note") && !document.at("note").is_string()) {
     refuse("note", "must be a string");
   }
@@ -265,6 +325,7 @@ TeleopConfig config_from_json(const json& document, const std::filesystem::path&
   for (Arm arm : kArms) out.arms[index_of(arm)] = read_arm(document.at("arms"), arm, base_dir);
   out.limits = read_limits(document.at("limits"));
   out.grasper = read_grasper(document.at("grasper"), out.limits);
+  if (document.contains("dds")) out.link = read_link(document.at("dds"));
   return out;
 }
 

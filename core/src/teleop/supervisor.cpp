@@ -42,6 +42,10 @@ void Supervisor::note_measured_state(Arm arm, double measured_t) {
   if (std::isfinite(measured_t)) arm_data(arm).last_measured_t = measured_t;
 }
 
+void Supervisor::note_link_lost(Arm arm, double t) {
+  if (std::isfinite(t)) arm_data(arm).link_lost_at = t;
+}
+
 void Supervisor::set_robot_operating_state(RobotOperatingState state) { robot_ = state; }
 
 void Supervisor::set_calibration_valid(Arm arm, bool valid) {
@@ -99,6 +103,7 @@ bool Supervisor::master_fresh(Arm arm, double t) const {
 
 bool Supervisor::robot_link_up(Arm arm, double t) const {
   const ArmSupervision& a = arms_[index_of(arm)];
+  if (a.last_measured_t && a.link_lost_at && *a.last_measured_t <= *a.link_lost_at) return false;
   return a.last_measured_t && t - *a.last_measured_t <= limits_.robot_link_deadline;
 }
 

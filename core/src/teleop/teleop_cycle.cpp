@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include "lapsurgie/kinematics/forward_map.hpp"
+#include "lapsurgie/math/rotations.hpp"
+
 namespace lapsurgie::teleop {
 namespace {
 
@@ -48,7 +51,13 @@ void TeleopCycle::request_engage(Arm arm, bool engage) { supervisor_.request_eng
 
 void TeleopCycle::acknowledge() { supervisor_.acknowledge(); }
 
-void TeleopCycle::on_measured_state(Arm arm, double t) { supervisor_.note_measured_state(arm, t); }
+void TeleopCycle::on_measured_state(Arm arm, double t,
+                                    const std::optional<Eigen::Isometry3d>& base_T_ee) {
+  supervisor_.note_measured_state(arm, t);
+  if (base_T_ee) arms_[index_of(arm)].measured_base_T_ee = *base_T_ee;
+}
+
+void TeleopCycle::on_robot_link_lost(Arm arm, double t) { supervisor_.note_link_lost(arm, t); }
 
 void TeleopCycle::set_robot_operating_state(RobotOperatingState state) {
   supervisor_.set_robot_operating_state(state);
@@ -75,6 +84,27 @@ void TeleopCycle::reanchor(ArmPipeline& arm, double t) {
   arm.grasper.restart_slow(t);
 }
 
+void TeleopCycle::anchor_at_measured_tip(ArmPipeline& arm) {
+  if (!arm.measured_base_T_ee) return;
+  const kinematics::InstrumentProfile& profile = arm.arm_config->profile;
+  const Eigen::Isometry3d base_T_h1 = kinematics::handle_from_ee(profile, *arm.measured_base_T_ee);
+  const kinematics::ForwardResult measured =
+      kinematics::forward_map(profile, base_T_h1, arm.arm_config->base_p_rcm);
+  // A measured pose the instrument cannot take says nothing about the tip:
+  // keep the last target (the inverse mapping then validates as usual).
+  if (!measured.ok()) return;
+  arm.base_T_tt = measured.base_T_tt;
+  arm.base_T_h1 = base_T_h1;
+}
+
+void TeleopCycle::track(const ArmPipeline& arm, ArmCycle& out) {
+  if (!(arm.base_T_ee && arm.measured_base_T_ee)) return;
+  out.tracking_position_error =
+      (arm.measured_base_T_ee->translation() - arm.base_T_ee->translation()).norm();
+  out.tracking_orientation_error =
+      math::rotation_distance(arm.measured_base_T_ee->linear(), arm.base_T_ee->linear());
+}
+
 CycleResult TeleopCycle::step(double t) {
   CycleResult result;
   result.t = t;
@@ -90,11 +120,13 @@ CycleResult TeleopCycle::step(double t) {
   const CycleEdges edges = supervisor_.update(t);
   for (Arm arm : kArms) result.arms[index_of(arm)] = run_arm(arm, edges.arm(arm), t);
   result.events = supervisor_.drain_events();
+  result.console = supervisor_.console_state();
   return result;
 }
 
 ArmCycle TeleopCycle::run_arm(Arm arm, const ArmEdges& edges, double t) {
   ArmPipeline& pipeline = arms_[index_of(arm)];
+  if (edges.entered_engaged) anchor_at_measured_tip(pipeline);
   if (edges.needs_reanchor() && pipeline.master) reanchor(pipeline, t);
 
   ArmCycle out;
@@ -120,7 +152,9 @@ ArmCycle TeleopCycle::run_arm(Arm arm, const ArmEdges& edges, double t) {
   if (decision.publish && decision.fresh) {
     pipeline.base_T_tt = base_T_tt_limited;
     pipeline.base_T_h1 = decision.base_T_h1;
+    pipeline.base_T_ee = decision.base_T_ee;
     pipeline.jaw = pipeline.grasper.update(pipeline.master->gripper, t);
+    pipeline.master_stamp = pipeline.master->stamp;
   } else if (can_map) {
     // Held: the next step starts again from what the robot was last sent,
     // the jaw included (no catch-up jump when solutions resume).
@@ -137,7 +171,9 @@ ArmCycle TeleopCycle::run_arm(Arm arm, const ArmEdges& edges, double t) {
     out.jaw = pipeline.jaw;
     out.theta1 = decision.theta1;
     out.theta2 = decision.theta2;
+    out.master_stamp = pipeline.master_stamp;
   }
+  track(pipeline, out);
   return out;
 }
 

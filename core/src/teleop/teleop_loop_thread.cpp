@@ -62,14 +62,22 @@ void TeleopLoopThread::post_acknowledge() {
   inputs_.acknowledge = true;
 }
 
-void TeleopLoopThread::post_measured_state(Arm arm, double t) {
+void TeleopLoopThread::post_measured_state(Arm arm, double t,
+                                           const std::optional<Eigen::Isometry3d>& base_T_ee) {
   const std::lock_guard lock(inputs_mutex_);
   inputs_.measured[index_of(arm)] = t;
+  if (base_T_ee) inputs_.measured_base_T_ee[index_of(arm)] = base_T_ee;
 }
 
 void TeleopLoopThread::post_robot_operating_state(RobotOperatingState state) {
   const std::lock_guard lock(inputs_mutex_);
   inputs_.robot = state;
+}
+
+void TeleopLoopThread::post_robot_link_lost(Arm arm) {
+  const double t = clock_.now();
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.link_lost[index_of(arm)] = t;
 }
 
 std::vector<Event> TeleopLoopThread::take_events() {
@@ -92,7 +100,10 @@ void TeleopLoopThread::take_inputs() {
   if (taken.pedals) cycle_.set_pedals(*taken.pedals);
   for (Arm arm : kArms) {
     const std::size_t i = index_of(arm);
-    if (taken.measured[i]) cycle_.on_measured_state(arm, *taken.measured[i]);
+    if (taken.measured[i]) {
+      cycle_.on_measured_state(arm, *taken.measured[i], taken.measured_base_T_ee[i]);
+    }
+    if (taken.link_lost[i]) cycle_.on_robot_link_lost(arm, *taken.link_lost[i]);
     if (taken.samples[i]) cycle_.on_master_sample(arm, *taken.samples[i]);
     if (taken.engage[i]) cycle_.request_engage(arm, *taken.engage[i]);
   }

@@ -1,6 +1,5 @@
 #include "lapsurgie/tools/replay_session.hpp"
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "lapsurgie/io/pose_json.hpp"
@@ -8,27 +7,8 @@
 namespace lapsurgie::tools {
 namespace {
 
-using nlohmann::json;
 using nlohmann::ordered_json;
 using teleop::Arm;
-
-struct InvalidInput {
-  std::string message;
-};
-
-std::optional<bool> read_flag(const json& input, const char* key) {
-  if (!input.contains(key)) return std::nullopt;
-  if (!input.at(key).is_boolean()) throw InvalidInput{std::string("key '") + key + "': must be true or false"};
-  return input.at(key).get<bool>();
-}
-
-std::optional<double> read_number(const json& input, const char* key) {
-  if (!input.contains(key)) return std::nullopt;
-  const json& value = input.at(key);
-  // JSON has no NaN: a non-number is refused here; a finite check follows.
-  if (!value.is_number()) throw InvalidInput{std::string("key '") + key + "': must be a number"};
-  return value.get<double>();
-}
 
 }  // namespace
 
@@ -38,87 +18,53 @@ ReplaySession::ReplaySession(const teleop::TeleopConfig& config,
   cycle_.set_robot_operating_state(teleop::RobotOperatingState::enabled);
 }
 
-void ReplaySession::feed(std::string_view line) {
+void ReplaySession::feed(std::string_view text) {
   ++lines_;
-  try {
-    const json input = json::parse(line, nullptr, false);
-    if (input.is_discarded() || !input.is_object()) throw InvalidInput{"line is not a JSON object"};
-    const auto t = read_number(input, "t");
-    if (!t || !std::isfinite(*t)) throw InvalidInput{"key 't': missing or not a finite time in s"};
-    if (next_cycle_t_ && *t < *next_cycle_t_ - period_) {
-      throw InvalidInput{"key 't': earlier than the cycle already run (lines must be in time order)"};
-    }
-    std::optional<Arm> arm;
-    if (input.contains("arm")) {
-      if (!input.at("arm").is_string()) throw InvalidInput{"key 'arm': must be \"left\" or \"right\""};
-      arm = teleop::arm_from_string(input.at("arm").get<std::string>());
-      if (!arm) throw InvalidInput{"key 'arm': must be \"left\" or \"right\""};
-    }
-    if (!next_cycle_t_) next_cycle_t_ = *t;
-    run_cycles_before(*t);
-    apply(input, *t, arm);
-  } catch (const InvalidInput& invalid) {
+  auto parsed = teleop::parse_master_script_line(text);
+  std::string error;
+  if (!parsed) {
+    error = parsed.error().message;
+  } else if (next_cycle_t_ && parsed->t < *next_cycle_t_ - period_) {
+    error = "key 't': earlier than the cycle already run (lines must be in time order)";
+  }
+  if (!error.empty()) {
     ordered_json output;
     output["status"] = "invalid";
     output["line"] = lines_;
-    output["error"] = invalid.message;
+    output["error"] = error;
     write_line_(output.dump());
+    return;
   }
+  const teleop::MasterScriptLine& line = parsed.value();
+  if (!next_cycle_t_) next_cycle_t_ = line.t;
+  run_cycles_before(line.t);
+  apply(line);
 }
 
-void ReplaySession::apply(const json& input, double t, std::optional<Arm> arm) {
-  // Validate every field before applying any, so a bad line changes nothing.
-  std::optional<Eigen::Isometry3d> pose;
-  if (input.contains("pose")) {
-    auto read = io::read_pose(input, "pose");
-    if (!read) {
-      // A non-unit or non-finite pose is still a sample the supervisor must
-      // see and reject (it faults the arm); only a malformed one is invalid.
-      const json& p = input.at("pose");
-      if (!(p.is_object() && p.contains("p") && p.contains("q"))) throw InvalidInput{read.error().message};
-    } else {
-      pose = read.value();
-    }
-  }
-  const auto gripper = read_number(input, "gripper");
-  const auto clutch = read_flag(input, "clutch");
-  const auto present = read_flag(input, "operator_present");
-  const auto camera = read_flag(input, "camera");
-  const auto link = read_flag(input, "robot_link");
-  const auto engage = read_flag(input, "engage");
-  const auto acknowledge = read_flag(input, "acknowledge");
-  if ((input.contains("pose") || gripper || engage) && !arm) {
-    throw InvalidInput{"key 'arm': required with pose, gripper and engage"};
-  }
-
-  if (clutch) pedals_.clutch = *clutch;
-  if (present) pedals_.operator_present = *present;
-  if (camera) pedals_.camera = *camera;
+void ReplaySession::apply(const teleop::MasterScriptLine& line) {
+  if (line.clutch) pedals_.clutch = *line.clutch;
+  if (line.operator_present) pedals_.operator_present = *line.operator_present;
+  if (line.camera) pedals_.camera = *line.camera;
   cycle_.set_pedals(pedals_);
   for (Arm a : teleop::kArms) {
-    if (link && (!arm || *arm == a)) arms_[teleop::index_of(a)].robot_link = *link;
-  }
-  if (acknowledge && *acknowledge) cycle_.acknowledge();
-  if (!arm) return;
-
-  ArmInputs& inputs = arms_[teleop::index_of(*arm)];
-  if (gripper) inputs.gripper = *gripper;
-  if (input.contains("pose")) {
-    teleop::MasterSample sample;
-    sample.t = t;
-    sample.gripper = inputs.gripper;
-    if (pose) {
-      sample.master_T_m = *pose;
-      inputs.master_T_m = *pose;
-    } else {
-      // Keep the raw numbers so the supervisor sees exactly what came in.
-      sample.master_T_m.matrix().setConstant(std::numeric_limits<double>::quiet_NaN());
+    if (line.robot_link && (!line.arm || *line.arm == a)) {
+      arms_[teleop::index_of(a)].robot_link = *line.robot_link;
     }
-    cycle_.on_master_sample(*arm, sample);
-  } else if (gripper && inputs.master_T_m) {
-    cycle_.on_master_sample(*arm, teleop::MasterSample{t, *inputs.master_T_m, inputs.gripper});
   }
-  if (engage) cycle_.request_engage(*arm, *engage);
+  if (line.acknowledge && *line.acknowledge) cycle_.acknowledge();
+  if (!line.arm) return;
+
+  ArmInputs& inputs = arms_[teleop::index_of(*line.arm)];
+  if (line.gripper) inputs.gripper = *line.gripper;
+  if (line.pose) {
+    // Keep the raw numbers (NaN when unusable) so the supervisor sees
+    // exactly what came in; only a usable pose is kept for gripper lines.
+    if (line.pose->matrix().allFinite()) inputs.master_T_m = *line.pose;
+    cycle_.on_master_sample(*line.arm, teleop::MasterSample{line.t, *line.pose, inputs.gripper});
+  } else if (line.gripper && inputs.master_T_m) {
+    cycle_.on_master_sample(*line.arm, teleop::MasterSample{line.t, *inputs.master_T_m, inputs.gripper});
+  }
+  if (line.engage) cycle_.request_engage(*line.arm, *line.engage);
 }
 
 void ReplaySession::run_cycles_before(double t) {

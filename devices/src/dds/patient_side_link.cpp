@@ -1,1 +1,183 @@
-// placeholder: being written (issue 4)
+#include "lapsurgie/devices/dds/patient_side_link.hpp"
+
+#include <array>
+#include <atomic>
+
+#include "conversions.hpp"
+#include "crtk_msgs/msg/OperatingStatePubSubTypes.h"
+#include "endpoints.hpp"
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "lapsurgie_msgs/msg/ConsoleStatePubSubTypes.h"
+#include "qos.hpp"
+#include "sensor_msgs/msg/JointStatePubSubTypes.h"
+
+namespace lapsurgie::devices::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using geometry_msgs::msg::PoseStamped;
+using geometry_msgs::msg::PoseStampedPubSubType;
+using sensor_msgs::msg::JointState;
+using sensor_msgs::msg::JointStatePubSubType;
+
+class PatientSideLinkImpl final : public PatientSideLink {
+ public:
+  PatientSideLinkImpl(const DdsSettings& settings, PatientSideCallbacks callbacks,
+                      std::shared_ptr<SharedParticipant> participant)
+      : names_(topic_names(settings)), callbacks_(std::move(callbacks)), endpoints_(std::move(participant)) {}
+  ~PatientSideLinkImpl() override { endpoints_.close(); }
+  PatientSideLinkImpl(const PatientSideLinkImpl&) = delete;
+  PatientSideLinkImpl& operator=(const PatientSideLinkImpl&) = delete;
+
+  Expected<bool> open();
+  void publish_measured(teleop::Arm arm, const MeasuredArmOutput& measured) override;
+  void publish_operating_state(const RobotOperatingReport& report) override;
+  [[nodiscard]] PatientSideStatistics statistics() const override;
+
+ private:
+  void on_servo(teleop::Arm arm, const PoseStamped& msg);
+  void on_jaw(teleop::Arm arm, const JointState& msg);
+  void on_console_state(const lapsurgie_msgs::msg::ConsoleState& msg);
+  void reject(const std::string& topic, const std::string& problem);
+
+  TopicNames names_;
+  PatientSideCallbacks callbacks_;
+
+  std::array<MatchCounter, 2> measured_matched_;
+  std::array<std::unique_ptr<ReaderListener<PoseStamped>>, 2> servo_listeners_;
+  std::array<std::unique_ptr<ReaderListener<JointState>>, 2> jaw_listeners_;
+  std::unique_ptr<ReaderListener<lapsurgie_msgs::msg::ConsoleState>> console_listener_;
+  Endpoints endpoints_;  // after the listeners: destroyed (closed) before them
+
+  std::array<fdds::DataWriter*, 2> measured_cp_writers_{};
+  std::array<fdds::DataWriter*, 2> tool_measured_writers_{};
+  std::array<fdds::DataWriter*, 2> measured_js_writers_{};
+  std::array<fdds::DataWriter*, 2> jaw_measured_writers_{};
+  fdds::DataWriter* operating_writer_ = nullptr;
+
+  std::atomic<std::uint64_t> servo_received_{0};
+  std::atomic<std::uint64_t> measured_published_{0};
+  std::atomic<std::uint64_t> rejected_{0};
+};
+
+Expected<bool> PatientSideLinkImpl::open() {
+  for (const teleop::Arm arm : teleop::kArms) {
+    const std::size_t i = teleop::index_of(arm);
+    const fdds::DataWriterQos measured = qos::measured_writer();
+    auto cp = endpoints_.add_writer<PoseStampedPubSubType>(names_.measured_cp[i], measured,
+                                                           &measured_matched_[i]);
+    if (!cp) return cp.error();
+    measured_cp_writers_[i] = *cp;
+    auto tool = endpoints_.add_writer<PoseStampedPubSubType>(names_.tool_measured_cp[i], measured, nullptr);
+    if (!tool) return tool.error();
+    tool_measured_writers_[i] = *tool;
+    auto js = endpoints_.add_writer<JointStatePubSubType>(names_.measured_js[i], measured, nullptr);
+    if (!js) return js.error();
+    measured_js_writers_[i] = *js;
+    auto jaw = endpoints_.add_writer<JointStatePubSubType>(names_.jaw_measured_js[i], measured, nullptr);
+    if (!jaw) return jaw.error();
+    jaw_measured_writers_[i] = *jaw;
+
+    servo_listeners_[i] = std::make_unique<ReaderListener<PoseStamped>>(
+        endpoints_.gate(), [this, arm](const PoseStamped& msg) { on_servo(arm, msg); });
+    auto servo = endpoints_.add_reader<PoseStampedPubSubType>(names_.servo_cp[i], qos::reader(),
+                                                              servo_listeners_[i].get());
+    if (!servo) return servo.error();
+    jaw_listeners_[i] = std::make_unique<ReaderListener<JointState>>(
+        endpoints_.gate(), [this, arm](const JointState& msg) { on_jaw(arm, msg); });
+    auto jaw_cmd = endpoints_.add_reader<JointStatePubSubType>(names_.jaw_servo_jp[i], qos::reader(),
+                                                               jaw_listeners_[i].get());
+    if (!jaw_cmd) return jaw_cmd.error();
+  }
+  auto operating = endpoints_.add_writer<crtk_msgs::msg::OperatingStatePubSubType>(
+      names_.operating_state, qos::state_writer(), nullptr);
+  if (!operating) return operating.error();
+  operating_writer_ = *operating;
+
+  console_listener_ = std::make_unique<ReaderListener<lapsurgie_msgs::msg::ConsoleState>>(
+      endpoints_.gate(), [this](const lapsurgie_msgs::msg::ConsoleState& msg) { on_console_state(msg); });
+  auto console = endpoints_.add_reader<lapsurgie_msgs::msg::ConsoleStatePubSubType>(
+      names_.console_state, qos::reader(), console_listener_.get());
+  if (!console) return console.error();
+  return true;
+}
+
+void PatientSideLinkImpl::publish_measured(teleop::Arm arm, const MeasuredArmOutput& measured) {
+  const std::size_t i = teleop::index_of(arm);
+  const double stamp = stamp_or_now(measured.stamp);
+  PoseStamped ee = to_pose_stamped(measured.base_T_ee, stamp, kBaseFrame);
+  if (measured_cp_writers_[i]->write(&ee)) measured_published_.fetch_add(1);
+  PoseStamped tt = to_pose_stamped(measured.base_T_tt, stamp, kBaseFrame);
+  tool_measured_writers_[i]->write(&tt);
+  JointState js = to_joint_state(stamp, measured.joint_names, measured.joint_positions);
+  measured_js_writers_[i]->write(&js);
+  JointState jaw = to_joint_state(stamp, {"jaw"}, {measured.jaw});
+  jaw_measured_writers_[i]->write(&jaw);
+}
+
+void PatientSideLinkImpl::publish_operating_state(const RobotOperatingReport& report) {
+  crtk_msgs::msg::OperatingState msg;
+  msg.header().stamp(to_time(stamp_or_now(report.stamp)));
+  msg.state(report.state_text.empty() ? std::string(teleop::to_string(report.state)) : report.state_text);
+  msg.is_homed(report.is_homed);
+  msg.is_busy(report.is_busy);
+  operating_writer_->write(&msg);
+}
+
+PatientSideStatistics PatientSideLinkImpl::statistics() const {
+  PatientSideStatistics s;
+  s.servo_received = servo_received_.load();
+  s.measured_published = measured_published_.load();
+  s.rejected = rejected_.load();
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (servo_listeners_[i]) s.matched_command_writers += servo_listeners_[i]->matched();
+    s.matched_measured_readers += measured_matched_[i].matched();
+  }
+  return s;
+}
+
+void PatientSideLinkImpl::on_servo(teleop::Arm arm, const PoseStamped& msg) {
+  ServoCommand command;
+  command.received = wall_clock_now();
+  command.pose = to_received_pose(msg);  // unvalidated: the simulator asks pose.problem()
+  command.stamp = command.pose.stamp;
+  servo_received_.fetch_add(1);
+  if (callbacks_.on_servo_cp) callbacks_.on_servo_cp(arm, command);
+}
+
+void PatientSideLinkImpl::on_jaw(teleop::Arm arm, const JointState& msg) {
+  if (msg.position().empty()) {
+    reject(names_.jaw_servo_jp[teleop::index_of(arm)], "JointState without a position");
+    return;
+  }
+  if (callbacks_.on_jaw) callbacks_.on_jaw(arm, to_seconds(msg.header().stamp()), msg.position()[0]);
+}
+
+void PatientSideLinkImpl::on_console_state(const lapsurgie_msgs::msg::ConsoleState& msg) {
+  auto view = to_console_state_view(msg);
+  if (!view) {
+    reject(names_.console_state, view.error().message);
+    return;
+  }
+  if (callbacks_.on_console_state) callbacks_.on_console_state(*view);
+}
+
+void PatientSideLinkImpl::reject(const std::string& topic, const std::string& problem) {
+  rejected_.fetch_add(1);
+  if (callbacks_.on_rejected) callbacks_.on_rejected(topic, problem);
+}
+
+}  // namespace
+
+Expected<std::unique_ptr<PatientSideLink>> PatientSideLink::create(const DdsSettings& settings,
+                                                                   PatientSideCallbacks callbacks) {
+  auto valid = validate(settings);
+  if (!valid) return valid.error();
+  auto participant = SharedParticipant::acquire(*valid);
+  if (!participant) return participant.error();
+  auto link = std::make_unique<PatientSideLinkImpl>(*valid, std::move(callbacks), *participant);
+  if (auto opened = link->open(); !opened) return opened.error();
+  return std::unique_ptr<PatientSideLink>(std::move(link));
+}
+
+}  // namespace lapsurgie::devices::dds

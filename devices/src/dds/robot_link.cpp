@@ -1,1 +1,204 @@
-// placeholder: being written (issue 4)
+#include "lapsurgie/devices/dds/robot_link.hpp"
+
+#include <array>
+#include <atomic>
+
+#include "conversions.hpp"
+#include "crtk_msgs/msg/OperatingStatePubSubTypes.h"
+#include "endpoints.hpp"
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "lapsurgie/math/validation.hpp"
+#include "lapsurgie_msgs/msg/ConsoleStatePubSubTypes.h"
+#include "qos.hpp"
+#include "sensor_msgs/msg/JointStatePubSubTypes.h"
+
+namespace lapsurgie::devices::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using geometry_msgs::msg::PoseStamped;
+using crtk_msgs::msg::OperatingState;
+
+class RobotLinkImpl final : public RobotLink {
+ public:
+  RobotLinkImpl(const DdsSettings& settings, RobotLinkCallbacks callbacks,
+                std::shared_ptr<SharedParticipant> participant)
+      : settings_(settings),
+        names_(topic_names(settings)),
+        callbacks_(std::move(callbacks)),
+        endpoints_(std::move(participant)) {}
+
+  // Entities first (no callback after this), then the listeners they used.
+  ~RobotLinkImpl() override { endpoints_.close(); }
+  RobotLinkImpl(const RobotLinkImpl&) = delete;
+  RobotLinkImpl& operator=(const RobotLinkImpl&) = delete;
+
+  Expected<bool> open();
+  void publish_commands(const teleop::CycleResult& result) override;
+  void publish_console_state(const ConsoleStateView& state) override;
+  [[nodiscard]] RobotLinkStatistics statistics() const override;
+
+ private:
+  void on_measured(teleop::Arm arm, const PoseStamped& msg);
+  void on_operating_state(const OperatingState& msg);
+  void on_deadline_missed(teleop::Arm arm);
+  void reject(std::atomic<std::uint64_t>& counter, const std::string& topic, const std::string& problem);
+
+  DdsSettings settings_;
+  TopicNames names_;
+  RobotLinkCallbacks callbacks_;
+
+  std::array<MatchCounter, 2> servo_matched_;
+  std::array<std::unique_ptr<ReaderListener<PoseStamped>>, 2> measured_listeners_;
+  std::unique_ptr<ReaderListener<OperatingState>> operating_listener_;
+  Endpoints endpoints_;  // after the listeners: destroyed (closed) before them
+
+  std::array<fdds::DataWriter*, 2> servo_writers_{};
+  std::array<fdds::DataWriter*, 2> jaw_writers_{};
+  std::array<fdds::DataWriter*, 2> setpoint_writers_{};
+  fdds::DataWriter* console_writer_ = nullptr;
+
+  std::atomic<std::uint64_t> servo_published_{0};
+  std::atomic<std::uint64_t> measured_received_{0};
+  std::atomic<std::uint64_t> measured_rejected_{0};
+  std::atomic<std::uint64_t> deadline_missed_{0};
+  std::atomic<std::uint64_t> operating_state_received_{0};
+  std::atomic<std::uint64_t> operating_state_rejected_{0};
+};
+
+Expected<bool> RobotLinkImpl::open() {
+  using geometry_msgs::msg::PoseStampedPubSubType;
+  using sensor_msgs::msg::JointStatePubSubType;
+  for (const teleop::Arm arm : teleop::kArms) {
+    const std::size_t i = teleop::index_of(arm);
+    auto servo = endpoints_.add_writer<PoseStampedPubSubType>(names_.servo_cp[i], qos::stream_writer(),
+                                                              &servo_matched_[i]);
+    if (!servo) return servo.error();
+    servo_writers_[i] = *servo;
+    auto jaw = endpoints_.add_writer<JointStatePubSubType>(names_.jaw_servo_jp[i], qos::stream_writer(),
+                                                           nullptr);
+    if (!jaw) return jaw.error();
+    jaw_writers_[i] = *jaw;
+    auto setpoint = endpoints_.add_writer<PoseStampedPubSubType>(names_.tool_setpoint_cp[i],
+                                                                 qos::stream_writer(), nullptr);
+    if (!setpoint) return setpoint.error();
+    setpoint_writers_[i] = *setpoint;
+
+    measured_listeners_[i] = std::make_unique<ReaderListener<PoseStamped>>(
+        endpoints_.gate(), [this, arm](const PoseStamped& msg) { on_measured(arm, msg); },
+        [this, arm] { on_deadline_missed(arm); });
+    auto measured = endpoints_.add_reader<PoseStampedPubSubType>(
+        names_.measured_cp[i], qos::deadline_reader(settings_.measured_deadline),
+        measured_listeners_[i].get());
+    if (!measured) return measured.error();
+  }
+  auto console = endpoints_.add_writer<lapsurgie_msgs::msg::ConsoleStatePubSubType>(
+      names_.console_state, qos::state_writer(), nullptr);
+  if (!console) return console.error();
+  console_writer_ = *console;
+
+  operating_listener_ = std::make_unique<ReaderListener<OperatingState>>(
+      endpoints_.gate(), [this](const OperatingState& msg) { on_operating_state(msg); });
+  auto operating = endpoints_.add_reader<crtk_msgs::msg::OperatingStatePubSubType>(
+      names_.operating_state, qos::reader(), operating_listener_.get());
+  if (!operating) return operating.error();
+  return true;
+}
+
+void RobotLinkImpl::publish_commands(const teleop::CycleResult& result) {
+  for (const teleop::Arm arm : teleop::kArms) {
+    const teleop::ArmCycle& cycle = result.arm(arm);
+    if (!cycle.published) continue;
+    const std::size_t i = teleop::index_of(arm);
+    // The master sample's own stamp travels with the command (end-to-end latency).
+    const double stamp = stamp_or_now(cycle.master_stamp);
+    PoseStamped servo = to_pose_stamped(cycle.base_T_ee, stamp, kBaseFrame);
+    if (servo_writers_[i]->write(&servo)) servo_published_.fetch_add(1);
+    sensor_msgs::msg::JointState jaw = to_joint_state(stamp, {"jaw"}, {cycle.jaw});
+    jaw_writers_[i]->write(&jaw);
+    PoseStamped setpoint = to_pose_stamped(cycle.base_T_tt, stamp, kBaseFrame);
+    setpoint_writers_[i]->write(&setpoint);
+  }
+}
+
+void RobotLinkImpl::publish_console_state(const ConsoleStateView& state) {
+  lapsurgie_msgs::msg::ConsoleState msg = to_console_state(state);
+  console_writer_->write(&msg);
+}
+
+RobotLinkStatistics RobotLinkImpl::statistics() const {
+  RobotLinkStatistics s;
+  s.servo_published = servo_published_.load();
+  s.measured_received = measured_received_.load();
+  s.measured_rejected = measured_rejected_.load();
+  s.deadline_missed = deadline_missed_.load();
+  s.operating_state_received = operating_state_received_.load();
+  s.operating_state_rejected = operating_state_rejected_.load();
+  for (std::size_t i = 0; i < 2; ++i) {
+    s.matched_command_readers += servo_matched_[i].matched();
+    if (measured_listeners_[i]) s.matched_measured_writers += measured_listeners_[i]->matched();
+  }
+  return s;
+}
+
+void RobotLinkImpl::on_measured(teleop::Arm arm, const PoseStamped& msg) {
+  const ReceivedPose received = to_received_pose(msg);
+  const std::string& topic = names_.measured_cp[teleop::index_of(arm)];
+  if (auto problem = received.problem(kBaseFrame)) {
+    reject(measured_rejected_, topic, *problem);
+    return;
+  }
+  // problem() passed, so make_pose succeeds; it also normalises the
+  // quaternion (within 1e-6 of unit) into an exactly orthonormal rotation.
+  auto base_T_ee = math::make_pose(received.position, received.quaternion_xyzw);
+  if (!base_T_ee) {
+    reject(measured_rejected_, topic, base_T_ee.error().message);
+    return;
+  }
+  measured_received_.fetch_add(1);
+  if (callbacks_.on_measured) callbacks_.on_measured(arm, MeasuredArm{received.stamp, *base_T_ee});
+}
+
+void RobotLinkImpl::on_operating_state(const OperatingState& msg) {
+  const auto state = parse_operating_state(msg.state());
+  if (!state) {
+    reject(operating_state_rejected_, names_.operating_state,
+           "unknown operating state \"" + msg.state() + "\" (expected ENABLED, DISABLED, PAUSED or FAULT)");
+    return;
+  }
+  operating_state_received_.fetch_add(1);
+  if (!callbacks_.on_operating_state) return;
+  RobotOperatingReport report;
+  report.stamp = to_seconds(msg.header().stamp());
+  report.state = *state;
+  report.state_text = msg.state();
+  report.is_homed = msg.is_homed();
+  report.is_busy = msg.is_busy();
+  callbacks_.on_operating_state(report);
+}
+
+void RobotLinkImpl::on_deadline_missed(teleop::Arm arm) {
+  deadline_missed_.fetch_add(1);
+  if (callbacks_.on_deadline_missed) callbacks_.on_deadline_missed(arm);
+}
+
+void RobotLinkImpl::reject(std::atomic<std::uint64_t>& counter, const std::string& topic,
+                           const std::string& problem) {
+  counter.fetch_add(1);
+  if (callbacks_.on_rejected) callbacks_.on_rejected(topic, problem);
+}
+
+}  // namespace
+
+Expected<std::unique_ptr<RobotLink>> RobotLink::create(const DdsSettings& settings,
+                                                       RobotLinkCallbacks callbacks) {
+  auto valid = validate(settings);
+  if (!valid) return valid.error();
+  auto participant = SharedParticipant::acquire(*valid);
+  if (!participant) return participant.error();
+  auto link = std::make_unique<RobotLinkImpl>(*valid, std::move(callbacks), *participant);
+  if (auto opened = link->open(); !opened) return opened.error();
+  return std::unique_ptr<RobotLink>(std::move(link));
+}
+
+}  // namespace lapsurgie::devices::dds

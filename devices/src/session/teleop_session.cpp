@@ -1,1 +1,194 @@
-// placeholder: being written (issue 4)
+#include "lapsurgie/devices/teleop_session.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "lapsurgie/devices/dds/messages.hpp"
+#include "lapsurgie/kinematics/status.hpp"
+
+namespace lapsurgie::devices {
+namespace {
+
+using teleop::Arm;
+using teleop::ArmState;
+
+constexpr std::size_t kRejectedKept = 20;
+
+dds::ConsoleStateView console_state_view(const teleop::CycleResult& result,
+                                         const std::vector<teleop::Event>& latest) {
+  dds::ConsoleStateView view;
+  view.stamp = dds::wall_clock_now();
+  for (Arm arm : teleop::kArms) {
+    const teleop::ArmCycle& in = result.arm(arm);
+    dds::ArmStatusView& out = view.arms[teleop::index_of(arm)];
+    out.state = in.state;
+    out.theta1 = in.theta1;
+    out.theta2 = in.theta2;
+    out.insertion = in.insertion;
+    if (in.inverse_status) out.ik_status = std::string(kinematics::to_string(*in.inverse_status));
+  }
+  view.operator_present = result.console.operator_present;
+  view.clutch = result.console.clutch;
+  view.robot_state = std::string(teleop::to_string(result.console.robot));
+  if (!latest.empty()) view.status_text = latest.back().message;
+  return view;
+}
+
+}  // namespace
+
+Expected<std::unique_ptr<TeleopSession>> TeleopSession::create(SessionOptions options,
+                                                               std::unique_ptr<MasterInput> master) {
+  if (!master) return Error{"teleop session: no master input"};
+  auto settings = dds::validate(options.dds);
+  if (!settings) return settings.error();
+  if (!(std::isfinite(options.console_state_rate_hz) && options.console_state_rate_hz > 0.0)) {
+    return Error{"teleop session: console state rate must be positive"};
+  }
+  std::unique_ptr<TeleopSession> session(new TeleopSession(std::move(options), std::move(master)));
+  TeleopSession* self = session.get();
+  dds::RobotLinkCallbacks callbacks;
+  callbacks.on_measured = [self](Arm arm, const dds::MeasuredArm& measured) {
+    self->loop_->post_measured_state(arm, self->loop_->now(), measured.base_T_ee);
+  };
+  callbacks.on_operating_state = [self](const dds::RobotOperatingReport& report) {
+    self->loop_->post_robot_operating_state(report.state);
+  };
+  callbacks.on_deadline_missed = [self](Arm arm) {
+    ++self->deadline_missed_;
+    self->loop_->post_robot_link_lost(arm);
+  };
+  callbacks.on_rejected = [self](const std::string& topic, const std::string& problem) {
+    const std::lock_guard lock(self->rejected_mutex_);
+    if (self->rejected_.size() < kRejectedKept) self->rejected_.push_back(topic + ": " + problem);
+  };
+  auto link = dds::RobotLink::create(settings.value(), std::move(callbacks));
+  if (!link) return link.error();
+  session->link_ = std::move(link).value();
+  return session;
+}
+
+TeleopSession::TeleopSession(SessionOptions options, std::unique_ptr<MasterInput> master)
+    : options_(std::move(options)), master_(std::move(master)), clock_(options_.spin_margin) {
+  loop_ = std::make_unique<teleop::TeleopLoopThread>(
+      options_.config, clock_, [this](const teleop::CycleResult& result) { on_cycle(result); });
+}
+
+TeleopSession::~TeleopSession() { stop(); }
+
+Expected<bool> TeleopSession::start() {
+  if (started_) return Error{"teleop session already started"};
+  started_ = true;
+  loop_->start();
+  MasterSink sink;
+  sink.sample = [this](Arm arm, const teleop::MasterSample& sample) {
+    teleop::MasterSample stamped = sample;
+    stamped.t = loop_->now();
+    ++master_samples_;
+    loop_->post_master_sample(arm, stamped);
+  };
+  sink.pedals = [this](const teleop::Pedals& pedals) { loop_->post_pedals(pedals); };
+  sink.engage = [this](Arm arm, bool engage) { loop_->post_engage(arm, engage); };
+  sink.acknowledge = [this] { loop_->post_acknowledge(); };
+  auto started = master_->start(std::move(sink));
+  if (!started) {
+    loop_->stop();
+    return started.error();
+  }
+  return true;
+}
+
+void TeleopSession::stop() {
+  if (!started_ || stopped_) return;
+  stopped_ = true;
+  master_->stop();
+  loop_->stop();
+  poll();
+}
+
+void TeleopSession::request_engage(Arm arm, bool engage) { loop_->post_engage(arm, engage); }
+
+void TeleopSession::acknowledge() { loop_->post_acknowledge(); }
+
+const teleop::TeleopLoopThread::Telemetry& TeleopSession::telemetry() const { return loop_->telemetry(); }
+
+void TeleopSession::poll(const std::function<void(const teleop::Event&)>& on_event) {
+  for (teleop::Event& event : loop_->take_events()) {
+    if (on_event) on_event(event);
+    events_.push_back(std::move(event));
+  }
+  if (options_.auto_engage && !stopped_) apply_engage_policy();
+}
+
+void TeleopSession::apply_engage_policy() {
+  const auto latest = telemetry().latest();
+  if (!latest) return;
+  for (Arm arm : teleop::kArms) {
+    const std::size_t i = teleop::index_of(arm);
+    const ArmState state = latest->arms[i].state;
+    // One request per stay in ready: a disengage the supervisor makes
+    // consumes the request, and the arm engages again only when it allows.
+    if (state == ArmState::ready && !engage_requested_in_ready_[i]) {
+      loop_->post_engage(arm, true);
+      engage_requested_in_ready_[i] = true;
+    } else if (state != ArmState::ready) {
+      engage_requested_in_ready_[i] = false;
+    }
+  }
+}
+
+void TeleopSession::on_cycle(const teleop::CycleResult& result) {
+  link_->publish_commands(result);
+  if (observations_.started == 0.0) observations_.started = result.t;
+  const double now = dds::wall_clock_now();
+  for (Arm arm : teleop::kArms) {
+    const teleop::ArmCycle& in = result.arm(arm);
+    ArmObservations& out = observations_.arms[teleop::index_of(arm)];
+    const auto state = static_cast<std::size_t>(in.state);
+    ++out.cycles_in_state[state];
+    if (out.first_time_in_state[state] < 0.0) out.first_time_in_state[state] = result.t - observations_.started;
+    if (in.published) {
+      ++out.published;
+      out.max_theta = std::max({out.max_theta, std::abs(in.theta1), std::abs(in.theta2)});
+    }
+    if (in.published && in.fresh) {
+      ++out.fresh;
+      if (in.master_stamp > 0.0) out.end_to_end.add(std::max(0.0, now - in.master_stamp));
+    }
+    if (in.inverse_status == kinematics::Status::limited) ++out.limited;
+    if (in.speed_clamped) ++out.speed_clamped;
+    if (in.tracking_position_error) {
+      ++out.tracking_samples;
+      out.tracking_position_sum += *in.tracking_position_error;
+      out.tracking_position_max = std::max(out.tracking_position_max, *in.tracking_position_error);
+      out.tracking_orientation_max =
+          std::max(out.tracking_orientation_max, in.tracking_orientation_error.value_or(0.0));
+    }
+  }
+  const auto period_cycles = static_cast<std::uint64_t>(
+      std::max(1.0, std::round(options_.config.loop_rate / options_.console_state_rate_hz)));
+  if (++cycles_since_state_ >= period_cycles || !result.events.empty()) {
+    cycles_since_state_ = 0;
+    link_->publish_console_state(console_state_view(result, result.events));
+  }
+}
+
+SessionReport TeleopSession::report() const {
+  SessionReport report;
+  report.loop_rate = options_.config.loop_rate;
+  report.realtime = loop_->realtime();
+  report.master = master_->describe();
+  report.dds_domain = options_.dds.domain_id;
+  report.loop = loop_->statistics();
+  report.observations = observations_;
+  report.link = link_->statistics();
+  report.master_samples = master_samples_;
+  report.deadline_missed = deadline_missed_;
+  {
+    const std::lock_guard lock(const_cast<std::mutex&>(rejected_mutex_));
+    report.rejected = rejected_;
+  }
+  report.events = events_;
+  return report;
+}
+
+}  // namespace lapsurgie::devices

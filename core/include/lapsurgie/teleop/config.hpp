@@ -38,6 +38,16 @@ struct LimitsConfig {
   double gripper_max = 1.6;                   ///< rad
 };
 
+/// Where the console meets the robot and the masters (interfaces.md): DDS
+/// domain and ROS names. Plain data: the devices layer maps it to DDS.
+struct LinkConfig {
+  int domain_id = 0;                                        ///< 0–232
+  std::string topic_prefix = "/lapsurgie";                  ///< humanoid side
+  std::array<std::string, 2> arm_names{"left", "right"};    ///< by index_of(arm)
+  std::array<std::string, 2> master_names{"MTML", "MTMR"};  ///< dVRK arms, by arm
+  std::string console_namespace = "/console";               ///< dVRK pedals
+};
+
 struct TeleopConfig {
   double loop_rate = 500.0;                   ///< Hz
   std::array<ArmConfig, 2> arms;              ///< indexed by index_of(Arm)
@@ -47,6 +57,7 @@ struct TeleopConfig {
   bool absolute_orientation = false;
   GrasperConfig grasper;
   LimitsConfig limits;
+  LinkConfig link;
 
   [[nodiscard]] const ArmConfig& arm(Arm a) const { return arms[index_of(a)]; }
 };

@@ -127,6 +127,9 @@ class Supervisor {
   void set_pedals(const Pedals& pedals);
   /// Time (loop clock) of the last measured robot state received for the arm.
   void note_measured_state(Arm arm, double measured_t);
+  /// The transport reports the link lost at `t` (a missed DDS deadline): the
+  /// link counts as down until a measured state newer than `t` arrives.
+  void note_link_lost(Arm arm, double t);
   void set_robot_operating_state(RobotOperatingState state);
   void set_calibration_valid(Arm arm, bool valid);
 
@@ -181,6 +184,7 @@ class Supervisor {
     std::optional<ReportedSample> last_consistent;  ///< jump reference (valid, in order)
     bool stale_reported = false;                    ///< inside a stale episode
     std::optional<double> last_measured_t;
+    std::optional<double> link_lost_at;  ///< reported by the transport
     bool link_was_up = false;
     bool calibration_valid = false;
     bool engage_requested = false;

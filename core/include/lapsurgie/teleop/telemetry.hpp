@@ -22,6 +22,9 @@ struct ArmTelemetry {
   double position_residual = 0.0;     ///< m
   double orientation_residual = 0.0;  ///< rad
   double jaw = 0.0;                   ///< rad
+  bool tracking_valid = false;        ///< a command and a measured pose exist
+  double tracking_position_error = 0.0;     ///< m, measured − commanded wrist
+  double tracking_orientation_error = 0.0;  ///< rad
 };
 
 struct TelemetryRecord {
@@ -53,6 +56,9 @@ inline TelemetryRecord make_telemetry(const CycleResult& result) {
     out.position_residual = in.position_residual;
     out.orientation_residual = in.orientation_residual;
     out.jaw = in.jaw;
+    out.tracking_valid = in.tracking_position_error.has_value();
+    out.tracking_position_error = in.tracking_position_error.value_or(0.0);
+    out.tracking_orientation_error = in.tracking_orientation_error.value_or(0.0);
   }
   return record;
 }

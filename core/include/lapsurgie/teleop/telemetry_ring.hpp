@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <type_traits>
 #include <vector>
 
@@ -58,6 +59,18 @@ class TelemetryRing {
     }
     cursor = end;
     return lost;
+  }
+
+  /// The newest record, if one was pushed and could be read intact.
+  [[nodiscard]] std::optional<Record> latest() const {
+    const std::uint64_t end = written_.load(std::memory_order_acquire);
+    if (end == 0) return std::nullopt;
+    std::uint64_t cursor = end - 1;
+    std::vector<Record> out;
+    out.reserve(1);
+    read_since(cursor, out);
+    if (out.empty()) return std::nullopt;
+    return out.back();
   }
 
   /// Records pushed so far.

@@ -65,8 +65,15 @@ class TeleopCycle {
   void set_pedals(const Pedals& pedals);
   void request_engage(Arm arm, bool engage);
   void acknowledge();
-  /// A measured robot state for the arm arrived at loop time `t`.
-  void on_measured_state(Arm arm, double t);
+  /// A measured robot state for the arm arrived at loop time `t`, with the
+  /// measured wrist pose when the robot reports one (validated by the
+  /// caller). Engaging anchors at the measured tip, so a robot that is not
+  /// where the console last sent it is never jumped back (a restarted
+  /// simulator, a robot moved by hand).
+  void on_measured_state(Arm arm, double t,
+                         const std::optional<Eigen::Isometry3d>& base_T_ee = std::nullopt);
+  /// The transport reports the arm's link lost at `t` (missed DDS deadline).
+  void on_robot_link_lost(Arm arm, double t);
   void set_robot_operating_state(RobotOperatingState state);
   /// Changes the motion scale for both arms without a jump (re-anchors).
   /// Returns false (and changes nothing) outside the range 0.05–1.
@@ -94,10 +101,15 @@ class TeleopCycle {
     std::optional<MasterSample> master;           ///< the latest accepted sample
     Eigen::Isometry3d base_T_tt;                  ///< last published tip target
     std::optional<Eigen::Isometry3d> base_T_h1;   ///< last published handle pose (seed)
+    std::optional<Eigen::Isometry3d> base_T_ee;   ///< last published wrist pose
+    std::optional<Eigen::Isometry3d> measured_base_T_ee;  ///< latest measured wrist pose
     double jaw = 0.0;                             ///< last published jaw
+    double master_stamp = 0.0;                    ///< source stamp of the last fresh command
   };
 
   void reanchor(ArmPipeline& arm, double t);
+  void anchor_at_measured_tip(ArmPipeline& arm);
+  static void track(const ArmPipeline& arm, ArmCycle& out);
   ArmCycle run_arm(Arm arm, const ArmEdges& edges, double t);
 
   TeleopConfig config_;

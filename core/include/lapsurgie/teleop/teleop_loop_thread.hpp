@@ -41,8 +41,11 @@ class TeleopLoopThread {
   void post_pedals(const Pedals& pedals);
   void post_engage(Arm arm, bool engage);
   void post_acknowledge();
-  void post_measured_state(Arm arm, double t);
+  void post_measured_state(Arm arm, double t,
+                           const std::optional<Eigen::Isometry3d>& base_T_ee = std::nullopt);
   void post_robot_operating_state(RobotOperatingState state);
+  /// The transport reports the arm's link lost now (a missed DDS deadline).
+  void post_robot_link_lost(Arm arm);
 
   // ---- outputs, from any thread -------------------------------------------------
   [[nodiscard]] const Telemetry& telemetry() const { return *telemetry_; }
@@ -61,7 +64,9 @@ class TeleopLoopThread {
     std::array<std::optional<bool>, 2> engage;
     bool acknowledge = false;
     std::array<std::optional<double>, 2> measured;
+    std::array<std::optional<Eigen::Isometry3d>, 2> measured_base_T_ee;
     std::optional<RobotOperatingState> robot;
+    std::array<std::optional<double>, 2> link_lost;
   };
 
   void run_cycle(const CycleTiming& timing);

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "lapsurgie/teleop/config.hpp"
+#include "lapsurgie/teleop/master_script.hpp"
 #include "lapsurgie/teleop/teleop_cycle.hpp"
 
 namespace lapsurgie::tools {
@@ -41,7 +42,7 @@ class ReplaySession {
   void run_cycles_before(double t);
   void run_cycle();
   void write_cycle(const teleop::CycleResult& result);
-  void apply(const nlohmann::json& input, double t, std::optional<teleop::Arm> arm);
+  void apply(const teleop::MasterScriptLine& line);
 
   teleop::TeleopCycle cycle_;
   std::function<void(const std::string&)> write_line_;

@@ -19,11 +19,18 @@ struct DdsSettings {
   std::string console_namespace = "/console";                 ///< dVRK pedals
   double measured_deadline = 0.050;  ///< s: Deadline QoS of the measured-state readers
   double command_deadline = 0.050;   ///< s: patient side's command timeout (hold)
-  bool loopback_only = false;        ///< restrict to the loopback interface (tests)
+  /// Stay on this machine (tests, single-machine demo): UDP on 127.0.0.1
+  /// and shared memory only; discovery over shared memory. Off: Fast DDS's
+  /// defaults (shared memory + UDPv4 on every interface, multicast
+  /// discovery), as ROS 2 uses them.
+  bool loopback_only = false;
 };
 
-/// Refuses a domain id outside 0–232, an empty or non-'/'-started prefix or
-/// name, names that are not ROS names, and non-positive deadlines.
+/// Refuses a domain id outside 0–232, a prefix or console namespace that is
+/// not an absolute ROS name ("/lapsurgie"), arm or master names that are not
+/// relative ROS names ("left", "MTML") or are equal, non-positive deadlines,
+/// and a measured_deadline below the 10 ms the patient side offers (the
+/// Deadline QoS would then refuse the match).
 Expected<DdsSettings> validate(DdsSettings settings);
 
 /// "rt" + ROS name: "/MTML/measured_cp" → "rt/MTML/measured_cp".

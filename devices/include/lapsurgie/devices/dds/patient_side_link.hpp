@@ -4,6 +4,14 @@
 // state), publishes measured_cp, measured_js, jaw/measured_js,
 // tool/measured_cp per arm and operating_state. Commands are passed on as
 // received (with their problems named), the simulator decides what to do.
+//
+// QoS: readers best effort, KEEP_LAST 1, no deadline (the command timeout is
+// the simulator's: settings.command_deadline); measured writers reliable and
+// offer a 10 ms Deadline, so publish_measured must run at ≥ 100 Hz (500 Hz
+// intended) for the offer to hold.
+// Threads and lifetime: callbacks run on Fast DDS threads, never inside
+// publish_*; none runs once the destructor has returned (it waits for
+// running ones), so a callback must not destroy its own link.
 
 #include <cstdint>
 #include <functional>
@@ -21,12 +29,17 @@ struct PatientSideCallbacks {
   /// Jaw opening command, rad, as received (stamp, value; may be out of range).
   std::function<void(teleop::Arm, double stamp, double jaw)> on_jaw;
   std::function<void(const ConsoleStateView&)> on_console_state;
+  /// A message that cannot be passed on at all (jaw without a position,
+  /// console state with an unknown arm or state): topic and why.
+  std::function<void(const std::string& topic, const std::string& problem)> on_rejected;
 };
 
 struct PatientSideStatistics {
   std::uint64_t servo_received = 0;
   std::uint64_t measured_published = 0;
-  int matched_command_writers = 0;
+  int matched_command_writers = 0;   ///< servo_cp writers matched (both arms)
+  std::uint64_t rejected = 0;        ///< see PatientSideCallbacks::on_rejected
+  int matched_measured_readers = 0;  ///< measured_cp readers matched (both arms)
 };
 
 class PatientSideLink {

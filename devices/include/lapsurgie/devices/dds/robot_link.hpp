@@ -1,12 +1,20 @@
 #pragma once
 // The console's side of the humanoid link (interfaces.md "Humanoid side"):
 // publishes servo_cp, jaw/servo_jp, tool/setpoint_cp per arm and the console
-// state; subscribes measured_cp, measured_js, jaw/measured_js per arm and
-// the robot's operating_state. Measured-state readers request the Deadline
+// state; subscribes measured_cp per arm and the robot's operating_state
+// (measured_js and jaw/measured_js have no consumer in the console yet, so
+// no reader is created for them). Measured-state readers request the Deadline
 // QoS of the settings; a missed deadline is reported to the callbacks, which
 // feed the supervisor's link-loss fault. Incoming data is validated here
 // (finite, unit quaternions, frame "base"); what fails is counted and
 // reported, never passed on. No Fast DDS type appears in this header.
+//
+// Threads and lifetime: every callback runs on a Fast DDS thread (receive
+// threads for data, the participant's timer thread for deadlines), never in
+// the caller of publish_*; callbacks of different topics may run
+// concurrently. No callback runs once the destructor has returned (it waits
+// for running ones), so a callback must not destroy its own link. Links
+// share one DDS participant per domain per process.
 
 #include <cstdint>
 #include <functional>
@@ -26,18 +34,20 @@ struct RobotLinkCallbacks {
   std::function<void(const RobotOperatingReport&)> on_operating_state;
   /// No measured state within the deadline (DDS thread).
   std::function<void(teleop::Arm)> on_deadline_missed;
-  /// A received message that failed validation: what and why (DDS thread).
+  /// A received message that failed validation: its topic (ROS name, e.g.
+  /// "/lapsurgie/left/measured_cp") and why (DDS thread).
   std::function<void(const std::string& topic, const std::string& problem)> on_rejected;
 };
 
 struct RobotLinkStatistics {
-  std::uint64_t servo_published = 0;
-  std::uint64_t measured_received = 0;
-  std::uint64_t measured_rejected = 0;
-  std::uint64_t deadline_missed = 0;
-  std::uint64_t operating_state_received = 0;
+  std::uint64_t servo_published = 0;           ///< servo_cp samples written (both arms)
+  std::uint64_t measured_received = 0;         ///< valid measured_cp passed on
+  std::uint64_t measured_rejected = 0;         ///< measured_cp that failed validation
+  std::uint64_t deadline_missed = 0;           ///< one per missed period per arm
+  std::uint64_t operating_state_received = 0;  ///< valid operating_state passed on
   int matched_command_readers = 0;  ///< servo_cp readers matched (both arms)
-  int matched_measured_writers = 0;
+  int matched_measured_writers = 0;  ///< measured_cp writers matched (both arms)
+  std::uint64_t operating_state_rejected = 0;  ///< unknown state text
 };
 
 class RobotLink {

@@ -1,0 +1,122 @@
+#include "headless.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "lapsurgie/devices/dds/dvrk_master.hpp"
+#include "lapsurgie/devices/scripted_master.hpp"
+#include "lapsurgie/devices/teleop_session.hpp"
+#include "lapsurgie/teleop/config_file.hpp"
+
+namespace lapsurgie::app {
+namespace {
+
+std::atomic<bool> g_stop_requested{false};
+
+void request_stop(int /*signal*/) { g_stop_requested = true; }
+
+void install_signal_handlers() {
+  struct sigaction action {};
+  action.sa_handler = request_stop;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+devices::dds::DdsSettings dds_settings(const teleop::TeleopConfig& config) {
+  devices::dds::DdsSettings settings;
+  settings.domain_id = config.link.domain_id;
+  settings.topic_prefix = config.link.topic_prefix;
+  settings.arm_names = config.link.arm_names;
+  settings.master_names = config.link.master_names;
+  settings.console_namespace = config.link.console_namespace;
+  settings.measured_deadline = config.limits.robot_link_deadline;
+  return settings;
+}
+
+Expected<std::unique_ptr<devices::MasterInput>> make_master(const std::string& spec,
+                                                            const devices::dds::DdsSettings& settings) {
+  if (spec == "dvrk") return devices::dds::make_dvrk_master(settings);
+  const std::string script_prefix = "script:";
+  if (spec.rfind(script_prefix, 0) == 0 && spec.size() > script_prefix.size()) {
+    return devices::make_scripted_master(spec.substr(script_prefix.size()));
+  }
+  return Error{"--master: must be 'dvrk' or 'script:FILE' (got '" + spec + "')"};
+}
+
+void print_event(const teleop::Event& event, double t0) {
+  std::fprintf(stderr, "lapsurgie-console: %9.3f s %-5s %s: %s\n", event.t - t0,
+               event.arm ? std::string(teleop::to_string(*event.arm)).c_str() : "both",
+               event.name.c_str(), event.message.c_str());
+}
+
+}  // namespace
+
+int run_headless(const HeadlessOptions& options) {
+  auto config = options.config_file ? teleop::load_config(*options.config_file)
+                                    : Expected<teleop::TeleopConfig>(teleop::default_config());
+  if (!config) {
+    std::cerr << "lapsurgie-console: " << config.error().message << "\n";
+    return 1;
+  }
+  devices::SessionOptions session_options;
+  session_options.config = config.value();
+  if (options.domain_id) session_options.config.link.domain_id = *options.domain_id;
+  if (options.loop_rate_hz) session_options.config.loop_rate = *options.loop_rate_hz;
+  session_options.dds = dds_settings(session_options.config);
+  session_options.auto_engage = options.auto_engage;
+
+  auto master = make_master(options.master, session_options.dds);
+  if (!master) {
+    std::cerr << "lapsurgie-console: " << master.error().message << "\n";
+    return 1;
+  }
+  auto created = devices::TeleopSession::create(std::move(session_options), std::move(master).value());
+  if (!created) {
+    std::cerr << "lapsurgie-console: " << created.error().message << "\n";
+    return 1;
+  }
+  devices::TeleopSession& session = *created.value();
+  install_signal_handlers();
+  if (auto started = session.start(); !started) {
+    std::cerr << "lapsurgie-console: " << started.error().message << "\n";
+    return 1;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const double t0 = session.telemetry().latest() ? session.telemetry().latest()->t : 0.0;
+  std::cerr << "lapsurgie-console: headless on DDS domain " << session.options().dds.domain_id << ", "
+            << session.master().describe() << ", loop " << session.options().config.loop_rate
+            << " Hz" << (options.run_for_s ? ", for " + std::to_string(*options.run_for_s) + " s" : "")
+            << "\n";
+  auto on_event = [&](const teleop::Event& event) {
+    if (!options.quiet) print_event(event, t0);
+  };
+  while (!g_stop_requested) {
+    session.poll(on_event);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (options.run_for_s && elapsed >= *options.run_for_s) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  session.stop();
+  const devices::SessionReport report = session.report();
+  std::cout << "lapsurgie-console: " << report.loop.cycles << " cycles, "
+            << report.observations.arms[0].published + report.observations.arms[1].published
+            << " commands published, " << report.loop.missed_deadlines << " missed deadlines, "
+            << report.events.size() << " events\n";
+  if (options.report_file) {
+    std::ofstream out(*options.report_file);
+    out << devices::to_json(report) << "\n";
+    if (!out) {
+      std::cerr << "lapsurgie-console: cannot write the report to " << *options.report_file << "\n";
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace lapsurgie::app

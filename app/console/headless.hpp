@@ -1,0 +1,25 @@
+#pragma once
+// `lapsurgie-console --headless`: the teleoperation session without a
+// window — the DDS robot link, a master (dVRK over DDS or a script), the
+// loop for a fixed time — and a JSON report. Plain C++ (no Qt).
+
+#include <optional>
+#include <string>
+
+namespace lapsurgie::app {
+
+struct HeadlessOptions {
+  std::string master = "dvrk";            ///< "dvrk" or "script:FILE"
+  std::optional<std::string> config_file; ///< default: the shipped configuration
+  std::optional<int> domain_id;           ///< overrides the configuration's dds.domain_id
+  std::optional<double> loop_rate_hz;     ///< overrides loop_rate_hz
+  std::optional<double> run_for_s;        ///< default: until SIGINT/SIGTERM
+  std::optional<std::string> report_file;
+  bool auto_engage = true;
+  bool quiet = false;
+};
+
+/// Runs and returns the exit code (0 ran, 1 could not start, 2 usage).
+int run_headless(const HeadlessOptions& options);
+
+}  // namespace lapsurgie::app

@@ -1,0 +1,237 @@
+// lapsurgie-sim: the patient side without a robot (architecture.md). The
+// composition root: options, trainer box and profile, the simulator, the DDS
+// patient-side link, the measured loop thread, and an orderly stop on
+// SIGINT/SIGTERM or --run-for.
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "command_mailbox.hpp"
+#include "lapsurgie/build_info.hpp"
+#include "lapsurgie/devices/dds/patient_side_link.hpp"
+#include "lapsurgie/devices/runtime_info.hpp"
+#include "lapsurgie/kinematics/instrument_profile.hpp"
+#include "lapsurgie/sim/patient_simulator.hpp"
+#include "lapsurgie/sim/trainer_box.hpp"
+#include "lapsurgie/teleop/loop_clock.hpp"
+#include "shutdown_signal.hpp"
+#include "sim_loop.hpp"
+#include "sim_options.hpp"
+#include "sim_report.hpp"
+
+namespace {
+
+using lapsurgie::teleop::Arm;
+namespace app = lapsurgie::app;
+namespace dds = lapsurgie::devices::dds;
+namespace sim = lapsurgie::sim;
+
+constexpr const char* kName = "lapsurgie-sim";
+
+// One line per event: "lapsurgie-sim: [   1.234 s] command_timeout: left arm holding, …".
+void print_event(double t, const std::string& name, const std::string& message) {
+  std::ostringstream line;
+  line << kName << ": [";
+  line.setf(std::ios::fixed);
+  line.precision(3);
+  line.width(8);
+  line << t << " s] " << name << ": " << message << '\n';
+  std::cerr << line.str();
+}
+
+// The DDS threads only post here; the loop takes the commands each cycle.
+dds::PatientSideCallbacks mailbox_callbacks(app::CommandMailbox& mailbox,
+                                            const lapsurgie::teleop::LoopClock& clock) {
+  dds::PatientSideCallbacks callbacks;
+  callbacks.on_servo_cp = [&mailbox, &clock](Arm arm, const dds::ServoCommand& received) {
+    sim::ServoCpCommand command;
+    command.t = clock.now();
+    command.stamp = received.stamp;
+    command.received_wall = received.received;
+    command.frame_id = received.pose.frame_id;
+    command.base_p_ee = received.pose.position;
+    command.q_xyzw = received.pose.quaternion_xyzw;
+    mailbox.post_servo(arm, std::move(command));
+  };
+  callbacks.on_jaw = [&mailbox, &clock](Arm arm, double stamp, double jaw) {
+    mailbox.post_jaw(arm, sim::JawCommand{clock.now(), stamp, jaw});
+  };
+  callbacks.on_rejected = [&mailbox](const std::string& topic, const std::string& problem) {
+    mailbox.post_rejected(topic, problem);
+  };
+  return callbacks;
+}
+
+struct Loaded {
+  sim::TrainerBox box;
+  lapsurgie::kinematics::InstrumentProfile profile;
+  std::string profile_source;
+};
+
+std::optional<Loaded> load_inputs(const app::SimOptions& options) {
+  Loaded loaded;
+  if (options.trainer_file) {
+    auto box = sim::load_trainer_box(*options.trainer_file);
+    if (!box) {
+      std::cerr << kName << ": " << box.error().message << "\n";
+      return std::nullopt;
+    }
+    loaded.box = std::move(box).value();
+  } else {
+    loaded.box = sim::shipped_trainer_box();
+  }
+  if (options.profile_file) {
+    auto profile = lapsurgie::kinematics::load_profile(*options.profile_file);
+    if (!profile) {
+      std::cerr << kName << ": " << profile.error().message << "\n";
+      return std::nullopt;
+    }
+    loaded.profile = std::move(profile).value();
+    loaded.profile_source = *options.profile_file;
+  } else {
+    loaded.profile = lapsurgie::kinematics::shipped_profile();
+    loaded.profile_source = "shipped (" + loaded.profile.name + ")";
+  }
+  return loaded;
+}
+
+int run(const app::SimOptions& options) {
+  const auto inputs = load_inputs(options);
+  if (!inputs) return 1;
+  if (!app::install_shutdown_handlers()) {
+    std::perror("lapsurgie-sim: sigaction");
+    return 1;
+  }
+
+  lapsurgie::teleop::MonotonicClock clock;
+  dds::DdsSettings settings;
+  settings.domain_id = options.domain;
+  settings.command_deadline = options.follower.command_timeout;
+  auto valid = dds::validate(settings);
+  if (!valid) {
+    std::cerr << kName << ": " << valid.error().message << "\n";
+    return 1;
+  }
+  app::CommandMailbox mailbox;  // before the link: the link's callbacks post into it
+  auto link = dds::PatientSideLink::create(valid.value(), mailbox_callbacks(mailbox, clock));
+  if (!link) {
+    std::cerr << kName << ": DDS: " << link.error().message << "\n";
+    return 1;
+  }
+
+  // Time starts here, after the DDS set-up: --run-for and the report's
+  // duration are the simulated time.
+  const double t0 = clock.now();
+  sim::SimulatorOptions simulator_options;
+  simulator_options.arm.follower = options.follower;
+  simulator_options.start_disabled = options.start_disabled;
+  auto created = sim::PatientSimulator::create(inputs->box, inputs->profile, simulator_options, t0);
+  if (!created) {
+    std::cerr << kName << ": " << created.error().message << "\n";
+    return 1;
+  }
+  sim::PatientSimulator simulator = std::move(created).value();
+  app::SimLoop loop(simulator, *link.value(), mailbox, clock, options.rate);
+  if (!options.quiet) {
+    std::ostringstream what;
+    what << "domain " << options.domain << ", trainer box " << inputs->box.source << ", profile "
+         << inputs->profile_source << ", " << options.rate << " Hz, tau "
+         << options.follower.tau * 1e3 << " ms, command timeout "
+         << options.follower.command_timeout * 1e3 << " ms, robot "
+         << lapsurgie::teleop::to_string(simulator.operating_state());
+    print_event(0.0, "start", what.str());
+  }
+  loop.start();
+
+  std::string stop_reason = "run-for";
+  const auto print_events = [&] {
+    for (const auto& event : loop.take_events()) {
+      if (!options.quiet) print_event(event.t - t0, event.name, event.message);
+    }
+    for (const auto& text : mailbox.take_rejected()) {
+      if (!options.quiet) print_event(clock.now() - t0, "message_rejected", text);
+    }
+  };
+  while (true) {
+    if (app::shutdown_requested()) {
+      stop_reason = app::shutdown_signal() == SIGTERM ? "SIGTERM" : "SIGINT";
+      break;
+    }
+    if (options.run_for && clock.now() - t0 >= *options.run_for) break;
+    print_events();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+
+  loop.stop();
+  print_events();
+  const double t_stop = clock.now();
+  simulator.set_operating_state(lapsurgie::teleop::RobotOperatingState::disabled, t_stop);
+  link.value()->publish_operating_state(
+      app::operating_report(lapsurgie::teleop::RobotOperatingState::disabled));
+  for (const auto& event : simulator.take_events()) {
+    if (!options.quiet) print_event(event.t - t0, event.name, event.message);
+  }
+
+  const auto link_statistics = link.value()->statistics();
+  if (!options.quiet) {
+    std::ostringstream what;
+    what << "after " << t_stop - t0 << " s (" << stop_reason << "): " << loop.statistics().cycles
+         << " cycles, " << loop.statistics().missed_deadlines << " missed deadlines, "
+         << loop.measured_published() << " measured samples published, "
+         << link_statistics.servo_received << " servo_cp received";
+    print_event(t_stop - t0, "stop", what.str());
+  }
+  if (options.report_file) {
+    app::RunSummary summary;
+    summary.options = &options;
+    summary.trainer_source = inputs->box.source;
+    summary.profile_source = inputs->profile_source;
+    summary.duration = t_stop - t0;
+    summary.stop_reason = stop_reason;
+    summary.loop = &loop.statistics();
+    summary.realtime = loop.realtime();
+    summary.measured_published = loop.measured_published();
+    summary.operating_state_published = loop.operating_state_published() + 1;
+    summary.mailbox_dropped = mailbox.dropped();
+    summary.link_servo_received = link_statistics.servo_received;
+    summary.matched_command_writers = link_statistics.matched_command_writers;
+    summary.matched_measured_readers = link_statistics.matched_measured_readers;
+    summary.link_rejected = link_statistics.rejected;
+    const auto written =
+        app::write_sim_report(app::make_sim_report(simulator, summary), *options.report_file);
+    if (!written) {
+      std::cerr << kName << ": " << written.error().message << "\n";
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const auto command = app::parse_sim_arguments(argc, argv);
+  if (!command) {
+    std::cerr << kName << ": " << command.error().message << "\n" << app::sim_usage();
+    return 2;
+  }
+  switch (command->action) {
+    case app::SimCommand::Action::help:
+      std::cout << app::sim_usage();
+      return 0;
+    case app::SimCommand::Action::version: {
+      const auto devices = lapsurgie::devices::device_stack_info();
+      std::cout << lapsurgie::describe(lapsurgie::core_build_info()) << ", Fast DDS "
+                << devices.fastdds_version << "\n";
+      return 0;
+    }
+    case app::SimCommand::Action::run:
+      break;
+  }
+  return run(command->options);
+}

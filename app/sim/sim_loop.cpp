@@ -1,0 +1,123 @@
+#include "sim_loop.hpp"
+
+#include <algorithm>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/prctl.h>
+
+namespace lapsurgie::app {
+namespace {
+
+// As the console's loop: no timer slack, and SCHED_FIFO where the process
+// may have it (otherwise ordinary scheduling; the report says which).
+bool make_current_thread_realtime() {
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  sched_param parameters{};
+  parameters.sched_priority = 80;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters) == 0;
+}
+
+}  // namespace
+
+devices::dds::RobotOperatingReport operating_report(teleop::RobotOperatingState state) {
+  devices::dds::RobotOperatingReport report;
+  report.stamp = devices::dds::wall_clock_now();
+  report.state = state;
+  report.state_text = std::string(teleop::to_string(state));
+  report.is_homed = true;  // the simulated arms start at their neutral poses
+  report.is_busy = false;
+  return report;
+}
+
+SimLoop::SimLoop(sim::PatientSimulator& simulator, devices::dds::PatientSideLink& link,
+                 CommandMailbox& mailbox, teleop::LoopClock& clock, double rate_hz)
+    : simulator_(simulator),
+      link_(link),
+      mailbox_(mailbox),
+      loop_(clock, rate_hz),
+      last_published_state_(simulator.operating_state()) {
+  commands_.servo.reserve(CommandMailbox::kCapacity);
+  commands_.jaw.reserve(CommandMailbox::kCapacity);
+  for (auto& measured : measured_) {
+    measured.joint_names.assign(sim::kJointNames.begin(), sim::kJointNames.end());
+    measured.joint_positions.assign(sim::kJointNames.size(), 0.0);
+  }
+  state_report_ = operating_report(simulator.operating_state());
+}
+
+SimLoop::~SimLoop() { stop(); }
+
+void SimLoop::start() {
+  if (thread_.joinable()) return;
+  stop_ = false;
+  thread_ = std::thread([this] {
+    realtime_ = make_current_thread_realtime();
+    loop_.run([this](const teleop::CycleTiming& timing) { run_cycle(timing); }, stop_);
+  });
+}
+
+void SimLoop::stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+std::vector<teleop::Event> SimLoop::take_events() {
+  const std::lock_guard lock(events_mutex_);
+  std::vector<teleop::Event> taken(std::make_move_iterator(events_.begin()),
+                                   std::make_move_iterator(events_.end()));
+  events_.clear();
+  return taken;
+}
+
+void SimLoop::take_commands() {
+  if (!mailbox_.take(commands_)) return;  // a poster holds it: next cycle
+  for (const auto& [arm, command] : commands_.servo) simulator_.submit_servo_cp(arm, command);
+  for (const auto& [arm, command] : commands_.jaw) simulator_.submit_jaw(arm, command);
+  commands_.clear();
+}
+
+void SimLoop::publish(double t) {
+  const double stamp = devices::dds::wall_clock_now();
+  for (teleop::Arm arm : teleop::kArms) {
+    const sim::ArmOutput& out = simulator_.output(arm);
+    devices::dds::MeasuredArmOutput& measured = measured_[teleop::index_of(arm)];
+    measured.stamp = stamp;
+    measured.base_T_ee = out.instrument.base_T_ee;
+    measured.base_T_tt = out.instrument.base_T_tt;
+    const auto joints = out.joint_positions();
+    std::copy(joints.begin(), joints.end(), measured.joint_positions.begin());
+    measured.jaw = out.jaw;
+    link_.publish_measured(arm, measured);
+    ++measured_published_;
+  }
+  const teleop::RobotOperatingState state = simulator_.operating_state();
+  if (!state_published_once_ || state != last_published_state_ || t >= next_state_publication_) {
+    state_report_.stamp = stamp;
+    state_report_.state = state;
+    state_report_.state_text = teleop::to_string(state);
+    link_.publish_operating_state(state_report_);
+    ++state_published_;
+    state_published_once_ = true;
+    last_published_state_ = state;
+    next_state_publication_ = t + kOperatingStatePeriod;
+  }
+}
+
+void SimLoop::hand_over_events() {
+  for (teleop::Event& event : simulator_.take_events()) unsent_events_.push_back(std::move(event));
+  if (unsent_events_.empty()) return;
+  const std::unique_lock lock(events_mutex_, std::try_to_lock);
+  if (!lock.owns_lock()) return;  // the reader holds it: next cycle
+  for (teleop::Event& event : unsent_events_) events_.push_back(std::move(event));
+  unsent_events_.clear();
+}
+
+void SimLoop::run_cycle(const teleop::CycleTiming& timing) {
+  take_commands();
+  simulator_.step(timing.started);
+  publish(timing.started);
+  scene_.offer(simulator_.scene());
+  hand_over_events();
+}
+
+}  // namespace lapsurgie::app

@@ -1,0 +1,126 @@
+#include "sim_options.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+namespace lapsurgie::app {
+namespace {
+
+constexpr std::string_view kUsage =
+    "usage: lapsurgie-sim [options]\n"
+    "The patient side without a robot: two arms that follow /lapsurgie/<arm>/servo_cp with a\n"
+    "first-order lag and speed limits, hold on command timeout, carry the instruments through\n"
+    "the trainer box's ports (tip pose from the instrument's forward map) and publish their\n"
+    "measured state over DDS exactly as the humanoid bridge does (interfaces.md).\n"
+    "\n"
+    "  --domain N               DDS domain id, 0-232 (default 0)\n"
+    "  --trainer FILE           trainer box (default: the shipped trainer-box.json, compiled in)\n"
+    "  --profile FILE           instrument profile of both arms (default: the shipped ArtiSential)\n"
+    "  --rate HZ                measured-state rate, 10-2000 Hz (default 500)\n"
+    "  --tau S                  first-order lag time constant, 0-1 s (default 0.030)\n"
+    "  --command-timeout S      hold when no servo_cp for this long, (0, 1] s (default 0.050)\n"
+    "  --max-speed M_S          wrist linear speed limit, (0, 2] m/s (default 0.25)\n"
+    "  --max-angular-speed RAD_S  wrist angular speed limit, (0, 20] rad/s (default 4)\n"
+    "  --start-disabled         report operating_state DISABLED and follow nothing\n"
+    "  --run-for SECONDS        stop after this long (default: until SIGINT/SIGTERM)\n"
+    "  --report FILE            write a JSON report at exit: commands received/refused per arm\n"
+    "                           (first refusal messages), hold episodes, measured samples\n"
+    "                           published, servo_cp latency p50/p99/max (reception wall time -\n"
+    "                           header stamp), wrist tracking error vs the last command, final\n"
+    "                           tip poses, theta1/theta2 ranges, loop timing\n"
+    "  --quiet                  no event lines on stderr (errors are still printed)\n"
+    "  --version                print versions and exit\n"
+    "  --help                   this text\n"
+    "\n"
+    "Publishes per arm measured_cp (wrist), tool/measured_cp (simulated tip), measured_js\n"
+    "(joints theta1, theta2 [rad], insertion [m], jaw [rad]: the instrument chain's coordinates)\n"
+    "and jaw/measured_js at --rate; /lapsurgie/robot/operating_state at 10 Hz and on change.\n"
+    "One line per event on stderr (start, hold, resume, refused command, impossible pose, stop).\n"
+    "SIGINT/SIGTERM: stop, publish operating_state DISABLED once, write the report, exit 0.\n";
+
+// The value of a numeric option within [low, high] (open ends where asked).
+Expected<double> number(std::string_view option, const char* text, double low, double high,
+                        bool low_open, bool high_open) {
+  errno = 0;
+  char* end = nullptr;
+  const double value = std::strtod(text, &end);
+  const bool parsed = end != text && *end == '\0' && errno == 0 && std::isfinite(value);
+  const bool inside = parsed && (low_open ? value > low : value >= low) &&
+                      (high_open ? value < high : value <= high);
+  if (inside) return value;
+  std::ostringstream message;
+  message << option << ": must be a number in " << (low_open ? "(" : "[") << low << ", " << high
+          << (high_open ? ")" : "]") << " (got '" << text << "')";
+  return Error{message.str()};
+}
+
+}  // namespace
+
+std::string_view sim_usage() { return kUsage; }
+
+Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
+  SimCommand command;
+  SimOptions& o = command.options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      command.action = SimCommand::Action::help;
+      return command;
+    }
+    if (arg == "--version") {
+      command.action = SimCommand::Action::version;
+      return command;
+    }
+    if (arg == "--start-disabled") {
+      o.start_disabled = true;
+      continue;
+    }
+    if (arg == "--quiet") {
+      o.quiet = true;
+      continue;
+    }
+    const bool takes_value = arg == "--domain" || arg == "--trainer" || arg == "--profile" ||
+                             arg == "--rate" || arg == "--tau" || arg == "--command-timeout" ||
+                             arg == "--max-speed" || arg == "--max-angular-speed" ||
+                             arg == "--run-for" || arg == "--report";
+    if (!takes_value) return Error{"unexpected argument '" + std::string(arg) + "'"};
+    if (i + 1 >= argc) return Error{std::string(arg) + ": needs a value"};
+    const char* value = argv[++i];
+    Expected<double> parsed = 0.0;
+    if (arg == "--trainer") {
+      o.trainer_file = value;
+    } else if (arg == "--profile") {
+      o.profile_file = value;
+    } else if (arg == "--report") {
+      o.report_file = value;
+    } else if (arg == "--domain") {
+      parsed = number(arg, value, 0.0, 232.0, false, false);
+      if (parsed && std::floor(*parsed) != *parsed) parsed = Error{"--domain: must be an integer"};
+      if (parsed) o.domain = static_cast<int>(*parsed);
+    } else if (arg == "--rate") {
+      parsed = number(arg, value, 10.0, 2000.0, false, false);
+      if (parsed) o.rate = *parsed;
+    } else if (arg == "--tau") {
+      parsed = number(arg, value, 0.0, 1.0, false, false);
+      if (parsed) o.follower.tau = *parsed;
+    } else if (arg == "--command-timeout") {
+      parsed = number(arg, value, 0.0, 1.0, true, false);
+      if (parsed) o.follower.command_timeout = *parsed;
+    } else if (arg == "--max-speed") {
+      parsed = number(arg, value, 0.0, 2.0, true, false);
+      if (parsed) o.follower.max_linear_speed = *parsed;
+    } else if (arg == "--max-angular-speed") {
+      parsed = number(arg, value, 0.0, 20.0, true, false);
+      if (parsed) o.follower.max_angular_speed = *parsed;
+    } else if (arg == "--run-for") {
+      parsed = number(arg, value, 0.0, 1e7, true, false);
+      if (parsed) o.run_for = *parsed;
+    }
+    if (!parsed) return parsed.error();
+  }
+  return command;
+}
+
+}  // namespace lapsurgie::app

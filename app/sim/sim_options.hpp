@@ -1,0 +1,38 @@
+#pragma once
+// lapsurgie-sim's command line: what the simulator runs with (SI units).
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "lapsurgie/common/expected.hpp"
+#include "lapsurgie/sim/arm_follower.hpp"
+
+namespace lapsurgie::app {
+
+struct SimOptions {
+  int domain = 0;
+  std::optional<std::string> trainer_file;  ///< none: the shipped trainer box
+  std::optional<std::string> profile_file;  ///< none: the shipped ArtiSential profile
+  double rate = 500.0;                      ///< Hz of the measured loop
+  sim::FollowerLimits follower;             ///< τ, speeds, command timeout
+  bool start_disabled = false;
+  std::optional<double> run_for;            ///< s; none: until SIGINT/SIGTERM
+  std::optional<std::string> report_file;
+  bool quiet = false;
+};
+
+/// The --help text.
+std::string_view sim_usage();
+
+/// What the command line asks for.
+struct SimCommand {
+  enum class Action { run, help, version } action = Action::run;
+  SimOptions options;
+};
+
+/// Parses argv; refuses unknown arguments, missing values and values out of
+/// range with a message naming the option and the rule.
+Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv);
+
+}  // namespace lapsurgie::app

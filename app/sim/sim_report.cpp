@@ -1,0 +1,111 @@
+#include "sim_report.hpp"
+
+#include <fstream>
+
+#include "lapsurgie/io/pose_json.hpp"
+
+namespace lapsurgie::app {
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json range_json(const sim::Range& range) {
+  if (range.empty()) return nullptr;
+  return ordered_json::array({range.min, range.max});
+}
+
+ordered_json error_json(const sim::ErrorSummary& error) {
+  return {{"mean", error.mean()}, {"max", error.max}};
+}
+
+ordered_json latency_json(const teleop::LatencyHistogram& histogram) {
+  return {{"count", histogram.count()},
+          {"p50", histogram.quantile(0.5)},
+          {"p99", histogram.quantile(0.99)},
+          {"max", histogram.max()}};
+}
+
+ordered_json arm_json(const sim::SimulatedArm& arm) {
+  const sim::ArmStatistics& s = arm.statistics();
+  const sim::ArmOutput& out = arm.output();
+  ordered_json latency = latency_json(s.servo_latency);
+  latency["stamp_after_reception"] = s.stale_stamps;
+  return {
+      {"commands_received", s.commands_received},
+      {"commands_refused", s.commands_refused},
+      {"jaw_commands_received", s.jaw_received},
+      {"jaw_commands_refused", s.jaw_refused},
+      {"first_refusals", s.first_refusals},
+      {"hold_episodes", s.hold_episodes},
+      {"impossible_pose_episodes", s.blocked_episodes},
+      {"impossible_pose_steps", s.blocked_steps},
+      {"beyond_angle_limit_steps", s.beyond_limit_steps},
+      {"servo_cp_latency_s", latency},
+      {"max_resume_offset_m", s.max_resume_offset},
+      {"max_command_offset_m", s.max_command_offset},
+      {"tracking_error",
+       {{"samples", s.tracking_position.count},
+        {"position_m", error_json(s.tracking_position)},
+        {"rotation_rad", error_json(s.tracking_rotation)}}},
+      {"theta1_range_rad", range_json(s.theta1)},
+      {"theta2_range_rad", range_json(s.theta2)},
+      {"insertion_range_m", range_json(s.insertion)},
+      {"final_tip", io::pose_to_json(out.instrument.base_T_tt)},
+      {"final_wrist", io::pose_to_json(out.instrument.base_T_ee)},
+      {"final_jaw_rad", out.jaw},
+      {"final_theta1_rad", out.instrument.theta1},
+      {"final_theta2_rad", out.instrument.theta2},
+      {"final_insertion_m", out.instrument.insertion},
+      {"holding_at_exit", out.holding},
+  };
+}
+
+}  // namespace
+
+ordered_json make_sim_report(const sim::PatientSimulator& simulator, const RunSummary& run) {
+  const SimOptions& o = *run.options;
+  ordered_json report;
+  report["settings"] = {{"domain", o.domain},
+                        {"trainer", run.trainer_source},
+                        {"profile", run.profile_source},
+                        {"rate_hz", o.rate},
+                        {"tau_s", o.follower.tau},
+                        {"command_timeout_s", o.follower.command_timeout},
+                        {"max_speed_m_s", o.follower.max_linear_speed},
+                        {"max_angular_speed_rad_s", o.follower.max_angular_speed},
+                        {"start_disabled", o.start_disabled},
+                        {"joint_names", {"theta1", "theta2", "insertion", "jaw"}}};
+  report["duration_s"] = run.duration;
+  report["stop_reason"] = run.stop_reason;
+  const teleop::LoopStatistics& loop = *run.loop;
+  report["loop"] = {{"cycles", loop.cycles},
+                    {"missed_deadlines", loop.missed_deadlines},
+                    {"realtime_scheduling", run.realtime},
+                    {"lateness_s", latency_json(loop.lateness)},
+                    {"compute_s", latency_json(loop.compute)}};
+  report["measured_samples_published"] = run.measured_published;
+  report["operating_state_published"] = run.operating_state_published;
+  report["final_operating_state"] = teleop::to_string(simulator.operating_state());
+  report["link"] = {{"servo_cp_received", run.link_servo_received},
+                    {"matched_command_writers", run.matched_command_writers},
+                    {"matched_measured_readers", run.matched_measured_readers},
+                    {"messages_rejected", run.link_rejected},
+                    {"mailbox_dropped", run.mailbox_dropped}};
+  ordered_json arms;
+  for (teleop::Arm arm : teleop::kArms) {
+    arms[std::string(teleop::to_string(arm))] = arm_json(simulator.arm(arm));
+  }
+  report["arms"] = std::move(arms);
+  return report;
+}
+
+Expected<bool> write_sim_report(const ordered_json& report, const std::filesystem::path& file) {
+  std::ofstream stream(file);
+  if (!stream) return Error{file.string() + ": cannot be opened for writing"};
+  stream << report.dump(2) << '\n';
+  stream.close();
+  if (!stream) return Error{file.string() + ": could not be written"};
+  return true;
+}
+
+}  // namespace lapsurgie::app

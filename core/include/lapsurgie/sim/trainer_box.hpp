@@ -1,0 +1,70 @@
+#pragma once
+// The simulator's scene: a laparoscopy trainer box with its ports, pegs and
+// rings, the endoscope pose and each arm's neutral tool-tip pose, in the
+// humanoid's base frame, metres (schema: resources/trainer/README.md). The
+// shipped box (resources/trainer/trainer-box.json) is compiled in and
+// matches the default console configuration.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lapsurgie/common/expected.hpp"
+#include "lapsurgie/teleop/types.hpp"
+
+namespace lapsurgie::sim {
+
+/// A vertical peg standing on the floor of the box.
+struct Peg {
+  Eigen::Vector3d base_p_foot = Eigen::Vector3d::Zero();  ///< centre of its foot, m
+  double height = 0.0;                                     ///< m, along base +z
+  double diameter = 0.0;                                   ///< m
+};
+
+/// A flat ring (annulus with a thickness), e.g. lying around a peg.
+struct Ring {
+  Eigen::Vector3d base_p_center = Eigen::Vector3d::Zero();  ///< m
+  Eigen::Vector3d base_axis = Eigen::Vector3d::UnitZ();      ///< unit normal of its plane
+  double inner_diameter = 0.0;                               ///< m
+  double outer_diameter = 0.0;                               ///< m, > inner_diameter
+  double thickness = 0.0;                                    ///< m, along the axis
+};
+
+struct TrainerBox {
+  std::string source;  ///< file it came from (or the shipped name), for messages
+  std::string note;
+  Eigen::Vector3d base_p_top_center = Eigen::Vector3d::Zero();  ///< centre of the lid, m
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< x depth, y width, z height, m; floor below the lid
+  std::array<Eigen::Vector3d, 2> base_p_port{};    ///< instrument ports (RCM), by teleop::index_of(arm)
+  Eigen::Vector3d base_p_camera_port = Eigen::Vector3d::Zero();
+  std::vector<Peg> pegs;
+  std::vector<Ring> rings;
+  Eigen::Isometry3d base_T_cam = Eigen::Isometry3d::Identity();  ///< endoscope optical frame (OpenCV)
+  std::array<Eigen::Isometry3d, 2> base_T_tt_neutral{Eigen::Isometry3d::Identity(),
+                                                     Eigen::Isometry3d::Identity()};
+
+  [[nodiscard]] const Eigen::Vector3d& port(teleop::Arm arm) const {
+    return base_p_port[teleop::index_of(arm)];
+  }
+  [[nodiscard]] const Eigen::Isometry3d& neutral_tip(teleop::Arm arm) const {
+    return base_T_tt_neutral[teleop::index_of(arm)];
+  }
+  /// z of the box floor: the lid minus the height.
+  [[nodiscard]] double floor_z() const { return base_p_top_center.z() - size.z(); }
+};
+
+/// Parses a trainer-box document. `source` names the file in messages:
+/// "<source>: key 'pegs[1].height': must be a positive number in m (got -0.04)".
+/// Every key is required except "note"; unknown keys are refused.
+Expected<TrainerBox> parse_trainer_box(std::string_view json_text, std::string_view source);
+
+/// Reads and parses a trainer-box file.
+Expected<TrainerBox> load_trainer_box(const std::filesystem::path& file);
+
+/// The shipped trainer box (compiled in from resources/trainer/trainer-box.json).
+const TrainerBox& shipped_trainer_box();
+
+}  // namespace lapsurgie::sim

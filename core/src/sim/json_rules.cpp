@@ -1,0 +1,153 @@
+#include "json_rules.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "lapsurgie/math/validation.hpp"
+
+namespace lapsurgie::sim::detail {
+
+using nlohmann::json;
+
+// Built by appending: GCC 12 at -O3 reports a false -Wrestrict for "'" + string.
+void refuse(const std::string& path, const std::string& rule) {
+  std::string text("key '");
+  text.append(path);
+  text.append("': ");
+  text.append(rule);
+  throw Refusal(text);
+}
+
+std::string join(const std::string& path, std::string_view key) {
+  std::string joined = path;
+  if (!joined.empty()) joined.push_back('.');
+  joined.append(key);
+  return joined;
+}
+
+std::string element(const std::string& path, std::size_t index) {
+  std::string text = path;
+  text.push_back('[');
+  text.append(std::to_string(index));
+  text.push_back(']');
+  return text;
+}
+
+std::string describe(double value) {
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+void check_object(const json& value, const std::string& path,
+                  std::initializer_list<const char*> required,
+                  std::initializer_list<const char*> optional) {
+  std::string allowed;
+  for (const char* key : required) allowed += (allowed.empty() ? "" : ", ") + std::string(key);
+  for (const char* key : optional) allowed += (allowed.empty() ? "" : ", ") + std::string(key);
+  if (!value.is_object()) {
+    if (path.empty()) throw Refusal("the document must be a JSON object");
+    refuse(path, std::string("must be an object with keys ") + allowed + " (got " +
+                     value.type_name() + ")");
+  }
+  for (const auto& item : value.items()) {
+    bool known = false;
+    for (const char* key : required) known = known || item.key() == key;
+    for (const char* key : optional) known = known || item.key() == key;
+    if (!known) refuse(join(path, item.key()), "unknown key (allowed: " + allowed + ")");
+  }
+  for (const char* key : required) {
+    if (!value.contains(key)) refuse(join(path, key), "missing (every key is required)");
+  }
+}
+
+double positive_number(const json& object, const std::string& path, const char* key,
+                       const char* unit) {
+  const json& value = object.at(key);
+  if (!value.is_number()) {
+    refuse(join(path, key), std::string("must be a number in ") + unit + " (got " +
+                                value.type_name() + ")");
+  }
+  const double number = value.get<double>();
+  if (!(std::isfinite(number) && number > 0.0)) {
+    refuse(join(path, key), std::string("must be a positive number in ") + unit + " (got " +
+                                describe(number) + ")");
+  }
+  return number;
+}
+
+namespace {
+
+template <int N>
+Eigen::Matrix<double, N, 1> numbers(const json& object, const std::string& path, const char* key,
+                                    const std::string& rule) {
+  const json& value = object.at(key);
+  if (!value.is_array() || value.size() != static_cast<std::size_t>(N)) refuse(join(path, key), rule);
+  Eigen::Matrix<double, N, 1> out;
+  for (int i = 0; i < N; ++i) {
+    const json& item = value[static_cast<std::size_t>(i)];
+    if (!item.is_number()) refuse(join(path, key), rule);
+    out[i] = item.get<double>();
+    if (!std::isfinite(out[i])) refuse(join(path, key), rule);
+  }
+  return out;
+}
+
+}  // namespace
+
+Eigen::Vector3d point(const json& object, const std::string& path, const char* key) {
+  return numbers<3>(object, path, key, "must be an array of 3 finite numbers in m");
+}
+
+Eigen::Vector3d positive_size(const json& object, const std::string& path, const char* key) {
+  const Eigen::Vector3d size =
+      numbers<3>(object, path, key, "must be an array of 3 positive numbers in m");
+  if (!(size.minCoeff() > 0.0)) {
+    refuse(join(path, key), "must be an array of 3 positive numbers in m (got [" +
+                                describe(size.x()) + ", " + describe(size.y()) + ", " +
+                                describe(size.z()) + "])");
+  }
+  return size;
+}
+
+Eigen::Vector3d direction(const json& object, const std::string& path, const char* key) {
+  const Eigen::Vector3d axis =
+      numbers<3>(object, path, key, "must be an array of 3 finite numbers, not all zero");
+  // A tolerance, not exact zero: normalising a vector of denormals is noise.
+  if (!(axis.norm() > 1e-9)) refuse(join(path, key), "must be a direction: not all zero");
+  return axis.normalized();
+}
+
+Eigen::Isometry3d pose(const json& object, const std::string& path, const char* key) {
+  const std::string here = join(path, key);
+  check_object(object.at(key), here, {"p", "q"});
+  const Eigen::Vector3d p = point(object.at(key), here, "p");
+  const Eigen::Vector4d q =
+      numbers<4>(object.at(key), here, "q", "must be an array of 4 finite numbers [x, y, z, w]");
+  if (!(std::abs(q.norm() - 1.0) <= math::kUnitQuaternionTolerance)) {
+    refuse(join(here, "q"), "must be a unit quaternion [x, y, z, w], |q| within " +
+                                describe(math::kUnitQuaternionTolerance) + " of 1 (got |q| = " +
+                                describe(q.norm()) + ")");
+  }
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.translation() = p;
+  out.linear() = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
+  return out;
+}
+
+const json& array(const json& object, const std::string& path, const char* key) {
+  const json& value = object.at(key);
+  if (!value.is_array()) {
+    refuse(join(path, key), std::string("must be an array (got ") + value.type_name() + ")");
+  }
+  return value;
+}
+
+void optional_string(const json& object, const std::string& path, const char* key) {
+  if (object.contains(key) && !object.at(key).is_string()) {
+    refuse(join(path, key), "must be a string");
+  }
+}
+
+}  // namespace lapsurgie::sim::detail

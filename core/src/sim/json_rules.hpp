@@ -1,0 +1,62 @@
+#pragma once
+// The rules of a human-edited JSON document, the way the console
+// configuration states them (resources/config/README.md): every key required
+// unless optional, unknown keys refused, every value checked; a refusal names
+// the dotted key and the rule. The loader catches Refusal and prefixes the
+// file name. Private to core/src/sim.
+
+#include <Eigen/Geometry>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace lapsurgie::sim::detail {
+
+/// "key '<dotted path>': <rule> (got <value>)".
+class Refusal : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+[[noreturn]] void refuse(const std::string& path, const std::string& rule);
+
+/// "a.b" + "c" → "a.b.c"; "" + "c" → "c".
+std::string join(const std::string& path, std::string_view key);
+/// "pegs" + 2 → "pegs[2]".
+std::string element(const std::string& path, std::size_t index);
+
+/// Numbers as they appear in messages (10 significant digits).
+std::string describe(double value);
+
+/// An object whose keys are exactly `required` (plus any of `optional`).
+void check_object(const nlohmann::json& value, const std::string& path,
+                  std::initializer_list<const char*> required,
+                  std::initializer_list<const char*> optional = {});
+
+/// A finite number > 0, in `unit` (named in the message).
+double positive_number(const nlohmann::json& object, const std::string& path, const char* key,
+                       const char* unit);
+
+/// [x, y, z], finite, metres.
+Eigen::Vector3d point(const nlohmann::json& object, const std::string& path, const char* key);
+
+/// [x, y, z], finite, every component > 0, metres.
+Eigen::Vector3d positive_size(const nlohmann::json& object, const std::string& path,
+                              const char* key);
+
+/// [x, y, z], finite and not zero; returned normalised.
+Eigen::Vector3d direction(const nlohmann::json& object, const std::string& path, const char* key);
+
+/// {"p": [x, y, z], "q": [x, y, z, w]}, q unit within 1e-6 (then normalised).
+Eigen::Isometry3d pose(const nlohmann::json& object, const std::string& path, const char* key);
+
+/// A JSON array (any length, elements checked by the caller).
+const nlohmann::json& array(const nlohmann::json& object, const std::string& path,
+                            const char* key);
+
+/// An optional free-text string.
+void optional_string(const nlohmann::json& object, const std::string& path, const char* key);
+
+}  // namespace lapsurgie::sim::detail

@@ -1,0 +1,115 @@
+#include "lapsurgie/sim/trainer_box.hpp"
+
+#include <stdexcept>
+
+#include "json_rules.hpp"
+#include "lapsurgie/io/json_document.hpp"
+#include "lapsurgie/io/text_file.hpp"
+#include "lapsurgie/sim/shipped_trainer_box.hpp"
+
+namespace lapsurgie::sim {
+namespace {
+
+using detail::check_object;
+using detail::describe;
+using detail::element;
+using detail::join;
+using nlohmann::json;
+
+std::vector<Peg> read_pegs(const json& document) {
+  std::vector<Peg> pegs;
+  const json& items = detail::array(document, "", "pegs");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string path = element("pegs", i);
+    check_object(items[i], path, {"base", "height", "diameter"});
+    Peg peg;
+    peg.base_p_foot = detail::point(items[i], path, "base");
+    peg.height = detail::positive_number(items[i], path, "height", "m");
+    peg.diameter = detail::positive_number(items[i], path, "diameter", "m");
+    pegs.push_back(peg);
+  }
+  return pegs;
+}
+
+std::vector<Ring> read_rings(const json& document) {
+  std::vector<Ring> rings;
+  const json& items = detail::array(document, "", "rings");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string path = element("rings", i);
+    check_object(items[i], path,
+                 {"center", "axis", "inner_diameter", "outer_diameter", "thickness"});
+    Ring ring;
+    ring.base_p_center = detail::point(items[i], path, "center");
+    ring.base_axis = detail::direction(items[i], path, "axis");
+    ring.inner_diameter = detail::positive_number(items[i], path, "inner_diameter", "m");
+    ring.outer_diameter = detail::positive_number(items[i], path, "outer_diameter", "m");
+    if (!(ring.outer_diameter > ring.inner_diameter)) {
+      detail::refuse(join(path, "outer_diameter"),
+                     "must be larger than inner_diameter (" + describe(ring.inner_diameter) +
+                         " m) (got " + describe(ring.outer_diameter) + ")");
+    }
+    ring.thickness = detail::positive_number(items[i], path, "thickness", "m");
+    rings.push_back(ring);
+  }
+  return rings;
+}
+
+TrainerBox box_from_json(const json& document) {
+  check_object(document, "", {"box", "ports", "pegs", "rings", "base_T_cam", "neutral_tips"},
+               {"note"});
+  TrainerBox out;
+  detail::optional_string(document, "", "note");
+  if (document.contains("note")) out.note = document.at("note").get<std::string>();
+
+  check_object(document.at("box"), "box", {"top_center", "size"});
+  out.base_p_top_center = detail::point(document.at("box"), "box", "top_center");
+  out.size = detail::positive_size(document.at("box"), "box", "size");
+
+  const json& ports = document.at("ports");
+  check_object(ports, "ports", {"left", "right", "camera"});
+  const json& tips = document.at("neutral_tips");
+  check_object(tips, "neutral_tips", {"left", "right"});
+  for (teleop::Arm arm : teleop::kArms) {
+    const std::string name(teleop::to_string(arm));
+    out.base_p_port[teleop::index_of(arm)] = detail::point(ports, "ports", name.c_str());
+    out.base_T_tt_neutral[teleop::index_of(arm)] =
+        detail::pose(tips, "neutral_tips", name.c_str());
+  }
+  out.base_p_camera_port = detail::point(ports, "ports", "camera");
+  out.pegs = read_pegs(document);
+  out.rings = read_rings(document);
+  out.base_T_cam = detail::pose(document, "", "base_T_cam");
+  return out;
+}
+
+}  // namespace
+
+Expected<TrainerBox> parse_trainer_box(std::string_view json_text, std::string_view source) {
+  const auto parsed = io::parse_json_document(json_text, source);
+  if (!parsed) return parsed.error();
+  try {
+    TrainerBox box = box_from_json(parsed.value());
+    box.source = std::string(source);
+    return box;
+  } catch (const std::exception& error) {
+    return Error{std::string(source) + ": " + error.what()};
+  }
+}
+
+Expected<TrainerBox> load_trainer_box(const std::filesystem::path& file) {
+  const auto text = io::read_text_file(file);
+  if (!text) return text.error();
+  return parse_trainer_box(*text, file.string());
+}
+
+const TrainerBox& shipped_trainer_box() {
+  // The shipped file is checked by the tests; failing here is a build defect.
+  static const TrainerBox box = [] {
+    auto parsed = parse_trainer_box(shipped_trainer_box_json(), shipped_trainer_box_name());
+    if (!parsed) throw std::logic_error(parsed.error().message);
+    return parsed.value();
+  }();
+  return box;
+}
+
+}  // namespace lapsurgie::sim

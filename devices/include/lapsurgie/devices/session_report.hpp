@@ -1,0 +1,57 @@
+#pragma once
+// What a teleoperation session did, for the headless console's --report
+// (JSON) and the GUI's link panel: cycles, commands, deadlines, lateness and
+// end-to-end latency percentiles, states visited, tracking error, events.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lapsurgie/devices/dds/robot_link.hpp"
+#include "lapsurgie/teleop/fixed_rate_loop.hpp"
+#include "lapsurgie/teleop/latency_histogram.hpp"
+#include "lapsurgie/teleop/types.hpp"
+
+namespace lapsurgie::devices {
+
+/// Per-arm observations of the loop thread (no allocation per cycle).
+struct ArmObservations {
+  std::uint64_t published = 0;        ///< cycles with a command out
+  std::uint64_t fresh = 0;            ///< of which this cycle's solution
+  std::uint64_t limited = 0;          ///< inverse mapping limited
+  std::uint64_t speed_clamped = 0;
+  std::array<std::uint64_t, 5> cycles_in_state{};  ///< by teleop::ArmState
+  std::array<double, 5> first_time_in_state{-1, -1, -1, -1, -1};  ///< s since start, −1 never
+  /// Master stamp → command publication (system clock), fresh commands only.
+  teleop::LatencyHistogram end_to_end;
+  double tracking_position_max = 0.0;  ///< m
+  double tracking_position_sum = 0.0;
+  std::uint64_t tracking_samples = 0;
+  double tracking_orientation_max = 0.0;  ///< rad
+  double max_theta = 0.0;                 ///< rad, largest |θ1|, |θ2| published
+};
+
+struct LoopObservations {
+  double started = 0.0;  ///< loop clock, first cycle
+  std::array<ArmObservations, 2> arms;
+};
+
+struct SessionReport {
+  double loop_rate = 0.0;
+  bool realtime = false;
+  std::string master;
+  int dds_domain = 0;
+  teleop::LoopStatistics loop;
+  LoopObservations observations;
+  dds::RobotLinkStatistics link;
+  std::uint64_t master_samples = 0;
+  std::uint64_t deadline_missed = 0;
+  std::vector<std::string> rejected;
+  std::vector<teleop::Event> events;
+};
+
+/// The report as JSON text (SI units; latencies in s).
+std::string to_json(const SessionReport& report);
+
+}  // namespace lapsurgie::devices

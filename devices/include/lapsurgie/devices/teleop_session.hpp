@@ -1,0 +1,89 @@
+#pragma once
+// The console's teleoperation session: the loop thread (core) wired to the
+// DDS robot link and a master input. The headless console runs it as is and
+// the GUI reuses it unchanged: the GUI reads telemetry and events and
+// forwards operator actions; it never runs the loop or decides what goes
+// out (the supervisor does).
+//
+// Threads: the loop thread publishes commands; DDS and master threads post
+// inputs; the owner's thread calls poll() periodically (≥ 20 Hz) for events
+// and the engage policy.
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "lapsurgie/devices/dds/dds_settings.hpp"
+#include "lapsurgie/devices/dds/robot_link.hpp"
+#include "lapsurgie/devices/master_input.hpp"
+#include "lapsurgie/devices/session_report.hpp"
+#include "lapsurgie/teleop/loop_clock.hpp"
+#include "lapsurgie/teleop/teleop_loop_thread.hpp"
+
+namespace lapsurgie::devices {
+
+struct SessionOptions {
+  teleop::TeleopConfig config;
+  dds::DdsSettings dds;
+  /// Request engage for an arm each time it becomes ready (the headless
+  /// console's operator). The supervisor still decides when it engages.
+  bool auto_engage = false;
+  double console_state_rate_hz = 50.0;
+  double spin_margin = 0.0;  ///< s, see teleop::MonotonicClock
+};
+
+class TeleopSession {
+ public:
+  /// Creates the robot link; the master input is owned from now on.
+  static Expected<std::unique_ptr<TeleopSession>> create(SessionOptions options,
+                                                         std::unique_ptr<MasterInput> master);
+  ~TeleopSession();
+  TeleopSession(const TeleopSession&) = delete;
+  TeleopSession& operator=(const TeleopSession&) = delete;
+
+  Expected<bool> start();
+  /// Stops the master, the loop and the link; the report is final afterwards.
+  void stop();
+
+  // ---- operator actions (any thread) ------------------------------------------
+  void request_engage(teleop::Arm arm, bool engage);
+  void acknowledge();
+
+  /// Owner's thread: hands over the loop's events (also kept for the report)
+  /// and applies the engage policy. `on_event` sees each event once.
+  void poll(const std::function<void(const teleop::Event&)>& on_event = {});
+
+  [[nodiscard]] const teleop::TeleopLoopThread::Telemetry& telemetry() const;
+  [[nodiscard]] const MasterInput& master() const { return *master_; }
+  [[nodiscard]] dds::RobotLinkStatistics link_statistics() const { return link_->statistics(); }
+  [[nodiscard]] const SessionOptions& options() const { return options_; }
+  /// After stop(): everything the headless report says.
+  [[nodiscard]] SessionReport report() const;
+
+ private:
+  TeleopSession(SessionOptions options, std::unique_ptr<MasterInput> master);
+  void on_cycle(const teleop::CycleResult& result);  ///< loop thread
+  void apply_engage_policy();
+
+  SessionOptions options_;
+  std::unique_ptr<MasterInput> master_;
+  std::unique_ptr<dds::RobotLink> link_;
+  teleop::MonotonicClock clock_;
+  std::unique_ptr<teleop::TeleopLoopThread> loop_;
+  LoopObservations observations_;  ///< written by the loop thread only, read after stop
+  std::vector<teleop::Event> events_;
+  std::array<bool, 2> engage_requested_in_ready_{false, false};
+  std::atomic<std::uint64_t> master_samples_{0};
+  std::atomic<std::uint64_t> deadline_missed_{0};
+  std::mutex rejected_mutex_;
+  std::vector<std::string> rejected_;  ///< first few rejected messages, for the report
+  std::uint64_t cycles_since_state_ = 0;
+  bool started_ = false;
+  bool stopped_ = false;
+};
+
+}  // namespace lapsurgie::devices

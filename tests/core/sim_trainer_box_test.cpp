@@ -1,0 +1,193 @@
+// Trainer box (the simulator's scene): the shipped file, its compiled-in
+// copy, its agreement with the default console configuration, and the
+// refusals of bad files (naming the file, the key and the rule).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "lapsurgie/kinematics/inverse_map.hpp"
+#include "lapsurgie/sim/shipped_trainer_box.hpp"
+#include "lapsurgie/sim/trainer_box.hpp"
+#include "lapsurgie/teleop/config_file.hpp"
+
+namespace lapsurgie::sim {
+namespace {
+
+using nlohmann::json;
+using teleop::Arm;
+namespace fs = std::filesystem;
+
+fs::path trainer_box_file() {
+  return fs::path(LAPSURGIE_SHIPPED_PROFILE_FILE).parent_path().parent_path() / "trainer" /
+         "trainer-box.json";
+}
+
+json reference_document() {
+  std::ifstream stream(trainer_box_file());
+  EXPECT_TRUE(stream) << trainer_box_file();
+  return json::parse(stream);
+}
+
+// The refusal message of a document; it must start with the file name.
+std::string refusal(const json& document) {
+  const auto parsed = parse_trainer_box(document.dump(), "bad.json");
+  EXPECT_FALSE(parsed.has_value()) << document.dump();
+  if (parsed) return {};
+  EXPECT_EQ(parsed.error().message.rfind("bad.json: ", 0), 0u) << parsed.error().message;
+  return parsed.error().message;
+}
+
+TEST(TrainerBox, ShippedFileLoadsWithItsGeometry) {
+  const auto loaded = load_trainer_box(trainer_box_file());
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  const TrainerBox& box = loaded.value();
+  EXPECT_EQ(box.source, trainer_box_file().string());
+  EXPECT_EQ(box.base_p_top_center, Eigen::Vector3d(0.35, 0.0, -0.10));
+  EXPECT_EQ(box.size, Eigen::Vector3d(0.30, 0.30, 0.20));
+  EXPECT_NEAR(box.floor_z(), -0.30, 1e-15);
+  EXPECT_EQ(box.port(Arm::left), Eigen::Vector3d(0.35, 0.06, -0.10));
+  EXPECT_EQ(box.port(Arm::right), Eigen::Vector3d(0.35, -0.06, -0.10));
+  EXPECT_EQ(box.base_p_camera_port, Eigen::Vector3d(0.35, 0.0, -0.10));
+  ASSERT_EQ(box.pegs.size(), 4u);
+  ASSERT_EQ(box.rings.size(), 2u);
+  for (const Peg& peg : box.pegs) {
+    EXPECT_NEAR(peg.base_p_foot.z(), box.floor_z(), 1e-15) << "pegs stand on the floor";
+    EXPECT_DOUBLE_EQ(peg.height, 0.04);
+    EXPECT_DOUBLE_EQ(peg.diameter, 0.006);
+  }
+  for (const Ring& ring : box.rings) {
+    EXPECT_EQ(ring.base_axis, Eigen::Vector3d::UnitZ());
+    EXPECT_LT(ring.inner_diameter, ring.outer_diameter);
+  }
+  EXPECT_FALSE(box.note.empty());
+}
+
+TEST(TrainerBox, CompiledInCopyEqualsTheResourceFile) {
+  std::ifstream stream(trainer_box_file());
+  const std::string text((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(shipped_trainer_box_json(), text);
+  EXPECT_EQ(shipped_trainer_box_name(), "trainer-box.json");
+  const TrainerBox& shipped = shipped_trainer_box();
+  const TrainerBox loaded = load_trainer_box(trainer_box_file()).value();
+  EXPECT_EQ(shipped.base_p_port, loaded.base_p_port);
+  EXPECT_TRUE(shipped.base_T_cam.isApprox(loaded.base_T_cam, 0.0));
+}
+
+TEST(TrainerBox, ShippedBoxMatchesTheDefaultConsoleConfiguration) {
+  const TrainerBox& box = shipped_trainer_box();
+  const teleop::TeleopConfig& config = teleop::default_config();
+  EXPECT_TRUE(box.base_T_cam.isApprox(config.base_T_cam, 1e-15));
+  for (Arm arm : teleop::kArms) {
+    EXPECT_EQ(box.port(arm), config.arm(arm).base_p_rcm) << teleop::to_string(arm);
+    EXPECT_TRUE(box.neutral_tip(arm).isApprox(config.arm(arm).base_T_tt_neutral, 1e-15))
+        << teleop::to_string(arm);
+  }
+}
+
+TEST(TrainerBox, NeutralTipsAreReachableThroughTheirPortsWithTheShippedProfile) {
+  const TrainerBox& box = shipped_trainer_box();
+  const kinematics::InverseMap inverse(kinematics::shipped_profile());
+  for (Arm arm : teleop::kArms) {
+    const auto solved = inverse.solve(box.neutral_tip(arm), box.port(arm));
+    EXPECT_EQ(solved.status, kinematics::Status::ok) << solved.error;
+    EXPECT_NEAR(solved.theta1, 0.0, 1e-9);
+    EXPECT_NEAR(solved.theta2, 0.0, 1e-9);
+    EXPECT_NEAR(solved.insertion, 0.1077, 1e-3);
+  }
+}
+
+TEST(TrainerBox, RefusesAMissingKeyNamingIt) {
+  for (const char* key : {"box", "ports", "pegs", "rings", "base_T_cam", "neutral_tips"}) {
+    json document = reference_document();
+    document.erase(key);
+    EXPECT_EQ(refusal(document), std::string("bad.json: key '") + key +
+                                     "': missing (every key is required)");
+  }
+  json document = reference_document();
+  document["ports"].erase("camera");
+  EXPECT_EQ(refusal(document), "bad.json: key 'ports.camera': missing (every key is required)");
+  document = reference_document();
+  document["pegs"][2].erase("diameter");
+  EXPECT_EQ(refusal(document), "bad.json: key 'pegs[2].diameter': missing (every key is required)");
+  document = reference_document();
+  document.erase("note");
+  EXPECT_TRUE(parse_trainer_box(document.dump(), "ok.json")) << "the note is optional";
+}
+
+TEST(TrainerBox, RefusesWrongTypes) {
+  json document = reference_document();
+  document["box"]["size"] = "large";
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'box.size': must be an array of 3 positive numbers in m");
+  document = reference_document();
+  document["pegs"] = json::object();
+  EXPECT_EQ(refusal(document), "bad.json: key 'pegs': must be an array (got object)");
+  document = reference_document();
+  document["rings"][0]["thickness"] = "thin";
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'rings[0].thickness': must be a number in m (got string)");
+  document = reference_document();
+  document["ports"]["left"] = {0.35, "y", -0.1};
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'ports.left': must be an array of 3 finite numbers in m");
+  document = reference_document();
+  document["note"] = 3;
+  EXPECT_EQ(refusal(document), "bad.json: key 'note': must be a string");
+  EXPECT_EQ(refusal(json::array()), "bad.json: the document must be a JSON object");
+}
+
+TEST(TrainerBox, RefusesNegativeSizesAndBadGeometry) {
+  json document = reference_document();
+  document["box"]["size"][2] = -0.2;
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'box.size': must be an array of 3 positive numbers in m (got [0.3, "
+            "0.3, -0.2])");
+  document = reference_document();
+  document["pegs"][1]["height"] = -0.04;
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'pegs[1].height': must be a positive number in m (got -0.04)");
+  document = reference_document();
+  document["rings"][1]["outer_diameter"] = 0.010;
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'rings[1].outer_diameter': must be larger than inner_diameter (0.012 "
+            "m) (got 0.01)");
+  document = reference_document();
+  document["rings"][0]["axis"] = {0.0, 0.0, 0.0};
+  EXPECT_EQ(refusal(document), "bad.json: key 'rings[0].axis': must be a direction: not all zero");
+  document = reference_document();
+  document["neutral_tips"]["right"]["q"] = {0.0, 0.0, 0.0, 1.01};
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'neutral_tips.right.q': must be a unit quaternion [x, y, z, w], |q| "
+            "within 1e-06 of 1 (got |q| = 1.01)");
+}
+
+TEST(TrainerBox, RefusesUnknownKeysInvalidJsonAndMissingFiles) {
+  json document = reference_document();
+  document["box"]["colour"] = "green";
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'box.colour': unknown key (allowed: top_center, size)");
+  const auto broken = parse_trainer_box("{\"box\": ", "broken.json");
+  ASSERT_FALSE(broken);
+  EXPECT_EQ(broken.error().message.rfind("broken.json: not valid JSON: ", 0), 0u)
+      << broken.error().message;
+  const fs::path missing =
+      fs::temp_directory_path() / ("no-such-box-" + std::to_string(::getpid()) + ".json");
+  const auto absent = load_trainer_box(missing);
+  ASSERT_FALSE(absent);
+  EXPECT_EQ(absent.error().message, missing.string() + ": cannot be opened for reading");
+}
+
+TEST(TrainerBox, RingAxisIsNormalised) {
+  json document = reference_document();
+  document["rings"][0]["axis"] = {0.0, 0.0, 2.0};
+  const auto parsed = parse_trainer_box(document.dump(), "ok.json");
+  ASSERT_TRUE(parsed) << parsed.error().message;
+  EXPECT_EQ(parsed->rings[0].base_axis, Eigen::Vector3d::UnitZ());
+}
+
+}  // namespace
+}  // namespace lapsurgie::sim

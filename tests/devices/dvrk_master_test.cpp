@@ -1,0 +1,246 @@
+// DvrkMaster against a stand-in for dVRK's ROS 2 dvrk_system (a plain Fast
+// DDS participant with ROS 2 default QoS and no deadline offered).
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "dds_test_support.hpp"
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "lapsurgie/devices/dds/dvrk_master.hpp"
+#include "lapsurgie/math/validation.hpp"
+#include "sensor_msgs/msg/JointStatePubSubTypes.h"
+#include "sensor_msgs/msg/JoyPubSubTypes.h"
+
+namespace lapsurgie::devices::dds {
+namespace {
+
+using testing::Locked;
+using testing::RawPeer;
+using testing::settings_for;
+using testing::wait_until;
+using teleop::Arm;
+
+struct Delivered {
+  Arm arm;
+  teleop::MasterSample sample;
+};
+
+/// Records what the master delivers (DDS threads).
+struct Recorder {
+  Locked<std::vector<Delivered>> samples;
+  Locked<std::vector<teleop::Pedals>> pedals;
+  Locked<std::vector<std::pair<std::string, std::string>>> rejected;
+  MasterSink sink() {
+    MasterSink s;
+    s.sample = [this](Arm arm, const teleop::MasterSample& m) {
+      samples.with([&](auto& all) { all.push_back({arm, m}); });
+    };
+    s.pedals = [this](const teleop::Pedals& p) { pedals.with([&](auto& all) { all.push_back(p); }); };
+    return s;
+  }
+  auto on_rejected() {
+    return [this](const std::string& topic, const std::string& problem) {
+      rejected.with([&](auto& all) { all.emplace_back(topic, problem); });
+    };
+  }
+  std::optional<Delivered> last_of(Arm arm) {
+    return samples.with([&](auto& all) -> std::optional<Delivered> {
+      for (auto it = all.rbegin(); it != all.rend(); ++it) {
+        if (it->arm == arm) return *it;
+      }
+      return std::nullopt;
+    });
+  }
+};
+
+/// dVRK's side: the five topics of interfaces.md "Master side".
+struct FakeDvrk {
+  explicit FakeDvrk(const DdsSettings& settings)
+      : peer(settings.domain_id), names(topic_names(settings)) {
+    for (std::size_t i = 0; i < 2; ++i) {
+      pose[i] = peer.writer<geometry_msgs::msg::PoseStampedPubSubType>(names.master_measured_cp[i]);
+      gripper[i] = peer.writer<sensor_msgs::msg::JointStatePubSubType>(names.master_gripper[i]);
+    }
+    clutch = peer.writer<sensor_msgs::msg::JoyPubSubType>(names.clutch);
+    operator_present = peer.writer<sensor_msgs::msg::JoyPubSubType>(names.operator_present);
+    camera = peer.writer<sensor_msgs::msg::JoyPubSubType>(names.camera);
+  }
+  static geometry_msgs::msg::PoseStamped pose_msg(double x, const Eigen::Vector4d& q_xyzw, int sec,
+                                                  unsigned nanosec) {
+    geometry_msgs::msg::PoseStamped msg;
+    msg.header().stamp().sec(sec);
+    msg.header().stamp().nanosec(nanosec);
+    msg.header().frame_id("MTML_base");
+    msg.pose().position().x(x);
+    msg.pose().position().y(-0.02);
+    msg.pose().position().z(0.05);
+    msg.pose().orientation().x(q_xyzw[0]);
+    msg.pose().orientation().y(q_xyzw[1]);
+    msg.pose().orientation().z(q_xyzw[2]);
+    msg.pose().orientation().w(q_xyzw[3]);
+    return msg;
+  }
+  static sensor_msgs::msg::Joy joy(std::vector<int32_t> buttons) {
+    sensor_msgs::msg::Joy msg;
+    msg.buttons(std::move(buttons));
+    return msg;
+  }
+  RawPeer peer;
+  TopicNames names;
+  std::array<eprosima::fastdds::dds::DataWriter*, 2> pose{};
+  std::array<eprosima::fastdds::dds::DataWriter*, 2> gripper{};
+  eprosima::fastdds::dds::DataWriter* clutch = nullptr;
+  eprosima::fastdds::dds::DataWriter* operator_present = nullptr;
+  eprosima::fastdds::dds::DataWriter* camera = nullptr;
+};
+
+TEST(DvrkMaster, DeliversPoseWithGripperAndCombinedPedals) {
+  const DdsSettings settings = settings_for(10);
+  Recorder rec;
+  auto master = make_dvrk_master(settings, rec.on_rejected());
+  ASSERT_TRUE(master) << master.error().message;
+  EXPECT_EQ((*master)->describe(), "dVRK over DDS domain 160 (MTML, MTMR)");
+  ASSERT_TRUE((*master)->start(rec.sink()));
+  FakeDvrk dvrk(settings);
+
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  auto pose = FakeDvrk::pose_msg(0.1, q.coeffs(), 1'700'000'123, 500'000'000);
+  sensor_msgs::msg::JointState gripper;
+  gripper.position({0.3});
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.gripper[0]->write(&gripper);
+    dvrk.pose[0]->write(&pose);
+    const auto last = rec.last_of(Arm::left);
+    return last && last->sample.gripper == 0.3;
+  }));
+  const teleop::MasterSample left = rec.last_of(Arm::left)->sample;
+  EXPECT_EQ(left.t, 0.0);  // the sink stamps it with the loop clock
+  EXPECT_DOUBLE_EQ(left.stamp, 1'700'000'123.5);
+  EXPECT_TRUE(left.master_T_m.translation().isApprox(Eigen::Vector3d(0.1, -0.02, 0.05), 1e-12));
+  EXPECT_TRUE(left.master_T_m.linear().isApprox(q.toRotationMatrix(), 1e-12));
+
+  // MTMR is the right arm; no gripper sample yet: gripper 0.
+  auto right_pose = FakeDvrk::pose_msg(-0.1, q.coeffs(), 5, 0);
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.pose[1]->write(&right_pose);
+    return rec.last_of(Arm::right).has_value();
+  }));
+  EXPECT_EQ(rec.last_of(Arm::right)->sample.gripper, 0.0);
+  EXPECT_DOUBLE_EQ(rec.last_of(Arm::right)->sample.master_T_m.translation().x(), -0.1);
+
+  // Pedals: each change emits the whole state; repeats of a level emit nothing.
+  const auto last_pedals = [&] {
+    return rec.pedals.with([](auto& all) { return all.empty() ? std::optional<teleop::Pedals>{} : all.back(); });
+  };
+  auto press = FakeDvrk::joy({1});
+  auto release = FakeDvrk::joy({0});
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.clutch->write(&press);
+    return last_pedals() && last_pedals()->clutch;
+  }));
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.operator_present->write(&press);
+    return last_pedals()->operator_present;
+  }));
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.camera->write(&press);
+    return last_pedals()->camera;
+  }));
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.clutch->write(&release);
+    return !last_pedals()->clutch;
+  }));
+  const std::vector<teleop::Pedals> seen = rec.pedals.get();
+  ASSERT_EQ(seen.size(), 4u);
+  const auto is = [](const teleop::Pedals& p, bool clutch, bool present, bool camera) {
+    return p.clutch == clutch && p.operator_present == present && p.camera == camera;
+  };
+  EXPECT_TRUE(is(seen[0], true, false, false));
+  EXPECT_TRUE(is(seen[1], true, true, false));
+  EXPECT_TRUE(is(seen[2], true, true, true));
+  EXPECT_TRUE(is(seen[3], false, true, true));
+  EXPECT_TRUE(rec.rejected.get().empty());
+  (*master)->stop();
+}
+
+TEST(DvrkMaster, NonUnitQuaternionPassesThroughAsNonOrthonormalPose) {
+  const DdsSettings settings = settings_for(11);
+  Recorder rec;
+  auto master = make_dvrk_master(settings);
+  ASSERT_TRUE(master) << master.error().message;
+  ASSERT_TRUE((*master)->start(rec.sink()));
+  FakeDvrk dvrk(settings);
+  auto pose = FakeDvrk::pose_msg(0.1, Eigen::Vector4d(0.5, 0.0, 0.0, 1.0), 7, 0);  // |q| = 1.118
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.pose[0]->write(&pose);
+    return rec.last_of(Arm::left).has_value();
+  }));
+  const teleop::MasterSample sample = rec.last_of(Arm::left)->sample;
+  // Not validated here: the supervisor refuses it (and faults).
+  EXPECT_FALSE(math::is_valid_transform(sample.master_T_m));
+  EXPECT_TRUE(sample.master_T_m.matrix().allFinite());
+  EXPECT_DOUBLE_EQ(sample.stamp, 7.0);
+}
+
+TEST(DvrkMaster, EmptyGripperAndButtonsAreRejected) {
+  const DdsSettings settings = settings_for(12);
+  Recorder rec;
+  auto master = make_dvrk_master(settings, rec.on_rejected());
+  ASSERT_TRUE(master) << master.error().message;
+  ASSERT_TRUE((*master)->start(rec.sink()));
+  FakeDvrk dvrk(settings);
+  const auto rejected_on = [&](const std::string& topic) {
+    for (const auto& [t, problem] : rec.rejected.get()) {
+      if (t == topic) return true;
+    }
+    return false;
+  };
+  sensor_msgs::msg::JointState empty_gripper;
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.gripper[0]->write(&empty_gripper);
+    return rejected_on("/MTML/gripper/measured_js");
+  }));
+  auto no_buttons = FakeDvrk::joy({});
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.clutch->write(&no_buttons);
+    return rejected_on("/console/clutch");
+  }));
+  EXPECT_TRUE(rec.pedals.get().empty());
+  // The gripper keeps its last good value (none yet: 0).
+  auto pose = FakeDvrk::pose_msg(0.1, Eigen::Vector4d(0.0, 0.0, 0.0, 1.0), 1, 0);
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.pose[0]->write(&pose);
+    return rec.last_of(Arm::left).has_value();
+  }));
+  EXPECT_EQ(rec.last_of(Arm::left)->sample.gripper, 0.0);
+}
+
+TEST(DvrkMaster, StopEndsDeliveryAndStartAgainResumes) {
+  const DdsSettings settings = settings_for(13);
+  Recorder rec;
+  Recorder again;  // both outlive the master, which may call them until stop()
+  auto master = make_dvrk_master(settings);
+  ASSERT_TRUE(master) << master.error().message;
+  ASSERT_TRUE((*master)->start(rec.sink()));
+  EXPECT_FALSE((*master)->start(rec.sink()));  // already started
+  FakeDvrk dvrk(settings);
+  auto pose = FakeDvrk::pose_msg(0.1, Eigen::Vector4d(0.0, 0.0, 0.0, 1.0), 1, 0);
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.pose[0]->write(&pose);
+    return rec.last_of(Arm::left).has_value();
+  }));
+  (*master)->stop();
+  const std::size_t before = rec.samples.get().size();
+  for (int i = 0; i < 100; ++i) dvrk.pose[0]->write(&pose);
+  EXPECT_EQ(rec.samples.get().size(), before);  // no sink call after stop() returned
+
+  ASSERT_TRUE((*master)->start(again.sink()));
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.pose[0]->write(&pose);
+    return again.last_of(Arm::left).has_value();
+  }));
+  EXPECT_FALSE((*master)->finished());
+}
+
+}  // namespace
+}  // namespace lapsurgie::devices::dds

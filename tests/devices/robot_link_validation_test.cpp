@@ -1,0 +1,145 @@
+// RobotLink at the edge: what fails validation is reported and never passed
+// on; a silent patient side trips the deadline; destruction stops callbacks.
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "dds_test_support.hpp"
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "lapsurgie/devices/dds/patient_side_link.hpp"
+#include "lapsurgie/devices/dds/robot_link.hpp"
+
+namespace lapsurgie::devices::dds {
+namespace {
+
+using testing::Locked;
+using testing::RawPeer;
+using testing::settings_for;
+using testing::wait_until;
+using teleop::Arm;
+
+geometry_msgs::msg::PoseStamped raw_pose(const std::string& frame, double qx, double qw, int sec) {
+  geometry_msgs::msg::PoseStamped msg;
+  msg.header().frame_id(frame);
+  msg.header().stamp().sec(sec);
+  msg.pose().position().x(0.3);
+  msg.pose().position().z(0.9);
+  msg.pose().orientation().x(qx);
+  msg.pose().orientation().w(qw);
+  return msg;
+}
+
+TEST(RobotLinkValidation, NonUnitQuaternionAndWrongFrameAreRejectedNotDelivered) {
+  const DdsSettings settings = settings_for(4);
+  Locked<std::vector<double>> delivered_stamps;
+  Locked<std::vector<std::pair<std::string, std::string>>> rejected;
+  RobotLinkCallbacks callbacks;
+  callbacks.on_measured = [&](Arm arm, const MeasuredArm& m) {
+    EXPECT_EQ(arm, Arm::left);
+    delivered_stamps.with([&](auto& all) { all.push_back(m.stamp); });
+  };
+  callbacks.on_rejected = [&](const std::string& topic, const std::string& problem) {
+    rejected.with([&](auto& all) { all.emplace_back(topic, problem); });
+  };
+  auto link = RobotLink::create(settings, callbacks);
+  ASSERT_TRUE(link) << link.error().message;
+  // A foreign robot bridge. It must offer a deadline ≤ the requested 50 ms,
+  // or DEADLINE's request/offered rule refuses the match.
+  RawPeer bridge(settings.domain_id);
+  auto* writer = bridge.writer<geometry_msgs::msg::PoseStampedPubSubType>(
+      topic_names(settings).measured_cp[0], 0.010);
+  ASSERT_NE(writer, nullptr);
+
+  const auto rejected_containing = [&](const std::string& text) {
+    for (const auto& [topic, problem] : rejected.get()) {
+      if (problem.find(text) != std::string::npos) return true;
+    }
+    return false;
+  };
+  auto non_unit = raw_pose("base", 0.5, 1.0, 1);  // |q| = 1.118
+  ASSERT_TRUE(wait_until([&] {
+    writer->write(&non_unit);
+    return rejected_containing("not unit");
+  }));
+  auto wrong_frame = raw_pose("world", 0.0, 1.0, 2);
+  ASSERT_TRUE(wait_until([&] {
+    writer->write(&wrong_frame);
+    return rejected_containing("frame_id");
+  }));
+  EXPECT_TRUE(delivered_stamps.get().empty());
+  // A valid sample from the same writer now arrives (and only it): the
+  // rejected ones were dropped, not delayed.
+  auto valid = raw_pose("base", 0.0, 1.0, 3);
+  ASSERT_TRUE(wait_until([&] {
+    writer->write(&valid);
+    return !delivered_stamps.get().empty();
+  }));
+  for (const double stamp : delivered_stamps.get()) EXPECT_DOUBLE_EQ(stamp, 3.0);
+  for (const auto& [topic, problem] : rejected.get()) EXPECT_EQ(topic, "/lapsurgie/left/measured_cp");
+  const RobotLinkStatistics stats = (*link)->statistics();
+  EXPECT_EQ(stats.measured_rejected, rejected.get().size());
+  EXPECT_EQ(stats.measured_received, delivered_stamps.get().size());
+}
+
+TEST(RobotLinkValidation, DeadlineMissedAfterPatientSideStopsPublishing) {
+  DdsSettings settings = settings_for(5);
+  settings.measured_deadline = 0.050;
+  Locked<std::array<int, 2>> missed;
+  std::atomic<int> measured{0};
+  RobotLinkCallbacks callbacks;
+  callbacks.on_measured = [&](Arm, const MeasuredArm&) { measured.fetch_add(1); };
+  callbacks.on_deadline_missed = [&](Arm arm) { missed.with([&](auto& m) { ++m[teleop::index_of(arm)]; }); };
+  auto link = RobotLink::create(settings, callbacks);
+  ASSERT_TRUE(link) << link.error().message;
+  auto patient = PatientSideLink::create(settings, {});
+  ASSERT_TRUE(patient) << patient.error().message;
+
+  MeasuredArmOutput out;
+  out.jaw = 0.1;
+  ASSERT_TRUE(wait_until([&] {
+    (*patient)->publish_measured(Arm::left, out);
+    return measured.load() >= 3;
+  }));
+  // The patient side goes silent; the watchdog must say so.
+  ASSERT_TRUE(wait_until([&] { return missed.get()[0] >= 1; }));
+  EXPECT_GE((*link)->statistics().deadline_missed, 1u);
+  // Fast DDS starts a reader's deadline timer with its first sample: the
+  // right arm, never heard from, does not miss one (link-up is the
+  // supervisor's business, not the deadline's).
+  EXPECT_EQ(missed.get()[1], 0);
+}
+
+TEST(RobotLinkValidation, NoCallbackAfterDestruction) {
+  const DdsSettings settings = settings_for(6);
+  std::atomic<bool> destroyed{false};
+  std::atomic<int> late_calls{0};
+  std::atomic<int> calls{0};
+  RobotLinkCallbacks callbacks;
+  callbacks.on_measured = [&](Arm, const MeasuredArm&) {
+    if (destroyed.load()) late_calls.fetch_add(1);
+    calls.fetch_add(1);
+  };
+  callbacks.on_deadline_missed = [&](Arm) {
+    if (destroyed.load()) late_calls.fetch_add(1);
+  };
+  auto link = RobotLink::create(settings, callbacks);
+  ASSERT_TRUE(link) << link.error().message;
+  auto patient = PatientSideLink::create(settings, {});
+  ASSERT_TRUE(patient) << patient.error().message;
+  MeasuredArmOutput out;
+  ASSERT_TRUE(wait_until([&] {
+    (*patient)->publish_measured(Arm::left, out);
+    return calls.load() >= 10;
+  }));
+  // Destroy while samples are in flight, then keep publishing.
+  std::unique_ptr<RobotLink> robot = std::move(link.value());
+  robot.reset();
+  destroyed.store(true);
+  for (int i = 0; i < 200; ++i) (*patient)->publish_measured(Arm::left, out);
+  EXPECT_EQ(late_calls.load(), 0);
+  // Its readers are gone: the patient side's writers see them unmatched.
+  EXPECT_TRUE(wait_until([&] { return (*patient)->statistics().matched_measured_readers == 0; }));
+}
+
+}  // namespace
+}  // namespace lapsurgie::devices::dds

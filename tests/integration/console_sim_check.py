@@ -1,0 +1,105 @@
+#!/usr/bin/env python3
+"""Console ↔ simulator over real Fast DDS: lapsurgie-sim is the patient side,
+the headless console plays a master script (engage, move, clutch, release,
+open the jaw). The simulated tips must follow the masters' scaled motion in
+the view frame, hold through the clutch, and the console must report its
+tracking error."""
+import argparse
+import json
+import math
+import sys
+
+import dds_processes as dp
+
+NAME = "console_sim_check"
+
+
+def quat_to_matrix(q):
+    x, y, z, w = q
+    return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+
+
+def matvec(m, v):
+    return [sum(m[i][k] * v[k] for k in range(3)) for i in range(3)]
+
+
+def norm(v):
+    return math.sqrt(sum(c * c for c in v))
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--sim", required=True)
+    parser.add_argument("--console", required=True)
+    parser.add_argument("--peer", default="")
+    parser.add_argument("--script", required=True, help="tests/fixtures/master/drive.jsonl")
+    parser.add_argument("--config", required=True, help="the shipped console configuration")
+    parser.add_argument("--domain", type=int, required=True)
+    args = parser.parse_args()
+    with open(args.config) as f:
+        config = json.load(f)
+
+    harness = dp.Harness(NAME, args)
+    try:
+        sim = harness.sim()
+        console = harness.console("script:" + args.script, run_for=11.0)
+        if console.wait(timeout=60) != 0:
+            dp.fail(NAME, "the console failed:\n" + console.log())
+        if sim.stop() != 0:
+            dp.fail(NAME, "the simulator did not stop cleanly:\n" + sim.log())
+        console_report = console.read_report()
+        sim_report = sim.read_report()
+    except Exception as error:  # a crash or time-out: show what the programs said
+        harness.dump_logs()
+        harness.cleanup()
+        dp.fail(NAME, str(error))
+
+    # The console went through the whole sequence on both arms.
+    for arm in ("left", "right"):
+        visited = console_report["arms"][arm]["states_visited"]
+        if visited[:4] != ["disabled", "ready", "engaged", "clutched"]:
+            dp.fail(NAME, f"{arm} states visited {visited}, expected disabled, ready, engaged, clutched")
+        for name in ("engaged", "clutch_pressed", "clutch_released"):
+            if not dp.events(console_report, name, arm):
+                dp.fail(NAME, f"no '{name}' event for the {arm} arm")
+        if dp.events(console_report, arm=arm) and any(e["latches"] for e in dp.events(console_report, arm=arm)):
+            dp.fail(NAME, f"a fault latched on the {arm} arm: {dp.events(console_report, arm=arm)}")
+        tracking = console_report["arms"][arm]["tracking_error"]
+        if tracking["samples"] < 1000 or not 0.0 < tracking["position_max_m"] < 0.005:
+            dp.fail(NAME, f"{arm} tracking error not reported sensibly: {tracking}")
+        commands = sim_report["arms"][arm]
+        if commands["commands_received"] < 1000 or commands["commands_refused"] != 0:
+            dp.fail(NAME, f"the simulator's {arm} arm received {commands['commands_received']} commands, "
+                          f"refused {commands['commands_refused']}")
+
+    # Where the tips ended: neutral + scale · base_R_cam · view_R_master · Δmaster
+    # (the clutch stroke brings the masters back without moving the tips).
+    scale = config["scale"]
+    base_R_cam = quat_to_matrix(config["base_T_cam"]["q"])
+    view_R_master = quat_to_matrix(config["view_R_master"])
+    master_strokes = {"right": [0.050, 0.0, 0.0], "left": [0.0, 0.030, 0.0]}
+    for arm, stroke in master_strokes.items():
+        expected_move = [scale * c for c in matvec(base_R_cam, matvec(view_R_master, stroke))]
+        neutral = config["arms"][arm]["neutral_tip"]["p"]
+        final = sim_report["arms"][arm]["final_tip"]["p"]
+        moved = [final[i] - neutral[i] for i in range(3)]
+        error = norm([moved[i] - expected_move[i] for i in range(3)])
+        print(f"{NAME}: {arm} tip moved {[round(c * 1000, 2) for c in moved]} mm, "
+              f"expected {[round(c * 1000, 2) for c in expected_move]} mm (error {error * 1000:.3f} mm)")
+        if error > 0.0005:
+            dp.fail(NAME, f"the {arm} tip did not follow the scaled master motion (error {error * 1000:.2f} mm)")
+
+    jaw = sim_report["arms"]["right"]["final_jaw_rad"]
+    if abs(jaw - 0.6) > 0.01:
+        dp.fail(NAME, f"right jaw {jaw:.3f} rad, expected 0.6 rad from the master gripper")
+    e2e = console_report["arms"]["right"]["end_to_end_latency_s"]
+    print(f"{NAME}: console loop {console_report['loop']['cycles']} cycles, "
+          f"{console_report['loop']['missed_deadlines']} missed; master→publish p50 {e2e['p50'] * 1e6:.0f} µs; "
+          f"sim servo_cp latency p50 {sim_report['arms']['right']['servo_cp_latency_s']['p50'] * 1e6:.0f} µs")
+    print(f"{NAME}: PASS")
+
+
+if __name__ == "__main__":
+    main()

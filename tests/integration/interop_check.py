@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""An independent DDS implementation drives the console: the CycloneDDS
+peer (tests/interop, built by Debian's idlc from the same IDL) publishes
+dVRK-style master topics, the headless console (--master dvrk) drives
+lapsurgie-sim, and the peer reads rt/lapsurgie/<arm>/servo_cp back:
+ROS 2 type names, frame "base", valid poses, each command carrying the
+stamp of the peer's own sample, and the tip setpoint moving by the scale ×
+the master's stroke (the clutched return does not move it)."""
+import argparse
+import json
+
+import dds_processes as dp
+
+NAME = "interop_check"
+STROKE_M = 0.040  # the peer's drive scenario: MTMR +40 mm along master x
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--sim", required=True)
+    parser.add_argument("--console", required=True)
+    parser.add_argument("--peer", required=True)
+    parser.add_argument("--config", required=True)
+    parser.add_argument("--domain", type=int, required=True)
+    args = parser.parse_args()
+    with open(args.config) as f:
+        scale = json.load(f)["scale"]
+    harness = dp.Harness(NAME, args)
+    try:
+        sim = harness.sim()
+        console = harness.console("dvrk", run_for=14)
+        peer = harness.peer("drive", run_for=8)
+        if peer.wait(timeout=60) != 0:
+            raise RuntimeError("the peer failed:\n" + peer.log())
+        console.stop()
+        sim.stop()
+        report = peer.read_report()
+        console_report = console.read_report()
+    except Exception as error:
+        harness.dump_logs()
+        harness.cleanup()
+        dp.fail(NAME, str(error))
+
+    if not report["match"]["console_matched"]:
+        dp.fail(NAME, "the console's readers and writers never matched the CycloneDDS peer")
+    for topic, sent in report["sent"].items():
+        if not sent["type_name_ok"]:
+            dp.fail(NAME, f"the console's reader of {topic} has type names {sent['reader_type_names']}")
+    for arm in ("left", "right"):
+        servo = report["arms"][arm]["servo_cp"]
+        print(f"{NAME}: {arm} servo_cp: {servo['received']} received, type names {servo['writer_type_names']}, "
+              f"frames {servo['frame_ids']}, {servo['stamp_matched']} with the peer's own stamps")
+        if servo["received"] < 500:
+            dp.fail(NAME, f"only {servo['received']} {arm} servo_cp received")
+        if not servo["type_name_ok"] or servo["writer_type_names"] != ["geometry_msgs::msg::dds_::PoseStamped_"]:
+            dp.fail(NAME, f"{arm} servo_cp type names {servo['writer_type_names']}")
+        if servo["frame_ids"] != ["base"]:
+            dp.fail(NAME, f"{arm} servo_cp frame ids {servo['frame_ids']}")
+        if servo["valid_pose"] != servo["received"] or servo["stamp_matched"] != servo["received"]:
+            dp.fail(NAME, f"{arm}: every command must be a valid pose realising one of the peer's samples: {servo}")
+    moved = report["arms"]["right"]["tool_setpoint_cp"]["max_displacement_m"]
+    expected = scale * STROKE_M
+    print(f"{NAME}: right tip setpoint moved at most {moved * 1000:.2f} mm, expected {expected * 1000:.2f} mm")
+    if abs(moved - expected) > 0.0005:
+        dp.fail(NAME, "the tip setpoint did not follow the scaled master stroke")
+    if report["arms"]["left"]["tool_setpoint_cp"]["max_displacement_m"] > 0.0005:
+        dp.fail(NAME, "the left tip moved although MTML stood still")
+    state = report["console_state"]
+    if not state["type_name_ok"] or not {"engaged", "clutched"} <= set(state["arm_states_seen"]):
+        dp.fail(NAME, f"console state: {state}")
+    if console_report["master_samples"] < 1000:
+        dp.fail(NAME, f"the console took only {console_report['master_samples']} master samples")
+    print(f"{NAME}: PASS")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""Stale and bad master samples arriving over DDS behave as teleop.md says.
+An independent CycloneDDS peer plays dVRK's masters; the headless console
+(--master dvrk) drives lapsurgie-sim. Scenarios (the peer's):
+
+  stale          MTML pauses 0.5 s → left disengages (master_stale, no fault),
+                 engages again once samples resume; right untouched
+  bad_quaternion one MTML sample with q = (0,0,0,2) → left faults, latched
+                 (master_invalid_sample); right untouched
+  nan            one MTMR sample with a NaN position → right faults, latched
+"""
+import argparse
+
+import dds_processes as dp
+
+NAME = "master_faults_check"
+
+EXPECTED = {
+    # scenario: (arm hit, event, latches)
+    "stale": ("left", "master_stale", False),
+    "bad_quaternion": ("left", "master_invalid_sample", True),
+    "nan": ("right", "master_invalid_sample", True),
+}
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--sim", required=True)
+    parser.add_argument("--console", required=True)
+    parser.add_argument("--peer", required=True)
+    parser.add_argument("--scenario", required=True, choices=sorted(EXPECTED))
+    parser.add_argument("--domain", type=int, required=True)
+    args = parser.parse_args()
+    name = f"{NAME}[{args.scenario}]"
+    harness = dp.Harness(f"{NAME}-{args.scenario}", args)
+    try:
+        sim = harness.sim()
+        console = harness.console("dvrk", run_for=14)
+        peer = harness.peer(args.scenario, run_for=7)
+        if peer.wait(timeout=60) != 0:
+            raise RuntimeError("the peer failed:\n" + peer.log())
+        if console.wait(timeout=60) != 0:
+            raise RuntimeError("the console failed:\n" + console.log())
+        sim.stop()
+        report = console.read_report()
+    except Exception as error:
+        harness.dump_logs()
+        harness.cleanup()
+        dp.fail(name, str(error))
+
+    hit, event_name, latches = EXPECTED[args.scenario]
+    other = "right" if hit == "left" else "left"
+    hit_events = dp.events(report, event_name, hit)
+    if not hit_events:
+        dp.fail(name, f"no {event_name} event on the {hit} arm; events: {[e['name'] for e in report['events']]}")
+    if any(e["latches"] != latches for e in hit_events):
+        dp.fail(name, f"{event_name} should {'latch' if latches else 'not latch'}: {hit_events}")
+    print(f"{name}: {hit} {event_name}: {hit_events[0]['message']}")
+    visited = report["arms"][hit]["states_visited"]
+    engaged = len(dp.events(report, "engaged", hit))
+    if latches:
+        if "fault" not in visited:
+            dp.fail(name, f"the {hit} arm never entered fault: {visited}")
+        if engaged != 1:
+            dp.fail(name, f"the {hit} arm engaged {engaged} times; a latched fault must keep it out")
+    else:
+        if "fault" in visited:
+            dp.fail(name, f"a stale master must disengage, not fault: {visited}")
+        if engaged < 2:
+            dp.fail(name, f"the {hit} arm should engage again when samples resume (engaged {engaged}×)")
+    if "fault" in report["arms"][other]["states_visited"] or len(dp.events(report, "engaged", other)) != 1:
+        dp.fail(name, f"the {other} arm must be untouched: {report['arms'][other]['states_visited']}")
+    print(f"{name}: PASS")
+
+
+if __name__ == "__main__":
+    main()
