@@ -33,9 +33,9 @@ struct Rig {
     cycle.set_robot_operating_state(RobotOperatingState::enabled);
     cycle.set_pedals(Pedals{false, true, false});
   }
-  ArmCycle run(const Eigen::Isometry3d& measured_base_T_ee, double stamp = 0.0) {
+  ArmCycle run(const Eigen::Isometry3d& measured_base_T_ee, std::int64_t stamp_ns = 0) {
     MasterSample sample{t, Eigen::Isometry3d::Identity(), 0.0};
-    sample.stamp = stamp;
+    sample.stamp_ns = stamp_ns;
     cycle.on_master_sample(Arm::left, sample);
     cycle.on_measured_state(Arm::left, t, measured_base_T_ee);
     cycle.on_measured_state(Arm::right, t);
@@ -80,14 +80,15 @@ TEST(TeleopMeasuredState, TrackingErrorIsMeasuredAgainstTheLastCommand) {
 TEST(TeleopMeasuredState, TheMasterStampTravelsToTheCommand) {
   Rig rig;
   const Eigen::Isometry3d measured = left_wrist_for_tip_offset(rig.config, Eigen::Vector3d::Zero());
-  rig.run(measured, 100.0);
+  constexpr std::int64_t kEpochNs = 1'765'000'000'123'456'789;  // a 2025 stamp, odd nanoseconds
+  rig.run(measured, kEpochNs);
   rig.cycle.request_engage(Arm::left, true);
   ArmCycle out;
-  for (int i = 0; i < 5 && !out.published; ++i) out = rig.run(measured, 200.0 + i);
+  for (int i = 0; i < 5 && !out.published; ++i) out = rig.run(measured, kEpochNs + 1000 + i);
   ASSERT_TRUE(out.published && out.fresh);
-  EXPECT_GE(out.master_stamp, 200.0);
-  const double stamp = out.master_stamp;
-  EXPECT_EQ(rig.run(measured, stamp + 1.0).master_stamp, stamp + 1.0);
+  EXPECT_GE(out.master_stamp_ns, kEpochNs + 1000);
+  const std::int64_t stamp = out.master_stamp_ns;
+  EXPECT_EQ(rig.run(measured, stamp + 1).master_stamp_ns, stamp + 1) << "exact to the nanosecond";
 }
 
 TEST(TeleopMeasuredState, ALinkLossReportedByTheTransportFaultsAtOnce) {

@@ -1,4 +1,5 @@
-# tests/devices: the DDS link over real Fast DDS on loopback, in one process.
+# tests/devices: the DDS link over real Fast DDS on loopback, in one process,
+# and the scripted master in real time.
 # One GoogleTest binary; each test is its own CTest test (label integration)
 # on its own DDS domain (150 + n), so CTest may run them in parallel.
 find_package(GTest REQUIRED)
@@ -10,6 +11,7 @@ add_executable(lapsurgie_devices_tests
   robot_link_validation_test.cpp
   dvrk_master_test.cpp
   dds_participant_test.cpp
+  scripted_master_test.cpp
 )
 # lapsurgie_dds_types and Fast DDS directly: the tests play the other side
 # (dVRK, a robot bridge, ros2 topic echo) with plain generated types.
@@ -18,6 +20,6 @@ target_link_libraries(lapsurgie_devices_tests PRIVATE
 lapsurgie_strict_warnings(lapsurgie_devices_tests)
 # GoogleTest's EXPECT_* macros expand to if/else: "if (c) EXPECT_..." is idiomatic.
 target_compile_options(lapsurgie_devices_tests PRIVATE -Wno-dangling-else)
-gtest_discover_tests(lapsurgie_devices_tests TEST_PREFIX "integration.dds."
+gtest_discover_tests(lapsurgie_devices_tests TEST_PREFIX "integration.devices."
                      PROPERTIES LABELS integration TIMEOUT 60
                      DISCOVERY_TIMEOUT 60)

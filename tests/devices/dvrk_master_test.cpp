@@ -115,7 +115,7 @@ TEST(DvrkMaster, DeliversPoseWithGripperAndCombinedPedals) {
   }));
   const teleop::MasterSample left = rec.last_of(Arm::left)->sample;
   EXPECT_EQ(left.t, 0.0);  // the sink stamps it with the loop clock
-  EXPECT_DOUBLE_EQ(left.stamp, 1'700'000'123.5);
+  EXPECT_EQ(left.stamp_ns, 1'700'000'123'500'000'000);
   EXPECT_TRUE(left.master_T_m.translation().isApprox(Eigen::Vector3d(0.1, -0.02, 0.05), 1e-12));
   EXPECT_TRUE(left.master_T_m.linear().isApprox(q.toRotationMatrix(), 1e-12));
 
@@ -179,7 +179,23 @@ TEST(DvrkMaster, NonUnitQuaternionPassesThroughAsNonOrthonormalPose) {
   // Not validated here: the supervisor refuses it (and faults).
   EXPECT_FALSE(math::is_valid_transform(sample.master_T_m));
   EXPECT_TRUE(sample.master_T_m.matrix().allFinite());
-  EXPECT_DOUBLE_EQ(sample.stamp, 7.0);
+  EXPECT_EQ(sample.stamp_ns, 7'000'000'000);
+
+  // (0, 0, 0, 2) is no rotation at all, though Eigen's toRotationMatrix()
+  // would make it the identity: the supervisor must see it as invalid.
+  auto doubled = FakeDvrk::pose_msg(0.1, Eigen::Vector4d(0.0, 0.0, 0.0, 2.0), 8, 0);
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.pose[0]->write(&doubled);
+    return rec.last_of(Arm::left) && rec.last_of(Arm::left)->sample.stamp_ns == 8'000'000'000;
+  }));
+  EXPECT_FALSE(math::is_valid_transform(rec.last_of(Arm::left)->sample.master_T_m, 1e-6));
+  // Unit within the project's 1e-6 rule: an exact rotation.
+  auto nearly = FakeDvrk::pose_msg(0.1, Eigen::Vector4d(0.0, 0.0, 0.0, 1.0 + 5e-7), 9, 0);
+  ASSERT_TRUE(wait_until([&] {
+    dvrk.pose[0]->write(&nearly);
+    return rec.last_of(Arm::left) && rec.last_of(Arm::left)->sample.stamp_ns == 9'000'000'000;
+  }));
+  EXPECT_TRUE(math::is_valid_transform(rec.last_of(Arm::left)->sample.master_T_m, 1e-12));
 }
 
 TEST(DvrkMaster, EmptyGripperAndButtonsAreRejected) {

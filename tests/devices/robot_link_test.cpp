@@ -37,7 +37,7 @@ teleop::CycleResult command_cycle() {
   left.base_T_ee = pose(0.30, 0.10, 0.90, 0.4, {0.0, 1.0, 0.2});
   left.base_T_tt = pose(0.45, 0.12, 0.70, 0.5, {1.0, 0.0, 0.0});
   left.jaw = 0.4;
-  left.master_stamp = kMasterStamp;
+  left.master_stamp_ns = 1'700'000'000'250'000'000;  // kMasterStamp, in ns
   teleop::ArmCycle& right = result.arms[1];
   right.published = true;  // no master stamp: the link stamps it with the wall clock
   right.base_T_ee = pose(0.30, -0.10, 0.90, -0.3, {0.0, 0.0, 1.0});

@@ -92,11 +92,11 @@ TEST(ScriptedMaster, PlaysEveryLineAndStreamsThePosesBetweenThem) {
   EXPECT_EQ(recorded.acknowledged, 1);
 
   int left = 0, right = 0, unusable = 0;
-  double last_stamp = 0.0;
+  std::int64_t last_stamp = 0;
   for (const auto& [arm, sample] : recorded.samples) {
     EXPECT_EQ(sample.t, 0.0) << "the sink stamps loop time";
-    EXPECT_GE(sample.stamp, last_stamp) << "source stamps never go back";
-    last_stamp = sample.stamp;
+    EXPECT_GE(sample.stamp_ns, last_stamp) << "source stamps never go back";
+    last_stamp = sample.stamp_ns;
     if (!sample.master_T_m.matrix().allFinite()) {
       ++unusable;
       continue;

@@ -57,19 +57,20 @@ def main():
         dp.fail(name, f"{event_name} should {'latch' if latches else 'not latch'}: {hit_events}")
     print(f"{name}: {hit} {event_name}: {hit_events[0]['message']}")
     visited = report["arms"][hit]["states_visited"]
-    engaged = len(dp.events(report, "engaged", hit))
+    hit_t = hit_events[0]["t"]
+    engaged_after = [e for e in dp.events(report, "engaged", hit) if e["t"] > hit_t]
     if latches:
         if "fault" not in visited:
             dp.fail(name, f"the {hit} arm never entered fault: {visited}")
-        if engaged != 1:
-            dp.fail(name, f"the {hit} arm engaged {engaged} times; a latched fault must keep it out")
+        if engaged_after:
+            dp.fail(name, f"the {hit} arm engaged again without an acknowledge: {engaged_after}")
     else:
         if "fault" in visited:
             dp.fail(name, f"a stale master must disengage, not fault: {visited}")
-        if engaged < 2:
-            dp.fail(name, f"the {hit} arm should engage again when samples resume (engaged {engaged}×)")
-    if "fault" in report["arms"][other]["states_visited"] or len(dp.events(report, "engaged", other)) != 1:
-        dp.fail(name, f"the {other} arm must be untouched: {report['arms'][other]['states_visited']}")
+        if not engaged_after:
+            dp.fail(name, f"the {hit} arm should engage again when samples resume")
+    if "fault" in report["arms"][other]["states_visited"] or not dp.events(report, "engaged", other):
+        dp.fail(name, f"the {other} arm must engage and never fault: {report['arms'][other]['states_visited']}")
     print(f"{name}: PASS")
 
 

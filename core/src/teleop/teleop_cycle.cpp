@@ -36,7 +36,7 @@ TeleopCycle::TeleopCycle(const TeleopConfig& config)
 }
 
 void TeleopCycle::on_master_sample(Arm arm, const MasterSample& sample) {
-  arms_[index_of(arm)].pending_sample = sample;
+  arms_[index_of(arm)].pending_samples.push(sample);
 }
 
 void TeleopCycle::set_pedals(const Pedals& pedals) {
@@ -110,12 +110,11 @@ CycleResult TeleopCycle::step(double t) {
   result.t = t;
   for (Arm arm : kArms) {
     ArmPipeline& pipeline = arms_[index_of(arm)];
-    if (pipeline.pending_sample) {
-      if (supervisor_.check_master_sample(arm, *pipeline.pending_sample, t).accepted) {
-        pipeline.master = pipeline.pending_sample;
-      }
-      pipeline.pending_sample.reset();
+    for (std::size_t i = 0; i < pipeline.pending_samples.size(); ++i) {
+      const MasterSample& sample = pipeline.pending_samples[i];
+      if (supervisor_.check_master_sample(arm, sample, t).accepted) pipeline.master = sample;
     }
+    pipeline.pending_samples.clear();
   }
   const CycleEdges edges = supervisor_.update(t);
   for (Arm arm : kArms) result.arms[index_of(arm)] = run_arm(arm, edges.arm(arm), t);
@@ -154,7 +153,7 @@ ArmCycle TeleopCycle::run_arm(Arm arm, const ArmEdges& edges, double t) {
     pipeline.base_T_h1 = decision.base_T_h1;
     pipeline.base_T_ee = decision.base_T_ee;
     pipeline.jaw = pipeline.grasper.update(pipeline.master->gripper, t);
-    pipeline.master_stamp = pipeline.master->stamp;
+    pipeline.master_stamp_ns = pipeline.master->stamp_ns;
   } else if (can_map) {
     // Held: the next step starts again from what the robot was last sent,
     // the jaw included (no catch-up jump when solutions resume).
@@ -171,7 +170,7 @@ ArmCycle TeleopCycle::run_arm(Arm arm, const ArmEdges& edges, double t) {
     out.jaw = pipeline.jaw;
     out.theta1 = decision.theta1;
     out.theta2 = decision.theta2;
-    out.master_stamp = pipeline.master_stamp;
+    out.master_stamp_ns = pipeline.master_stamp_ns;
   }
   track(pipeline, out);
   return out;

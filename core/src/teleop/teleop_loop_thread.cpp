@@ -44,7 +44,7 @@ void TeleopLoopThread::stop() {
 
 void TeleopLoopThread::post_master_sample(Arm arm, const MasterSample& sample) {
   const std::lock_guard lock(inputs_mutex_);
-  inputs_.samples[index_of(arm)] = sample;
+  inputs_.samples[index_of(arm)].push(sample);
 }
 
 void TeleopLoopThread::post_pedals(const Pedals& pedals) {
@@ -104,7 +104,7 @@ void TeleopLoopThread::take_inputs() {
       cycle_.on_measured_state(arm, *taken.measured[i], taken.measured_base_T_ee[i]);
     }
     if (taken.link_lost[i]) cycle_.on_robot_link_lost(arm, *taken.link_lost[i]);
-    if (taken.samples[i]) cycle_.on_master_sample(arm, *taken.samples[i]);
+    for (std::size_t k = 0; k < taken.samples[i].size(); ++k) cycle_.on_master_sample(arm, taken.samples[i][k]);
     if (taken.engage[i]) cycle_.request_engage(arm, *taken.engage[i]);
   }
   if (taken.acknowledge) cycle_.acknowledge();

@@ -1,5 +1,6 @@
 #include "conversions.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -29,12 +30,28 @@ builtin_interfaces::msg::Time to_time(double seconds) {
   return time;
 }
 
+builtin_interfaces::msg::Time to_time_ns(std::int64_t nanoseconds) {
+  builtin_interfaces::msg::Time time;
+  if (nanoseconds <= 0) return time;
+  constexpr std::int64_t kPerSecond = 1'000'000'000;
+  const std::int64_t seconds = std::min<std::int64_t>(nanoseconds / kPerSecond,
+                                                      std::numeric_limits<std::int32_t>::max());
+  time.sec(static_cast<std::int32_t>(seconds));
+  time.nanosec(static_cast<std::uint32_t>(nanoseconds % kPerSecond));
+  return time;
+}
+
+std::int64_t to_nanoseconds(const builtin_interfaces::msg::Time& time) {
+  return static_cast<std::int64_t>(time.sec()) * 1'000'000'000 + static_cast<std::int64_t>(time.nanosec());
+}
+
 double stamp_or_now(double stamp) { return stamp != 0.0 ? stamp : wall_clock_now(); }
 
-geometry_msgs::msg::PoseStamped to_pose_stamped(const Eigen::Isometry3d& a_T_b, double stamp,
+geometry_msgs::msg::PoseStamped to_pose_stamped(const Eigen::Isometry3d& a_T_b,
+                                                const builtin_interfaces::msg::Time& stamp,
                                                 const std::string& frame_id) {
   geometry_msgs::msg::PoseStamped msg;
-  msg.header().stamp(to_time(stamp));
+  msg.header().stamp(stamp);
   msg.header().frame_id(frame_id);
   const Eigen::Vector3d& a_p = a_T_b.translation();
   msg.pose().position().x(a_p.x());
@@ -52,6 +69,7 @@ geometry_msgs::msg::PoseStamped to_pose_stamped(const Eigen::Isometry3d& a_T_b, 
 ReceivedPose to_received_pose(const geometry_msgs::msg::PoseStamped& msg) {
   ReceivedPose pose;
   pose.stamp = to_seconds(msg.header().stamp());
+  pose.stamp_ns = to_nanoseconds(msg.header().stamp());
   pose.frame_id = msg.header().frame_id();
   const auto& p = msg.pose().position();
   pose.position = {p.x(), p.y(), p.z()};
@@ -60,10 +78,10 @@ ReceivedPose to_received_pose(const geometry_msgs::msg::PoseStamped& msg) {
   return pose;
 }
 
-sensor_msgs::msg::JointState to_joint_state(double stamp, std::vector<std::string> names,
+sensor_msgs::msg::JointState to_joint_state(const builtin_interfaces::msg::Time& stamp, std::vector<std::string> names,
                                             std::vector<double> positions) {
   sensor_msgs::msg::JointState msg;
-  msg.header().stamp(to_time(stamp));
+  msg.header().stamp(stamp);
   msg.name(std::move(names));
   msg.position(std::move(positions));
   return msg;

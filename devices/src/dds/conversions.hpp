@@ -27,11 +27,17 @@ builtin_interfaces::msg::Time to_time(double seconds);
 /// `stamp` when non-zero, else the wall clock now.
 double stamp_or_now(double stamp);
 
-geometry_msgs::msg::PoseStamped to_pose_stamped(const Eigen::Isometry3d& a_T_b, double stamp,
+/// Exact: ns since the epoch ↔ builtin_interfaces/Time.
+builtin_interfaces::msg::Time to_time_ns(std::int64_t nanoseconds);
+std::int64_t to_nanoseconds(const builtin_interfaces::msg::Time& time);
+
+geometry_msgs::msg::PoseStamped to_pose_stamped(const Eigen::Isometry3d& a_T_b,
+                                                const builtin_interfaces::msg::Time& stamp,
                                                 const std::string& frame_id);
 ReceivedPose to_received_pose(const geometry_msgs::msg::PoseStamped& msg);
 
-sensor_msgs::msg::JointState to_joint_state(double stamp, std::vector<std::string> names,
+sensor_msgs::msg::JointState to_joint_state(const builtin_interfaces::msg::Time& stamp,
+                                            std::vector<std::string> names,
                                             std::vector<double> positions);
 
 /// "ENABLED" → enabled, "DISABLED"/"PAUSED" → disabled, "FAULT" → fault; else none.

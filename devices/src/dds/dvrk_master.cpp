@@ -141,7 +141,7 @@ void DvrkMaster::on_pose(teleop::Arm arm, const PoseStamped& msg) {
   // Unvalidated on purpose: a non-unit quaternion gives a non-orthonormal
   // matrix that the supervisor refuses (and faults on); t is the sink's.
   sample.master_T_m = received.raw_transform();
-  sample.stamp = received.stamp;
+  sample.stamp_ns = received.stamp_ns;
   {
     std::lock_guard state(state_mutex_);
     sample.gripper = gripper_[teleop::index_of(arm)];

@@ -104,7 +104,7 @@ Expected<bool> PatientSideLinkImpl::open() {
 
 void PatientSideLinkImpl::publish_measured(teleop::Arm arm, const MeasuredArmOutput& measured) {
   const std::size_t i = teleop::index_of(arm);
-  const double stamp = stamp_or_now(measured.stamp);
+  const builtin_interfaces::msg::Time stamp = to_time(stamp_or_now(measured.stamp));
   PoseStamped ee = to_pose_stamped(measured.base_T_ee, stamp, kBaseFrame);
   if (measured_cp_writers_[i]->write(&ee)) measured_published_.fetch_add(1);
   PoseStamped tt = to_pose_stamped(measured.base_T_tt, stamp, kBaseFrame);

@@ -111,7 +111,8 @@ void RobotLinkImpl::publish_commands(const teleop::CycleResult& result) {
     if (!cycle.published) continue;
     const std::size_t i = teleop::index_of(arm);
     // The master sample's own stamp travels with the command (end-to-end latency).
-    const double stamp = stamp_or_now(cycle.master_stamp);
+    const builtin_interfaces::msg::Time stamp =
+        to_time_ns(cycle.master_stamp_ns != 0 ? cycle.master_stamp_ns : wall_clock_now_ns());
     PoseStamped servo = to_pose_stamped(cycle.base_T_ee, stamp, kBaseFrame);
     if (servo_writers_[i]->write(&servo)) servo_published_.fetch_add(1);
     sensor_msgs::msg::JointState jaw = to_joint_state(stamp, {"jaw"}, {cycle.jaw});

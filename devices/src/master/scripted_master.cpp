@@ -68,7 +68,7 @@ class ScriptedMaster final : public MasterInput {
     teleop::MasterSample sample;
     sample.master_T_m = master_T_m;
     sample.gripper = arms_[teleop::index_of(arm)].gripper;
-    sample.stamp = dds::wall_clock_now();
+    sample.stamp_ns = dds::wall_clock_now_ns();
     if (sink_.sample) sink_.sample(arm, sample);
   }
 

@@ -73,7 +73,10 @@ TeleopSession::TeleopSession(SessionOptions options, std::unique_ptr<MasterInput
       options_.config, clock_, [this](const teleop::CycleResult& result) { on_cycle(result); });
 }
 
-TeleopSession::~TeleopSession() { stop(); }
+TeleopSession::~TeleopSession() {
+  stop();
+  link_.reset();  // never started: still before the loop it posts into
+}
 
 Expected<bool> TeleopSession::start() {
   if (started_) return Error{"teleop session already started"};
@@ -100,9 +103,17 @@ Expected<bool> TeleopSession::start() {
 void TeleopSession::stop() {
   if (!started_ || stopped_) return;
   stopped_ = true;
+  // Inputs first, then the loop (no more commands), then the link, whose
+  // callbacks post into the loop: once reset, none runs any more.
   master_->stop();
   loop_->stop();
+  final_link_statistics_ = link_->statistics();
+  link_.reset();
   poll();
+}
+
+dds::RobotLinkStatistics TeleopSession::link_statistics() const {
+  return link_ ? link_->statistics() : final_link_statistics_;
 }
 
 void TeleopSession::request_engage(Arm arm, bool engage) { loop_->post_engage(arm, engage); }
@@ -139,7 +150,7 @@ void TeleopSession::apply_engage_policy() {
 void TeleopSession::on_cycle(const teleop::CycleResult& result) {
   link_->publish_commands(result);
   if (observations_.started == 0.0) observations_.started = result.t;
-  const double now = dds::wall_clock_now();
+  const std::int64_t now_ns = dds::wall_clock_now_ns();
   for (Arm arm : teleop::kArms) {
     const teleop::ArmCycle& in = result.arm(arm);
     ArmObservations& out = observations_.arms[teleop::index_of(arm)];
@@ -152,7 +163,9 @@ void TeleopSession::on_cycle(const teleop::CycleResult& result) {
     }
     if (in.published && in.fresh) {
       ++out.fresh;
-      if (in.master_stamp > 0.0) out.end_to_end.add(std::max(0.0, now - in.master_stamp));
+      if (in.master_stamp_ns > 0) {
+        out.end_to_end.add(std::max(0.0, 1e-9 * static_cast<double>(now_ns - in.master_stamp_ns)));
+      }
     }
     if (in.inverse_status == kinematics::Status::limited) ++out.limited;
     if (in.speed_clamped) ++out.speed_clamped;
@@ -180,7 +193,7 @@ SessionReport TeleopSession::report() const {
   report.dds_domain = options_.dds.domain_id;
   report.loop = loop_->statistics();
   report.observations = observations_;
-  report.link = link_->statistics();
+  report.link = link_statistics();
   report.master_samples = master_samples_;
   report.deadline_missed = deadline_missed_;
   {

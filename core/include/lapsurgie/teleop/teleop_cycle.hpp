@@ -15,6 +15,7 @@
 #include "lapsurgie/teleop/config.hpp"
 #include "lapsurgie/teleop/grasper.hpp"
 #include "lapsurgie/teleop/master_mapping.hpp"
+#include "lapsurgie/teleop/sample_queue.hpp"
 #include "lapsurgie/teleop/speed_limiter.hpp"
 #include "lapsurgie/teleop/supervisor.hpp"
 #include "lapsurgie/teleop/types.hpp"
@@ -38,8 +39,8 @@ struct ArmCycle {
   double position_residual = 0.0;
   double orientation_residual = 0.0;
   bool speed_clamped = false;
-  /// Source stamp of the master sample behind the published command (0: none).
-  double master_stamp = 0.0;
+  /// Source stamp (ns) of the master sample behind the published command (0: none).
+  std::int64_t master_stamp_ns = 0;
   /// Measured wrist pose against the last command, when both exist.
   std::optional<double> tracking_position_error;     ///< m
   std::optional<double> tracking_orientation_error;  ///< rad
@@ -61,6 +62,7 @@ class TeleopCycle {
   explicit TeleopCycle(const TeleopConfig& config);
 
   // ---- inputs, between cycles ------------------------------------------------
+  /// Every sample is validated in the next step, in arrival order.
   void on_master_sample(Arm arm, const MasterSample& sample);
   void set_pedals(const Pedals& pedals);
   void request_engage(Arm arm, bool engage);
@@ -97,14 +99,14 @@ class TeleopCycle {
     MasterMapping mapping;
     SpeedLimiter speed_limiter;
     Grasper grasper;
-    std::optional<MasterSample> pending_sample;   ///< received, not yet validated
+    SampleQueue pending_samples;                  ///< received, not yet validated
     std::optional<MasterSample> master;           ///< the latest accepted sample
     Eigen::Isometry3d base_T_tt;                  ///< last published tip target
     std::optional<Eigen::Isometry3d> base_T_h1;   ///< last published handle pose (seed)
     std::optional<Eigen::Isometry3d> base_T_ee;   ///< last published wrist pose
     std::optional<Eigen::Isometry3d> measured_base_T_ee;  ///< latest measured wrist pose
     double jaw = 0.0;                             ///< last published jaw
-    double master_stamp = 0.0;                    ///< source stamp of the last fresh command
+    std::int64_t master_stamp_ns = 0;             ///< source stamp of the last fresh command
   };
 
   void reanchor(ArmPipeline& arm, double t);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "lapsurgie/teleop/fixed_rate_loop.hpp"
+#include "lapsurgie/teleop/sample_queue.hpp"
 #include "lapsurgie/teleop/telemetry.hpp"
 #include "lapsurgie/teleop/telemetry_ring.hpp"
 #include "lapsurgie/teleop/teleop_cycle.hpp"
@@ -59,7 +60,7 @@ class TeleopLoopThread {
 
  private:
   struct PendingInputs {
-    std::array<std::optional<MasterSample>, 2> samples;
+    std::array<SampleQueue, 2> samples;
     std::optional<Pedals> pedals;
     std::array<std::optional<bool>, 2> engage;
     bool acknowledge = false;

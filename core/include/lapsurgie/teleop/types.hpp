@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -22,9 +23,11 @@ struct MasterSample {
   double t = 0.0;                 ///< s, receive time on the loop clock
   Eigen::Isometry3d master_T_m = Eigen::Isometry3d::Identity();  ///< pose in the master base frame
   double gripper = 0.0;           ///< rad
-  /// The source's own time of the sample (system clock, s since the epoch;
-  /// 0 if unknown): carried to the command it produces, for end-to-end latency.
-  double stamp = 0.0;
+  /// The source's own time of the sample (header stamp: system clock, ns
+  /// since the epoch; 0 if unknown), carried exactly to the command it
+  /// produces so that a peer can tell its own sample and measure latency.
+  /// Integer nanoseconds: a double of epoch seconds cannot hold them.
+  std::int64_t stamp_ns = 0;
 };
 
 /// Foot pedals (dVRK console buttons or their keyboard stand-ins).

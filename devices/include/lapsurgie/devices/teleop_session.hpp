@@ -59,7 +59,7 @@ class TeleopSession {
 
   [[nodiscard]] const teleop::TeleopLoopThread::Telemetry& telemetry() const;
   [[nodiscard]] const MasterInput& master() const { return *master_; }
-  [[nodiscard]] dds::RobotLinkStatistics link_statistics() const { return link_->statistics(); }
+  [[nodiscard]] dds::RobotLinkStatistics link_statistics() const;
   [[nodiscard]] const SessionOptions& options() const { return options_; }
   /// After stop(): everything the headless report says.
   [[nodiscard]] SessionReport report() const;
@@ -71,7 +71,8 @@ class TeleopSession {
 
   SessionOptions options_;
   std::unique_ptr<MasterInput> master_;
-  std::unique_ptr<dds::RobotLink> link_;
+  std::unique_ptr<dds::RobotLink> link_;  ///< its callbacks use loop_: reset before loop_ goes
+  dds::RobotLinkStatistics final_link_statistics_;
   teleop::MonotonicClock clock_;
   std::unique_ptr<teleop::TeleopLoopThread> loop_;
   LoopObservations observations_;  ///< written by the loop thread only, read after stop

@@ -4,6 +4,7 @@
 // two processes on one machine can measure latency between them.
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,11 +16,14 @@ namespace lapsurgie::devices::dds {
 
 /// The system clock in seconds since the epoch (header stamps).
 double wall_clock_now();
+/// The same in integer nanoseconds (exact header stamps).
+std::int64_t wall_clock_now_ns();
 
 /// A pose as received: the quaternion is kept as sent (not normalised), so
 /// that validation downstream sees exactly what came in.
 struct ReceivedPose {
   double stamp = 0.0;                 ///< header.stamp, s
+  std::int64_t stamp_ns = 0;          ///< header.stamp, exact ns
   std::string frame_id;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();   ///< m
   Eigen::Vector4d quaternion_xyzw{0.0, 0.0, 0.0, 1.0};
