@@ -37,13 +37,15 @@ case "$command" in
     ctest --preset core-only --output-on-failure
     ;;
   bench)
-    configure_and_build release --target bench_kinematics bench_teleop lapsurgie-kin
+    configure_and_build release --target bench_kinematics bench_teleop lapsurgie-kin \
+      lapsurgie-sim lapsurgie-console lapsurgie-cyclone-peer
     build/release/bench/bench_kinematics --benchmark_min_time=1 "$@"
     /usr/bin/python3 bench/compare_scipy.py --kin build/release/app/lapsurgie-kin \
       --profile resources/instruments/artisential-fenestrated.json
     build/release/bench/bench_teleop cycle
     build/release/bench/bench_teleop loop --seconds 60 --rate 1000
     build/release/bench/bench_teleop loop --seconds 60 --rate 500
+    /usr/bin/python3 bench/end_to_end_latency.py --build build/release --rate 1000 --samples 10000
     ;;
   *)
     echo "usage: bash packaging/dev.sh demo|test|bench [extra arguments]" >&2
