@@ -32,8 +32,10 @@ add_library(lapsurgie_core STATIC
   src/teleop/teleop_cycle.cpp
   src/teleop/teleop_loop_thread.cpp
   src/teleop/master_script.cpp
+  src/teleop/realtime.cpp
+  src/teleop/phase_aligner.cpp
   src/tools/replay_session.cpp
-  src/sim/json_rules.cpp
+  src/io/json_rules.cpp
   src/sim/trainer_box.cpp
   src/sim/commands.cpp
   src/sim/arm_follower.cpp

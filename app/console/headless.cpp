@@ -70,6 +70,7 @@ int run_headless(const HeadlessOptions& options) {
   if (options.loop_rate_hz) session_options.config.loop_rate = *options.loop_rate_hz;
   session_options.dds = dds_settings(session_options.config);
   session_options.auto_engage = options.auto_engage;
+  session_options.align_to_master = options.align_to_master;
 
   auto master = make_master(options.master, session_options.dds);
   if (!master) {

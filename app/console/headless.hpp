@@ -16,6 +16,7 @@ struct HeadlessOptions {
   std::optional<double> run_for_s;        ///< default: until SIGINT/SIGTERM
   std::optional<std::string> report_file;
   bool auto_engage = true;
+  bool align_to_master = true;
   bool quiet = false;
 };
 

@@ -59,6 +59,9 @@ const QCommandLineOption kReportOption(QStringLiteral("report"),
 const QCommandLineOption kNoAutoEngageOption(
     QStringLiteral("no-auto-engage"),
     QStringLiteral("Headless: never request engage (by default each arm is asked to engage when ready)."));
+const QCommandLineOption kFreeRunningOption(
+    QStringLiteral("free-running-loop"),
+    QStringLiteral("Headless: do not align the loop's phase to the master stream (for comparisons)."));
 const QCommandLineOption kQuietOption(QStringLiteral("quiet"), QStringLiteral("Headless: do not print events."));
 const QCommandLineOption kVersionOption(QStringLiteral("version"),
                                         QStringLiteral("Print the versions of every component."));
@@ -77,7 +80,7 @@ void add_options(QCommandLineParser& parser) {
   parser.addOption(kQuitAfterOption);
   for (const QCommandLineOption* option :
        {&kHeadlessOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
-        &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kQuietOption}) {
+        &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kFreeRunningOption, &kQuietOption}) {
     parser.addOption(*option);
   }
 }
@@ -114,6 +117,7 @@ int run_headless(const QCommandLineParser& parser) {
   if (bad) return kUsageError;
   options.auto_engage = !parser.isSet(kNoAutoEngageOption);
   options.quiet = parser.isSet(kQuietOption);
+  options.align_to_master = !parser.isSet(kFreeRunningOption);
   return lapsurgie::app::run_headless(options);
 }
 

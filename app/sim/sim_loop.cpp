@@ -1,23 +1,10 @@
 #include "sim_loop.hpp"
 
 #include <algorithm>
-#include <pthread.h>
-#include <sched.h>
-#include <sys/prctl.h>
+
+#include "lapsurgie/teleop/realtime.hpp"
 
 namespace lapsurgie::app {
-namespace {
-
-// As the console's loop: no timer slack, and SCHED_FIFO where the process
-// may have it (otherwise ordinary scheduling; the report says which).
-bool make_current_thread_realtime() {
-  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
-  sched_param parameters{};
-  parameters.sched_priority = 80;
-  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters) == 0;
-}
-
-}  // namespace
 
 devices::dds::RobotOperatingReport operating_report(teleop::RobotOperatingState state) {
   devices::dds::RobotOperatingReport report;
@@ -51,7 +38,7 @@ void SimLoop::start() {
   if (thread_.joinable()) return;
   stop_ = false;
   thread_ = std::thread([this] {
-    realtime_ = make_current_thread_realtime();
+    realtime_ = teleop::make_current_thread_realtime();
     loop_.run([this](const teleop::CycleTiming& timing) { run_cycle(timing); }, stop_);
   });
 }

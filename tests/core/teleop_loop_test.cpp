@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <thread>
 #include <vector>
 
 #include "lapsurgie/teleop/fixed_rate_loop.hpp"
+#include "lapsurgie/teleop/phase_aligner.hpp"
 #include "lapsurgie/teleop/telemetry_ring.hpp"
 #include "lapsurgie/teleop/config_file.hpp"
 #include "lapsurgie/teleop/teleop_loop_thread.hpp"
@@ -73,6 +75,55 @@ TEST(TeleopLoop, RejectsNonPositiveRates) {
   ManualClock clock;
   EXPECT_THROW(FixedRateLoop(clock, 0.0), std::invalid_argument);
   EXPECT_THROW(FixedRateLoop(clock, -5.0), std::invalid_argument);
+}
+
+TEST(TeleopLoop, ShiftPhaseMovesEveryLaterDeadline) {
+  ManualClock clock(0.0);
+  FixedRateLoop loop(clock, 1000.0);
+  std::vector<double> dues;
+  std::atomic<bool> stop{false};
+  loop.run([&](const CycleTiming& timing) {
+    dues.push_back(timing.due);
+    if (timing.index == 2) loop.shift_phase(-0.0002);
+  }, stop, 5);
+  ASSERT_EQ(dues.size(), 5u);
+  EXPECT_NEAR(dues[2], 0.002, 1e-12);
+  EXPECT_NEAR(dues[3], 0.0028, 1e-12);
+  EXPECT_NEAR(dues[4], 0.0038, 1e-12);
+  EXPECT_EQ(loop.statistics().missed_deadlines, 0u);
+}
+
+TEST(PhaseAligner, NudgesTowardsTheTargetLagWithinItsBound) {
+  const PhaseAligner aligner(0.001, PhaseAlignerOptions{150e-6, 0.1, 0.05});
+  EXPECT_NEAR(aligner.correction(1.0, 1.0 - 0.000650), -0.1 * 0.0005, 1e-12) << "late: earlier";
+  EXPECT_NEAR(aligner.correction(1.0, 1.0 - 0.000100), 0.1 * 0.00005, 1e-12) << "too close: later";
+  EXPECT_NEAR(aligner.correction(1.0, 1.0 - 0.000999), -0.05 * 0.001, 1e-12) << "bounded";
+  EXPECT_EQ(aligner.correction(1.0, 1.0 - 0.0015), 0.0) << "no sample in the last period";
+  EXPECT_EQ(aligner.correction(1.0, 1.0 + 0.0001), 0.0) << "from the future: ignored";
+}
+
+// A 1 kHz master whose samples arrive 0.7 ms after the loop's deadlines: a
+// free-running loop leaves every sample waiting 0.3 ms… or, at another
+// phase, 0.9 ms, for ever. With the aligner the wait settles at the target.
+TEST(PhaseAligner, LocksAFixedRateLoopBehindTheMasterStream) {
+  for (const double arrival_phase : {0.0001, 0.0004, 0.0007, 0.00095}) {
+    ManualClock clock(0.0);
+    FixedRateLoop loop(clock, 1000.0);
+    const PhaseAligner aligner(loop.period());
+    std::vector<double> lags;
+    std::atomic<bool> stop{false};
+    loop.run([&](const CycleTiming& timing) {
+      // The newest sample at this cycle's start: arrivals at k·1 ms + phase.
+      const double newest = std::floor((timing.started - arrival_phase) / 0.001) * 0.001 + arrival_phase;
+      lags.push_back(timing.started - newest);
+      loop.shift_phase(aligner.correction(timing.started, newest));
+    }, stop, 400);
+    ASSERT_EQ(lags.size(), 400u);
+    for (std::size_t k = 300; k < lags.size(); ++k) {
+      ASSERT_NEAR(lags[k], PhaseAlignerOptions{}.target_lag, 5e-6) << "phase " << arrival_phase << " cycle " << k;
+    }
+    EXPECT_EQ(loop.statistics().missed_deadlines, 0u) << "phase " << arrival_phase;
+  }
 }
 
 TEST(LatencyHistogram, QuantilesToTheBinWidth) {

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "json_rules.hpp"
+#include "../io/json_rules.hpp"
 #include "lapsurgie/io/json_document.hpp"
 #include "lapsurgie/io/text_file.hpp"
 #include "lapsurgie/sim/shipped_trainer_box.hpp"
@@ -10,22 +10,22 @@
 namespace lapsurgie::sim {
 namespace {
 
-using detail::check_object;
-using detail::describe;
-using detail::element;
-using detail::join;
+using io::rules::check_object;
+using io::rules::describe;
+using io::rules::element;
+using io::rules::join;
 using nlohmann::json;
 
 std::vector<Peg> read_pegs(const json& document) {
   std::vector<Peg> pegs;
-  const json& items = detail::array(document, "", "pegs");
+  const json& items = io::rules::array(document, "", "pegs");
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string path = element("pegs", i);
     check_object(items[i], path, {"base", "height", "diameter"});
     Peg peg;
-    peg.base_p_foot = detail::point(items[i], path, "base");
-    peg.height = detail::positive_number(items[i], path, "height", "m");
-    peg.diameter = detail::positive_number(items[i], path, "diameter", "m");
+    peg.base_p_foot = io::rules::point(items[i], path, "base");
+    peg.height = io::rules::positive_number(items[i], path, "height", "m");
+    peg.diameter = io::rules::positive_number(items[i], path, "diameter", "m");
     pegs.push_back(peg);
   }
   return pegs;
@@ -33,22 +33,22 @@ std::vector<Peg> read_pegs(const json& document) {
 
 std::vector<Ring> read_rings(const json& document) {
   std::vector<Ring> rings;
-  const json& items = detail::array(document, "", "rings");
+  const json& items = io::rules::array(document, "", "rings");
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string path = element("rings", i);
     check_object(items[i], path,
                  {"center", "axis", "inner_diameter", "outer_diameter", "thickness"});
     Ring ring;
-    ring.base_p_center = detail::point(items[i], path, "center");
-    ring.base_axis = detail::direction(items[i], path, "axis");
-    ring.inner_diameter = detail::positive_number(items[i], path, "inner_diameter", "m");
-    ring.outer_diameter = detail::positive_number(items[i], path, "outer_diameter", "m");
+    ring.base_p_center = io::rules::point(items[i], path, "center");
+    ring.base_axis = io::rules::direction(items[i], path, "axis");
+    ring.inner_diameter = io::rules::positive_number(items[i], path, "inner_diameter", "m");
+    ring.outer_diameter = io::rules::positive_number(items[i], path, "outer_diameter", "m");
     if (!(ring.outer_diameter > ring.inner_diameter)) {
-      detail::refuse(join(path, "outer_diameter"),
+      io::rules::refuse(join(path, "outer_diameter"),
                      "must be larger than inner_diameter (" + describe(ring.inner_diameter) +
                          " m) (got " + describe(ring.outer_diameter) + ")");
     }
-    ring.thickness = detail::positive_number(items[i], path, "thickness", "m");
+    ring.thickness = io::rules::positive_number(items[i], path, "thickness", "m");
     rings.push_back(ring);
   }
   return rings;
@@ -58,12 +58,12 @@ TrainerBox box_from_json(const json& document) {
   check_object(document, "", {"box", "ports", "pegs", "rings", "base_T_cam", "neutral_tips"},
                {"note"});
   TrainerBox out;
-  detail::optional_string(document, "", "note");
+  io::rules::optional_string(document, "", "note");
   if (document.contains("note")) out.note = document.at("note").get<std::string>();
 
   check_object(document.at("box"), "box", {"top_center", "size"});
-  out.base_p_top_center = detail::point(document.at("box"), "box", "top_center");
-  out.size = detail::positive_size(document.at("box"), "box", "size");
+  out.base_p_top_center = io::rules::point(document.at("box"), "box", "top_center");
+  out.size = io::rules::positive_size(document.at("box"), "box", "size");
 
   const json& ports = document.at("ports");
   check_object(ports, "ports", {"left", "right", "camera"});
@@ -71,14 +71,14 @@ TrainerBox box_from_json(const json& document) {
   check_object(tips, "neutral_tips", {"left", "right"});
   for (teleop::Arm arm : teleop::kArms) {
     const std::string name(teleop::to_string(arm));
-    out.base_p_port[teleop::index_of(arm)] = detail::point(ports, "ports", name.c_str());
+    out.base_p_port[teleop::index_of(arm)] = io::rules::point(ports, "ports", name.c_str());
     out.base_T_tt_neutral[teleop::index_of(arm)] =
-        detail::pose(tips, "neutral_tips", name.c_str());
+        io::rules::pose(tips, "neutral_tips", name.c_str());
   }
-  out.base_p_camera_port = detail::point(ports, "ports", "camera");
+  out.base_p_camera_port = io::rules::point(ports, "ports", "camera");
   out.pegs = read_pegs(document);
   out.rings = read_rings(document);
-  out.base_T_cam = detail::pose(document, "", "base_T_cam");
+  out.base_T_cam = io::rules::pose(document, "", "base_T_cam");
   return out;
 }
 

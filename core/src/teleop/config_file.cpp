@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../io/json_rules.hpp"
 #include "lapsurgie/io/json_document.hpp"
 #include "lapsurgie/io/text_file.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
@@ -22,58 +23,14 @@ namespace {
 
 using nlohmann::json;
 
-// A refusal: "key '<dotted path>': <rule> (got <value>)"; the file name is
-// prefixed by parse_config.
-class Refusal : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-std::string describe(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
-
-// Built by appending: GCC 12 at -O3 reports a false -Wrestrict for "'" + string.
-[[noreturn]] void refuse(const std::string& path, const std::string& rule) {
-  std::string text("key '");
-  text.append(path);
-  text.append("': ");
-  text.append(rule);
-  throw Refusal(text);
-}
-
-std::string join(const std::string& path, std::string_view key) {
-  std::string joined = path;
-  if (!joined.empty()) joined.push_back('.');
-  joined.append(key);
-  return joined;
-}
-
-// An object whose keys are exactly `required` (plus `optional`), or a refusal.
-void check_object(const json& value, const std::string& path,
-                  std::initializer_list<const char*> required,
-                  std::initializer_list<const char*> optional = {}) {
-  std::string allowed;
-  for (const char* key : required) allowed += (allowed.empty() ? "" : ", ") + std::string(key);
-  for (const char* key : optional) allowed += (allowed.empty() ? "" : ", ") + std::string(key);
-  if (!value.is_object()) {
-    if (path.empty()) throw Refusal("the document must be a JSON object");
-    refuse(path, std::string("must be an object with keys ") + allowed + " (got " +
-                     value.type_name() + ")");
-  }
-  for (const auto& item : value.items()) {
-    bool known = false;
-    for (const char* key : required) known = known || item.key() == key;
-    for (const char* key : optional) known = known || item.key() == key;
-    if (!known) refuse(join(path, item.key()), "unknown key (allowed: " + allowed + ")");
-  }
-  for (const char* key : required) {
-    if (!value.contains(key)) refuse(join(path, key), "missing (every key is required)");
-  }
-}
+using io::rules::check_object;
+using io::rules::describe;
+using io::rules::join;
+using io::rules::point;
+using io::rules::pose;
+using io::rules::quaternion;
+using io::rules::refuse;
+using io::rules::Refusal;
 
 double number(const json& object, const std::string& path, const char* key) {
   const json& value = object.at(key);
@@ -118,46 +75,6 @@ bool boolean(const json& object, const std::string& path, const char* key) {
     refuse(join(path, key), std::string("must be true or false (got ") + value.type_name() + ")");
   }
   return value.get<bool>();
-}
-
-template <int N>
-Eigen::Matrix<double, N, 1> numbers(const json& object, const std::string& path, const char* key,
-                                    const std::string& rule) {
-  const json& value = object.at(key);
-  if (!value.is_array() || value.size() != static_cast<std::size_t>(N)) refuse(join(path, key), rule);
-  Eigen::Matrix<double, N, 1> out;
-  for (int i = 0; i < N; ++i) {
-    const json& element = value[static_cast<std::size_t>(i)];
-    if (!element.is_number()) refuse(join(path, key), rule);
-    out[i] = element.get<double>();
-    if (!std::isfinite(out[i])) refuse(join(path, key), rule);
-  }
-  return out;
-}
-
-Eigen::Vector3d point(const json& object, const std::string& path, const char* key) {
-  return numbers<3>(object, path, key, "must be an array of 3 finite numbers in m");
-}
-
-Eigen::Quaterniond quaternion(const json& object, const std::string& path, const char* key) {
-  const Eigen::Vector4d q = numbers<4>(object, path, key,
-                                       "must be an array of 4 finite numbers [x, y, z, w]");
-  const double norm = q.norm();
-  if (!(std::abs(norm - 1.0) <= math::kUnitQuaternionTolerance)) {
-    refuse(join(path, key), "must be a unit quaternion [x, y, z, w], |q| within " +
-                                describe(math::kUnitQuaternionTolerance) + " of 1 (got |q| = " +
-                                describe(norm) + ")");
-  }
-  return Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
-}
-
-Eigen::Isometry3d pose(const json& object, const std::string& path, const char* key) {
-  const std::string here = join(path, key);
-  check_object(object.at(key), here, {"p", "q"});
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = point(object.at(key), here, "p");
-  out.linear() = quaternion(object.at(key), here, "q").toRotationMatrix();
-  return out;
 }
 
 ArmConfig read_arm(const json& arms, Arm arm, const std::filesystem::path& base_dir) {

@@ -18,7 +18,7 @@ void FixedRateLoop::run(const std::function<void(const CycleTiming&)>& cycle,
   std::uint64_t slot = 0;  // deadline number: origin + slot · period
   while (!stop.load(std::memory_order_acquire) &&
          (!max_cycles || statistics_.cycles < *max_cycles)) {
-    const double due = origin + static_cast<double>(slot) * period_;
+    const double due = origin + phase_ + static_cast<double>(slot) * period_;
     clock_.sleep_until(due);
     CycleTiming timing;
     timing.index = statistics_.cycles;
@@ -32,11 +32,12 @@ void FixedRateLoop::run(const std::function<void(const CycleTiming&)>& cycle,
     ++statistics_.cycles;
 
     // The next deadline is the first one still ahead; every one passed over
-    // is a missed deadline.
-    const double next_due = due + period_;
+    // is a missed deadline. (This cycle's deadline as shifted by the cycle,
+    // if it moved the phase.)
+    const double shifted_due = origin + phase_ + static_cast<double>(slot) * period_;
     ++slot;
-    if (finished > next_due) {
-      const auto overrun = static_cast<std::uint64_t>(std::floor((finished - due) / period_));
+    if (finished > shifted_due + period_) {
+      const auto overrun = static_cast<std::uint64_t>(std::floor((finished - shifted_due) / period_));
       statistics_.missed_deadlines += overrun;
       slot += overrun;
     }

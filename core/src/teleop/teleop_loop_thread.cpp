@@ -1,30 +1,18 @@
 #include "lapsurgie/teleop/teleop_loop_thread.hpp"
 
-#include <pthread.h>
-#include <sched.h>
-#include <sys/prctl.h>
+#include "lapsurgie/teleop/realtime.hpp"
 
 namespace lapsurgie::teleop {
-namespace {
 
-// Wake-ups on time: no timer slack (default 50 µs), and SCHED_FIFO when the
-// process may have it (root or CAP_SYS_NICE; otherwise the loop still runs,
-// with ordinary scheduling, and says so).
-bool make_current_thread_realtime() {
-  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
-  sched_param parameters{};
-  parameters.sched_priority = 80;
-  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters) == 0;
-}
-
-}  // namespace
-
-TeleopLoopThread::TeleopLoopThread(const TeleopConfig& config, LoopClock& clock, CommandSink sink)
+TeleopLoopThread::TeleopLoopThread(const TeleopConfig& config, LoopClock& clock, CommandSink sink,
+                                   bool align_to_master)
     : clock_(clock),
       cycle_(config),
       sink_(std::move(sink)),
       loop_(clock, config.loop_rate),
-      telemetry_(std::make_unique<Telemetry>()) {}
+      telemetry_(std::make_unique<Telemetry>()) {
+  if (align_to_master) aligner_.emplace(loop_.period());
+}
 
 TeleopLoopThread::~TeleopLoopThread() { stop(); }
 
@@ -104,7 +92,11 @@ void TeleopLoopThread::take_inputs() {
       cycle_.on_measured_state(arm, *taken.measured[i], taken.measured_base_T_ee[i]);
     }
     if (taken.link_lost[i]) cycle_.on_robot_link_lost(arm, *taken.link_lost[i]);
-    for (std::size_t k = 0; k < taken.samples[i].size(); ++k) cycle_.on_master_sample(arm, taken.samples[i][k]);
+    for (std::size_t k = 0; k < taken.samples[i].size(); ++k) {
+      const MasterSample& sample = taken.samples[i][k];
+      cycle_.on_master_sample(arm, sample);
+      if (!newest_arrival_ || sample.t > *newest_arrival_) newest_arrival_ = sample.t;
+    }
     if (taken.engage[i]) cycle_.request_engage(arm, *taken.engage[i]);
   }
   if (taken.acknowledge) cycle_.acknowledge();
@@ -120,7 +112,9 @@ void TeleopLoopThread::hand_over_events(std::vector<Event>&& events) {
 }
 
 void TeleopLoopThread::run_cycle(const CycleTiming& timing) {
+  newest_arrival_.reset();
   take_inputs();
+  if (aligner_ && newest_arrival_) loop_.shift_phase(aligner_->correction(timing.started, *newest_arrival_));
   CycleResult result = cycle_.step(timing.started);
   if (sink_) sink_(result);
   TelemetryRecord record = make_telemetry(result);

@@ -63,6 +63,7 @@ std::string to_json(const SessionReport& report) {
   ordered_json loop;
   loop["rate_hz"] = report.loop_rate;
   loop["realtime"] = report.realtime;
+  loop["aligned_to_master"] = report.aligned_to_master;
   loop["cycles"] = report.loop.cycles;
   loop["missed_deadlines"] = report.loop.missed_deadlines;
   loop["lateness_s"] = percentiles(report.loop.lateness);

@@ -70,7 +70,8 @@ Expected<std::unique_ptr<TeleopSession>> TeleopSession::create(SessionOptions op
 TeleopSession::TeleopSession(SessionOptions options, std::unique_ptr<MasterInput> master)
     : options_(std::move(options)), master_(std::move(master)), clock_(options_.spin_margin) {
   loop_ = std::make_unique<teleop::TeleopLoopThread>(
-      options_.config, clock_, [this](const teleop::CycleResult& result) { on_cycle(result); });
+      options_.config, clock_, [this](const teleop::CycleResult& result) { on_cycle(result); },
+      options_.align_to_master);
 }
 
 TeleopSession::~TeleopSession() {
@@ -163,7 +164,10 @@ void TeleopSession::on_cycle(const teleop::CycleResult& result) {
     }
     if (in.published && in.fresh) {
       ++out.fresh;
-      if (in.master_stamp_ns > 0) {
+      // Once per master sample: a cycle that re-solves the same sample is
+      // not that sample's latency again.
+      if (in.master_stamp_ns > out.last_master_stamp_ns) {
+        out.last_master_stamp_ns = in.master_stamp_ns;
         out.end_to_end.add(std::max(0.0, 1e-9 * static_cast<double>(now_ns - in.master_stamp_ns)));
       }
     }
@@ -189,6 +193,7 @@ SessionReport TeleopSession::report() const {
   SessionReport report;
   report.loop_rate = options_.config.loop_rate;
   report.realtime = loop_->realtime();
+  report.aligned_to_master = options_.align_to_master;
   report.master = master_->describe();
   report.dds_domain = options_.dds.domain_id;
   report.loop = loop_->statistics();

@@ -41,10 +41,14 @@ class FixedRateLoop {
 
   [[nodiscard]] const LoopStatistics& statistics() const { return statistics_; }
   [[nodiscard]] double period() const { return period_; }
+  /// Moves every later deadline by `seconds` (negative: earlier). Call from
+  /// the cycle; keep it a small fraction of the period (see PhaseAligner).
+  void shift_phase(double seconds) { phase_ += seconds; }
 
  private:
   LoopClock& clock_;
   double period_;
+  double phase_ = 0.0;  ///< s, added to every deadline
   LoopStatistics statistics_;
 };
 

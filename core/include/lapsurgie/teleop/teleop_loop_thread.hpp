@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "lapsurgie/teleop/fixed_rate_loop.hpp"
+#include "lapsurgie/teleop/phase_aligner.hpp"
 #include "lapsurgie/teleop/sample_queue.hpp"
 #include "lapsurgie/teleop/telemetry.hpp"
 #include "lapsurgie/teleop/telemetry_ring.hpp"
@@ -28,7 +29,10 @@ class TeleopLoopThread {
   /// Called in the loop thread after every cycle: where commands are sent.
   using CommandSink = std::function<void(const CycleResult&)>;
 
-  TeleopLoopThread(const TeleopConfig& config, LoopClock& clock, CommandSink sink);
+  /// `align_to_master`: keep the cycles just behind the master stream
+  /// (PhaseAligner), so a sample does not wait up to a period for its cycle.
+  TeleopLoopThread(const TeleopConfig& config, LoopClock& clock, CommandSink sink,
+                   bool align_to_master = true);
   ~TeleopLoopThread();
   TeleopLoopThread(const TeleopLoopThread&) = delete;
   TeleopLoopThread& operator=(const TeleopLoopThread&) = delete;
@@ -78,6 +82,8 @@ class TeleopLoopThread {
   TeleopCycle cycle_;
   CommandSink sink_;
   FixedRateLoop loop_;
+  std::optional<PhaseAligner> aligner_;
+  std::optional<double> newest_arrival_;  ///< loop thread only: of the samples taken this cycle
   std::unique_ptr<Telemetry> telemetry_;
   std::mutex inputs_mutex_;
   PendingInputs inputs_;

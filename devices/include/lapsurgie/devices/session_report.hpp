@@ -23,8 +23,10 @@ struct ArmObservations {
   std::uint64_t speed_clamped = 0;
   std::array<std::uint64_t, 5> cycles_in_state{};  ///< by teleop::ArmState
   std::array<double, 5> first_time_in_state{-1, -1, -1, -1, -1};  ///< s since start, −1 never
-  /// Master stamp → command publication (system clock), fresh commands only.
+  /// Master stamp → command publication (system clock), for the first
+  /// command of each master sample.
   teleop::LatencyHistogram end_to_end;
+  std::int64_t last_master_stamp_ns = 0;
   double tracking_position_max = 0.0;  ///< m
   double tracking_position_sum = 0.0;
   std::uint64_t tracking_samples = 0;
@@ -40,6 +42,7 @@ struct LoopObservations {
 struct SessionReport {
   double loop_rate = 0.0;
   bool realtime = false;
+  bool aligned_to_master = false;
   std::string master;
   int dds_domain = 0;
   teleop::LoopStatistics loop;

@@ -33,6 +33,8 @@ struct SessionOptions {
   /// console's operator). The supervisor still decides when it engages.
   bool auto_engage = false;
   double console_state_rate_hz = 50.0;
+  /// Keep the loop's cycles just behind the master stream (PhaseAligner).
+  bool align_to_master = true;
   double spin_margin = 0.0;  ///< s, see teleop::MonotonicClock
 };
 

@@ -5,7 +5,7 @@
 
 #include "lapsurgie/math/validation.hpp"
 
-namespace lapsurgie::sim::detail {
+namespace lapsurgie::io::rules {
 
 using nlohmann::json;
 
@@ -119,20 +119,24 @@ Eigen::Vector3d direction(const json& object, const std::string& path, const cha
   return axis.normalized();
 }
 
+Eigen::Quaterniond quaternion(const json& object, const std::string& path, const char* key) {
+  const Eigen::Vector4d q =
+      numbers<4>(object, path, key, "must be an array of 4 finite numbers [x, y, z, w]");
+  const double norm = q.norm();
+  if (!(std::abs(norm - 1.0) <= math::kUnitQuaternionTolerance)) {
+    refuse(join(path, key), "must be a unit quaternion [x, y, z, w], |q| within " +
+                                describe(math::kUnitQuaternionTolerance) + " of 1 (got |q| = " +
+                                describe(norm) + ")");
+  }
+  return Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+}
+
 Eigen::Isometry3d pose(const json& object, const std::string& path, const char* key) {
   const std::string here = join(path, key);
   check_object(object.at(key), here, {"p", "q"});
-  const Eigen::Vector3d p = point(object.at(key), here, "p");
-  const Eigen::Vector4d q =
-      numbers<4>(object.at(key), here, "q", "must be an array of 4 finite numbers [x, y, z, w]");
-  if (!(std::abs(q.norm() - 1.0) <= math::kUnitQuaternionTolerance)) {
-    refuse(join(here, "q"), "must be a unit quaternion [x, y, z, w], |q| within " +
-                                describe(math::kUnitQuaternionTolerance) + " of 1 (got |q| = " +
-                                describe(q.norm()) + ")");
-  }
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = p;
-  out.linear() = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
+  out.translation() = point(object.at(key), here, "p");
+  out.linear() = quaternion(object.at(key), here, "q").toRotationMatrix();
   return out;
 }
 
@@ -150,4 +154,4 @@ void optional_string(const json& object, const std::string& path, const char* ke
   }
 }
 
-}  // namespace lapsurgie::sim::detail
+}  // namespace lapsurgie::io::rules

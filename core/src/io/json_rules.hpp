@@ -3,7 +3,7 @@
 // configuration states them (resources/config/README.md): every key required
 // unless optional, unknown keys refused, every value checked; a refusal names
 // the dotted key and the rule. The loader catches Refusal and prefixes the
-// file name. Private to core/src/sim.
+// file name. Private to core (the console configuration, the trainer box).
 
 #include <Eigen/Geometry>
 #include <initializer_list>
@@ -12,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-namespace lapsurgie::sim::detail {
+namespace lapsurgie::io::rules {
 
 /// "key '<dotted path>': <rule> (got <value>)".
 class Refusal : public std::runtime_error {
@@ -49,6 +49,9 @@ Eigen::Vector3d positive_size(const nlohmann::json& object, const std::string& p
 /// [x, y, z], finite and not zero; returned normalised.
 Eigen::Vector3d direction(const nlohmann::json& object, const std::string& path, const char* key);
 
+/// [x, y, z, w], unit within 1e-6 (then normalised).
+Eigen::Quaterniond quaternion(const nlohmann::json& object, const std::string& path, const char* key);
+
 /// {"p": [x, y, z], "q": [x, y, z, w]}, q unit within 1e-6 (then normalised).
 Eigen::Isometry3d pose(const nlohmann::json& object, const std::string& path, const char* key);
 
@@ -59,4 +62,4 @@ const nlohmann::json& array(const nlohmann::json& object, const std::string& pat
 /// An optional free-text string.
 void optional_string(const nlohmann::json& object, const std::string& path, const char* key);
 
-}  // namespace lapsurgie::sim::detail
+}  // namespace lapsurgie::io::rules

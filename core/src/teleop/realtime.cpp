@@ -1,0 +1,16 @@
+#include "lapsurgie/teleop/realtime.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/prctl.h>
+
+namespace lapsurgie::teleop {
+
+bool make_current_thread_realtime() {
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  sched_param parameters{};
+  parameters.sched_priority = 80;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters) == 0;
+}
+
+}  // namespace lapsurgie::teleop
