@@ -11,7 +11,7 @@
 namespace lapsurgie::teleop {
 
 struct PhaseAlignerOptions {
-  double target_lag = 150e-6;  ///< s: room for the arrival jitter
+  double target_lag = 300e-6;  ///< s: room for the arrival jitter (bench: 150 µs left a 1 % tail a period late)
   double gain = 0.1;           ///< fraction of the error corrected per cycle
   double max_step_fraction = 0.05;  ///< largest nudge, as a fraction of the period
 };
