@@ -130,6 +130,14 @@ TEST(RobotLink, MeasuredStateReachesConsoleWithItsStamp) {
   callbacks.on_measured = [&](Arm arm, const MeasuredArm& m) {
     measured.with([&](auto& all) { all[teleop::index_of(arm)] = m; });
   };
+  Locked<PerArm<MeasuredJoints>> joints;
+  Locked<PerArm<double>> jaws;
+  callbacks.on_measured_joints = [&](Arm arm, const MeasuredJoints& j) {
+    joints.with([&](auto& all) { all[teleop::index_of(arm)] = j; });
+  };
+  callbacks.on_measured_jaw = [&](Arm arm, double, double jaw) {
+    jaws.with([&](auto& all) { all[teleop::index_of(arm)] = jaw; });
+  };
   auto link = RobotLink::create(settings, callbacks);
   ASSERT_TRUE(link) << link.error().message;
   auto patient = PatientSideLink::create(settings, {});
@@ -150,6 +158,22 @@ TEST(RobotLink, MeasuredStateReachesConsoleWithItsStamp) {
   EXPECT_DOUBLE_EQ(got.stamp, kMasterStamp + 1.0);
   EXPECT_TRUE(got.base_T_ee.isApprox(out.base_T_ee, 1e-12));
   EXPECT_FALSE(measured.get()[0].has_value());
+  // measured_js and jaw/measured_js come back too.
+  ASSERT_TRUE(wait_until([&] {
+    (*patient)->publish_measured(Arm::right, out);
+    return joints.get()[1].has_value() && jaws.get()[1].has_value();
+  }));
+  EXPECT_EQ(joints.get()[1]->names, out.joint_names);
+  EXPECT_EQ(joints.get()[1]->positions, out.joint_positions);
+  EXPECT_DOUBLE_EQ(*jaws.get()[1], 0.2);
+  EXPECT_EQ((*link)->statistics().joints_rejected, 0u);
+  MeasuredArmOutput mismatched = out;
+  mismatched.joint_positions.pop_back();  // 7 names, 6 positions: refused
+  ASSERT_TRUE(wait_until([&] {
+    (*patient)->publish_measured(Arm::left, mismatched);
+    return (*link)->statistics().joints_rejected > 0;
+  }));
+  EXPECT_FALSE(joints.get()[0].has_value());
   EXPECT_GT((*link)->statistics().measured_received, 0u);
   EXPECT_EQ((*link)->statistics().measured_rejected, 0u);
   EXPECT_GT((*patient)->statistics().measured_published, 0u);

@@ -94,6 +94,10 @@ def main():
     jaw = sim_report["arms"]["right"]["final_jaw_rad"]
     if abs(jaw - 0.6) > 0.01:
         dp.fail(NAME, f"right jaw {jaw:.3f} rad, expected 0.6 rad from the master gripper")
+    measured_jaw = console_report["arms"]["right"]["measured_jaw_rad"]
+    if abs(measured_jaw - 0.6) > 0.01 or console_report["dds"]["joint_states_received"] < 1000:
+        dp.fail(NAME, f"the console did not read the robot's jaw/measured_js back: {measured_jaw:.3f} rad, "
+                      f"{console_report['dds']['joint_states_received']} joint states")
     e2e = console_report["arms"]["right"]["end_to_end_latency_s"]
     print(f"{NAME}: console loop {console_report['loop']['cycles']} cycles, "
           f"{console_report['loop']['missed_deadlines']} missed; master→publish p50 {e2e['p50'] * 1e6:.0f} µs; "

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <atomic>
+#include <cmath>
 
 #include "conversions.hpp"
 #include "crtk_msgs/msg/OperatingStatePubSubTypes.h"
@@ -41,6 +42,8 @@ class RobotLinkImpl final : public RobotLink {
  private:
   void on_measured(teleop::Arm arm, const PoseStamped& msg);
   void on_operating_state(const OperatingState& msg);
+  void on_joints(teleop::Arm arm, const sensor_msgs::msg::JointState& msg);
+  void on_jaw(teleop::Arm arm, const sensor_msgs::msg::JointState& msg);
   void on_deadline_missed(teleop::Arm arm);
   void reject(std::atomic<std::uint64_t>& counter, const std::string& topic, const std::string& problem);
 
@@ -51,6 +54,8 @@ class RobotLinkImpl final : public RobotLink {
   std::array<MatchCounter, 2> servo_matched_;
   std::array<std::unique_ptr<ReaderListener<PoseStamped>>, 2> measured_listeners_;
   std::unique_ptr<ReaderListener<OperatingState>> operating_listener_;
+  std::array<std::unique_ptr<ReaderListener<sensor_msgs::msg::JointState>>, 2> joints_listeners_;
+  std::array<std::unique_ptr<ReaderListener<sensor_msgs::msg::JointState>>, 2> jaw_listeners_;
   Endpoints endpoints_;  // after the listeners: destroyed (closed) before them
 
   std::array<fdds::DataWriter*, 2> servo_writers_{};
@@ -64,6 +69,8 @@ class RobotLinkImpl final : public RobotLink {
   std::atomic<std::uint64_t> deadline_missed_{0};
   std::atomic<std::uint64_t> operating_state_received_{0};
   std::atomic<std::uint64_t> operating_state_rejected_{0};
+  std::atomic<std::uint64_t> joints_received_{0};
+  std::atomic<std::uint64_t> joints_rejected_{0};
 };
 
 Expected<bool> RobotLinkImpl::open() {
@@ -91,6 +98,18 @@ Expected<bool> RobotLinkImpl::open() {
         names_.measured_cp[i], qos::deadline_reader(settings_.measured_deadline),
         measured_listeners_[i].get());
     if (!measured) return measured.error();
+
+    // Joints and jaw: plain stream readers (the link-loss deadline is measured_cp's).
+    joints_listeners_[i] = std::make_unique<ReaderListener<sensor_msgs::msg::JointState>>(
+        endpoints_.gate(), [this, arm](const sensor_msgs::msg::JointState& msg) { on_joints(arm, msg); });
+    auto joints = endpoints_.add_reader<JointStatePubSubType>(names_.measured_js[i], qos::reader(),
+                                                              joints_listeners_[i].get());
+    if (!joints) return joints.error();
+    jaw_listeners_[i] = std::make_unique<ReaderListener<sensor_msgs::msg::JointState>>(
+        endpoints_.gate(), [this, arm](const sensor_msgs::msg::JointState& msg) { on_jaw(arm, msg); });
+    auto jaw_reader = endpoints_.add_reader<JointStatePubSubType>(names_.jaw_measured_js[i], qos::reader(),
+                                                                  jaw_listeners_[i].get());
+    if (!jaw_reader) return jaw_reader.error();
   }
   auto console = endpoints_.add_writer<lapsurgie_msgs::msg::ConsoleStatePubSubType>(
       names_.console_state, qos::state_writer(), nullptr);
@@ -135,6 +154,8 @@ RobotLinkStatistics RobotLinkImpl::statistics() const {
   s.deadline_missed = deadline_missed_.load();
   s.operating_state_received = operating_state_received_.load();
   s.operating_state_rejected = operating_state_rejected_.load();
+  s.joints_received = joints_received_.load();
+  s.joints_rejected = joints_rejected_.load();
   for (std::size_t i = 0; i < 2; ++i) {
     s.matched_command_readers += servo_matched_[i].matched();
     if (measured_listeners_[i]) s.matched_measured_writers += measured_listeners_[i]->matched();
@@ -176,6 +197,35 @@ void RobotLinkImpl::on_operating_state(const OperatingState& msg) {
   report.is_homed = msg.is_homed();
   report.is_busy = msg.is_busy();
   callbacks_.on_operating_state(report);
+}
+
+void RobotLinkImpl::on_joints(teleop::Arm arm, const sensor_msgs::msg::JointState& msg) {
+  const std::string& topic = names_.measured_js[teleop::index_of(arm)];
+  if (msg.name().size() != msg.position().size()) {
+    reject(joints_rejected_, topic, "name and position differ in length (" + std::to_string(msg.name().size()) +
+                                        " vs " + std::to_string(msg.position().size()) + ")");
+    return;
+  }
+  for (double position : msg.position()) {
+    if (!std::isfinite(position)) {
+      reject(joints_rejected_, topic, "a position is not finite");
+      return;
+    }
+  }
+  joints_received_.fetch_add(1);
+  if (callbacks_.on_measured_joints) {
+    callbacks_.on_measured_joints(arm, MeasuredJoints{to_seconds(msg.header().stamp()), msg.name(), msg.position()});
+  }
+}
+
+void RobotLinkImpl::on_jaw(teleop::Arm arm, const sensor_msgs::msg::JointState& msg) {
+  const std::string& topic = names_.jaw_measured_js[teleop::index_of(arm)];
+  if (msg.position().size() != 1 || !std::isfinite(msg.position()[0])) {
+    reject(joints_rejected_, topic, "must carry one finite position (the jaw opening, rad)");
+    return;
+  }
+  joints_received_.fetch_add(1);
+  if (callbacks_.on_measured_jaw) callbacks_.on_measured_jaw(arm, to_seconds(msg.header().stamp()), msg.position()[0]);
 }
 
 void RobotLinkImpl::on_deadline_missed(teleop::Arm arm) {

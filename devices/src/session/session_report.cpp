@@ -79,6 +79,8 @@ std::string to_json(const SessionReport& report) {
   dds["measured_rejected"] = report.link.measured_rejected;
   dds["deadline_missed"] = report.deadline_missed;
   dds["operating_state_received"] = report.link.operating_state_received;
+  dds["joint_states_received"] = report.link.joints_received;
+  dds["joint_states_rejected"] = report.link.joints_rejected;
   dds["matched_command_readers"] = report.link.matched_command_readers;
   dds["matched_measured_writers"] = report.link.matched_measured_writers;
   dds["rejected"] = report.rejected;
@@ -87,6 +89,8 @@ std::string to_json(const SessionReport& report) {
   ordered_json arms;
   arms["left"] = arm_json(report.observations.arms[0]);
   arms["right"] = arm_json(report.observations.arms[1]);
+  arms["left"]["measured_jaw_rad"] = report.measured_jaw[0];
+  arms["right"]["measured_jaw_rad"] = report.measured_jaw[1];
   out["arms"] = arms;
 
   ordered_json events = ordered_json::array();

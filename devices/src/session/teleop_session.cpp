@@ -53,6 +53,9 @@ Expected<std::unique_ptr<TeleopSession>> TeleopSession::create(SessionOptions op
   callbacks.on_operating_state = [self](const dds::RobotOperatingReport& report) {
     self->loop_->post_robot_operating_state(report.state);
   };
+  callbacks.on_measured_jaw = [self](Arm arm, double /*stamp*/, double jaw) {
+    self->measured_jaw_[teleop::index_of(arm)] = jaw;
+  };
   callbacks.on_deadline_missed = [self](Arm arm) {
     ++self->deadline_missed_;
     self->loop_->post_robot_link_lost(arm);
@@ -201,6 +204,9 @@ SessionReport TeleopSession::report() const {
   report.link = link_statistics();
   report.master_samples = master_samples_;
   report.deadline_missed = deadline_missed_;
+  for (Arm arm : teleop::kArms) {
+    report.measured_jaw[teleop::index_of(arm)] = measured_jaw_[teleop::index_of(arm)].load();
+  }
   {
     const std::lock_guard lock(const_cast<std::mutex&>(rejected_mutex_));
     report.rejected = rejected_;

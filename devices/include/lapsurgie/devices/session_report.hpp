@@ -50,6 +50,7 @@ struct SessionReport {
   dds::RobotLinkStatistics link;
   std::uint64_t master_samples = 0;
   std::uint64_t deadline_missed = 0;
+  std::array<double, 2> measured_jaw{0.0, 0.0};  ///< rad, the robot's latest jaw/measured_js
   std::vector<std::string> rejected;
   std::vector<teleop::Event> events;
 };

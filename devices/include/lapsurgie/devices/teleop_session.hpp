@@ -82,6 +82,7 @@ class TeleopSession {
   std::array<bool, 2> engage_requested_in_ready_{false, false};
   std::atomic<std::uint64_t> master_samples_{0};
   std::atomic<std::uint64_t> deadline_missed_{0};
+  std::array<std::atomic<double>, 2> measured_jaw_{};  ///< rad, latest from the robot
   std::mutex rejected_mutex_;
   std::vector<std::string> rejected_;  ///< first few rejected messages, for the report
   std::uint64_t cycles_since_state_ = 0;

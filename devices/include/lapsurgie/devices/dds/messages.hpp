@@ -40,6 +40,13 @@ struct MeasuredArm {
   Eigen::Isometry3d base_T_ee = Eigen::Isometry3d::Identity();  ///< validated
 };
 
+/// One arm's measured joints (sensor_msgs/JointState): names and positions.
+struct MeasuredJoints {
+  double stamp = 0.0;
+  std::vector<std::string> names;
+  std::vector<double> positions;
+};
+
 /// /lapsurgie/robot/operating_state
 struct RobotOperatingReport {
   double stamp = 0.0;

@@ -32,6 +32,10 @@ struct RobotLinkCallbacks {
   /// A valid measured wrist pose (DDS thread).
   std::function<void(teleop::Arm, const MeasuredArm&)> on_measured;
   std::function<void(const RobotOperatingReport&)> on_operating_state;
+  /// Valid measured_js (names and finite positions of equal length) and
+  /// jaw/measured_js (one finite position, rad) of an arm (DDS thread).
+  std::function<void(teleop::Arm, const MeasuredJoints&)> on_measured_joints;
+  std::function<void(teleop::Arm, double stamp, double jaw)> on_measured_jaw;
   /// No measured state within the deadline (DDS thread).
   std::function<void(teleop::Arm)> on_deadline_missed;
   /// A received message that failed validation: its topic (ROS name, e.g.
@@ -48,6 +52,8 @@ struct RobotLinkStatistics {
   int matched_command_readers = 0;  ///< servo_cp readers matched (both arms)
   int matched_measured_writers = 0;  ///< measured_cp writers matched (both arms)
   std::uint64_t operating_state_rejected = 0;  ///< unknown state text
+  std::uint64_t joints_received = 0;           ///< valid measured_js and jaw/measured_js
+  std::uint64_t joints_rejected = 0;
 };
 
 class RobotLink {
