@@ -7,6 +7,7 @@ tracking error."""
 import argparse
 import json
 import math
+import subprocess
 import sys
 
 import dds_processes as dp
@@ -40,6 +41,15 @@ def main():
     args = parser.parse_args()
     with open(args.config) as f:
         config = json.load(f)
+
+    # Refusals first: a bad master or option never starts a loop.
+    for extra, code, text in ((["--master", "script:/nonexistent.jsonl"], 1, "/nonexistent.jsonl"),
+                              (["--master", "mouse"], 1, "must be 'dvrk' or 'script:FILE'"),
+                              (["--domain", "300"], 2, "--domain"),
+                              (["--run-for", "-1"], 2, "--run-for")):
+        refused = subprocess.run([args.console, "--headless", *extra], capture_output=True, timeout=30)
+        if refused.returncode != code or text not in refused.stderr.decode():
+            dp.fail(NAME, f"{extra}: exit {refused.returncode}, stderr {refused.stderr.decode()!r}")
 
     harness = dp.Harness(NAME, args)
     try:
