@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "arm_event.hpp"
+
 namespace lapsurgie::sim {
 namespace {
 
@@ -46,12 +48,7 @@ ArmFollower::ArmFollower(teleop::Arm arm, const Eigen::Isometry3d& base_T_ee,
 }
 
 teleop::Event ArmFollower::event(double t, const char* name, std::string message) const {
-  teleop::Event out;
-  out.t = t;
-  out.arm = arm_;
-  out.name = name;
-  out.message = std::move(message);
-  return out;
+  return detail::arm_event(t, arm_, name, std::move(message));
 }
 
 void ArmFollower::set_target(const Eigen::Isometry3d& base_T_ee_target, double t,

@@ -3,18 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "arm_event.hpp"
+
 #include "lapsurgie/kinematics/inverse_map.hpp"
 
 namespace lapsurgie::sim {
 namespace {
 
 teleop::Event make_event(double t, teleop::Arm arm, const char* name, std::string message) {
-  teleop::Event event;
-  event.t = t;
-  event.arm = arm;
-  event.name = name;
-  event.message = std::move(message);
-  return event;
+  return detail::arm_event(t, arm, name, std::move(message));
 }
 
 }  // namespace
