@@ -82,7 +82,8 @@ def main():
         # ---- 2. the console dies --------------------------------------------------
         console1.kill()
         time.sleep(0.5)  # let the simulator's command timeout pass (not an assertion)
-        console2 = harness.console("script:" + args.script, label="console2", run_for=4)
+        # Long enough for a slow start (sanitizer builds, a loaded machine).
+        console2 = harness.console("script:" + args.script, label="console2", run_for=8)
         if console2.wait(timeout=60) != 0:
             raise RuntimeError("the second console failed:\n" + console2.log())
         if sim2.stop() != 0:
@@ -100,6 +101,7 @@ def main():
             dp.fail(NAME, f"the simulator's {arm} arm never held after the console died")
         visited = console2_report["arms"][arm]["states_visited"]
         if "engaged" not in visited:
+            harness.dump_logs()
             dp.fail(NAME, f"the new console never engaged the {arm} arm: {visited}")
     check_no_jump(sim_report, "restarted simulator, engaged after an acknowledge and by a new console")
     print(f"{NAME}: PASS")

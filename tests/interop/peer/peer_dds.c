@@ -20,12 +20,16 @@ static int fail(peer_dds *dds, const char *what, dds_return_t rc) {
   return -1;
 }
 
-/* A copy of idlc's descriptor under the ROS 2 type name (leaked on purpose:
- * Cyclone may refer to it for the life of the process). */
+/* A copy of idlc's descriptor under the ROS 2 type name, in static storage:
+ * Cyclone may refer to it for the life of the process. */
+enum { DESCRIPTOR_SLOTS = 8 };
+static dds_topic_descriptor_t descriptor_slots[DESCRIPTOR_SLOTS];
+static int descriptor_slots_used;
+
 static const dds_topic_descriptor_t *ros2_descriptor(const dds_topic_descriptor_t *src,
                                                      const char *ros2_name) {
-  dds_topic_descriptor_t *d = malloc(sizeof *d);
-  if (d == NULL) return NULL;
+  if (descriptor_slots_used == DESCRIPTOR_SLOTS) return NULL;
+  dds_topic_descriptor_t *d = &descriptor_slots[descriptor_slots_used++];
   memcpy(d, src, sizeof *d);
   d->m_typename = ros2_name;
   return d;
