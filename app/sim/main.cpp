@@ -51,7 +51,7 @@ dds::PatientSideCallbacks mailbox_callbacks(app::CommandMailbox& mailbox,
   callbacks.on_servo_cp = [&mailbox, &clock](Arm arm, const dds::ServoCommand& received) {
     sim::ServoCpCommand command;
     command.t = clock.now();
-    command.stamp = received.stamp;
+    command.stamp = received.pose.stamp();
     command.received_wall = received.received;
     command.frame_id = received.pose.frame_id;
     command.base_p_ee = received.pose.position;

@@ -90,7 +90,7 @@ TEST(RobotLink, CommandsReachPatientSideWithStampFrameAndJaw) {
   const double after = wall_clock_now();
 
   const ServoCommand left = *servo.get()[0];
-  EXPECT_DOUBLE_EQ(left.stamp, kMasterStamp);
+  EXPECT_DOUBLE_EQ(left.pose.stamp(), kMasterStamp);
   EXPECT_EQ(left.pose.frame_id, "base");
   EXPECT_FALSE(left.pose.problem("base")) << *left.pose.problem("base");
   EXPECT_TRUE(left.pose.position.isApprox(cycle.arms[0].base_T_ee.translation(), 1e-12));
@@ -98,8 +98,8 @@ TEST(RobotLink, CommandsReachPatientSideWithStampFrameAndJaw) {
   EXPECT_GE(left.received, before);
 
   const ServoCommand right = *servo.get()[1];
-  EXPECT_GE(right.stamp, before - 1e-6);  // stamped at publication (ns rounding)
-  EXPECT_LE(right.stamp, after + 1e-6);
+  EXPECT_GE(right.pose.stamp(), before - 1e-6);  // stamped at publication (ns rounding)
+  EXPECT_LE(right.pose.stamp(), after + 1e-6);
   EXPECT_TRUE(right.pose.position.isApprox(cycle.arms[1].base_T_ee.translation(), 1e-12));
 
   const Jaw left_jaw = *jaw.get()[0];

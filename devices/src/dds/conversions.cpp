@@ -68,7 +68,6 @@ geometry_msgs::msg::PoseStamped to_pose_stamped(const Eigen::Isometry3d& a_T_b,
 
 ReceivedPose to_received_pose(const geometry_msgs::msg::PoseStamped& msg) {
   ReceivedPose pose;
-  pose.stamp = to_seconds(msg.header().stamp());
   pose.stamp_ns = to_nanoseconds(msg.header().stamp());
   pose.frame_id = msg.header().frame_id();
   const auto& p = msg.pose().position();

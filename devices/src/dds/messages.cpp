@@ -38,8 +38,12 @@ Eigen::Isometry3d ReceivedPose::raw_transform() const {
   return a_T_b;
 }
 
+double ReceivedPose::stamp() const {
+  constexpr std::int64_t kPerSecond = 1'000'000'000;
+  return static_cast<double>(stamp_ns / kPerSecond) + static_cast<double>(stamp_ns % kPerSecond) * 1e-9;
+}
+
 std::optional<std::string> ReceivedPose::problem(const std::string& frame) const {
-  if (!std::isfinite(stamp)) return std::string{"stamp is not finite"};
   if (auto pose = math::make_pose(position, quaternion_xyzw); !pose) return pose.error().message;
   if (!frame.empty() && frame_id != frame) {
     return "frame_id is \"" + frame_id + "\", expected \"" + frame + "\"";

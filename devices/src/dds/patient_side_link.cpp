@@ -140,7 +140,6 @@ void PatientSideLinkImpl::on_servo(teleop::Arm arm, const PoseStamped& msg) {
   ServoCommand command;
   command.received = wall_clock_now();
   command.pose = to_received_pose(msg);  // unvalidated: the simulator asks pose.problem()
-  command.stamp = command.pose.stamp;
   servo_received_.fetch_add(1);
   if (callbacks_.on_servo_cp) callbacks_.on_servo_cp(arm, command);
 }

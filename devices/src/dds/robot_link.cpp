@@ -178,7 +178,7 @@ void RobotLinkImpl::on_measured(teleop::Arm arm, const PoseStamped& msg) {
     return;
   }
   measured_received_.fetch_add(1);
-  if (callbacks_.on_measured) callbacks_.on_measured(arm, MeasuredArm{received.stamp, *base_T_ee});
+  if (callbacks_.on_measured) callbacks_.on_measured(arm, MeasuredArm{received.stamp(), *base_T_ee});
 }
 
 void RobotLinkImpl::on_operating_state(const OperatingState& msg) {

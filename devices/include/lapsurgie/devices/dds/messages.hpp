@@ -22,7 +22,6 @@ std::int64_t wall_clock_now_ns();
 /// A pose as received: the quaternion is kept as sent (not normalised), so
 /// that validation downstream sees exactly what came in.
 struct ReceivedPose {
-  double stamp = 0.0;                 ///< header.stamp, s
   std::int64_t stamp_ns = 0;          ///< header.stamp, exact ns
   std::string frame_id;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();   ///< m
@@ -30,6 +29,8 @@ struct ReceivedPose {
   /// The rotation the quaternion spells without normalising it: a
   /// non-unit quaternion gives a non-orthonormal matrix.
   [[nodiscard]] Eigen::Isometry3d raw_transform() const;
+  /// header.stamp in seconds since the epoch.
+  [[nodiscard]] double stamp() const;
   /// Empty when finite, unit within 1e-6 and, if `frame` is non-empty, in that frame.
   [[nodiscard]] std::optional<std::string> problem(const std::string& frame = "") const;
 };
@@ -58,9 +59,10 @@ struct RobotOperatingReport {
 
 /// One arm's command, as the patient side receives it.
 struct ServoCommand {
-  double stamp = 0.0;     ///< header.stamp: the master sample it realises (end-to-end latency)
   double received = 0.0;  ///< wall clock at reception
-  ReceivedPose pose;      ///< not yet validated: the patient side checks it
+  /// Not yet validated: the patient side checks it. Its stamp is the master
+  /// sample the command realises (end-to-end latency).
+  ReceivedPose pose;
 };
 
 /// The console's published view of one arm (lapsurgie_msgs/ArmStatus).
