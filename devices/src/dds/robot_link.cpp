@@ -60,6 +60,9 @@ class RobotLinkImpl final : public RobotLink {
 
   std::array<fdds::DataWriter*, 2> servo_writers_{};
   std::array<fdds::DataWriter*, 2> jaw_writers_{};
+  /// Built once (name ["jaw"]): the loop thread only sets stamp and value,
+  /// so publishing allocates nothing per cycle.
+  std::array<sensor_msgs::msg::JointState, 2> jaw_messages_;
   std::array<fdds::DataWriter*, 2> setpoint_writers_{};
   fdds::DataWriter* console_writer_ = nullptr;
 
@@ -86,6 +89,7 @@ Expected<bool> RobotLinkImpl::open() {
                                                            nullptr);
     if (!jaw) return jaw.error();
     jaw_writers_[i] = *jaw;
+    jaw_messages_[i] = to_joint_state({}, {"jaw"}, {0.0});
     auto setpoint = endpoints_.add_writer<PoseStampedPubSubType>(names_.tool_setpoint_cp[i],
                                                                  qos::stream_writer(), nullptr);
     if (!setpoint) return setpoint.error();
@@ -134,7 +138,9 @@ void RobotLinkImpl::publish_commands(const teleop::CycleResult& result) {
         to_time_ns(cycle.master_stamp_ns != 0 ? cycle.master_stamp_ns : wall_clock_now_ns());
     PoseStamped servo = to_pose_stamped(cycle.base_T_ee, stamp, kBaseFrame);
     if (servo_writers_[i]->write(&servo)) servo_published_.fetch_add(1);
-    sensor_msgs::msg::JointState jaw = to_joint_state(stamp, {"jaw"}, {cycle.jaw});
+    sensor_msgs::msg::JointState& jaw = jaw_messages_[i];
+    jaw.header().stamp(stamp);
+    jaw.position()[0] = cycle.jaw;
     jaw_writers_[i]->write(&jaw);
     PoseStamped setpoint = to_pose_stamped(cycle.base_T_tt, stamp, kBaseFrame);
     setpoint_writers_[i]->write(&setpoint);
