@@ -14,8 +14,7 @@ using teleop::ArmState;
 
 constexpr std::size_t kRejectedKept = 20;
 
-dds::ConsoleStateView console_state_view(const teleop::CycleResult& result,
-                                         const std::vector<teleop::Event>& latest) {
+dds::ConsoleStateView console_state_view(const teleop::CycleResult& result) {
   dds::ConsoleStateView view;
   view.stamp = dds::wall_clock_now();
   for (Arm arm : teleop::kArms) {
@@ -30,7 +29,7 @@ dds::ConsoleStateView console_state_view(const teleop::CycleResult& result,
   view.operator_present = result.console.operator_present;
   view.clutch = result.console.clutch;
   view.robot_state = std::string(teleop::to_string(result.console.robot));
-  if (!latest.empty()) view.status_text = latest.back().message;
+  if (!result.events.empty()) view.status_text = result.events.back().message;
   return view;
 }
 
@@ -71,7 +70,11 @@ Expected<std::unique_ptr<TeleopSession>> TeleopSession::create(SessionOptions op
 }
 
 TeleopSession::TeleopSession(SessionOptions options, std::unique_ptr<MasterInput> master)
-    : options_(std::move(options)), master_(std::move(master)), clock_(options_.spin_margin) {
+    : options_(std::move(options)),
+      master_(std::move(master)),
+      clock_(options_.spin_margin),
+      cycles_per_console_state_(static_cast<std::uint64_t>(
+          std::max(1.0, std::round(options_.config.loop_rate / options_.console_state_rate_hz)))) {
   loop_ = std::make_unique<teleop::TeleopLoopThread>(
       options_.config, clock_, [this](const teleop::CycleResult& result) { on_cycle(result); },
       options_.align_to_master);
@@ -184,11 +187,9 @@ void TeleopSession::on_cycle(const teleop::CycleResult& result) {
           std::max(out.tracking_orientation_max, in.tracking_orientation_error.value_or(0.0));
     }
   }
-  const auto period_cycles = static_cast<std::uint64_t>(
-      std::max(1.0, std::round(options_.config.loop_rate / options_.console_state_rate_hz)));
-  if (++cycles_since_state_ >= period_cycles || !result.events.empty()) {
+  if (++cycles_since_state_ >= cycles_per_console_state_ || !result.events.empty()) {
     cycles_since_state_ = 0;
-    link_->publish_console_state(console_state_view(result, result.events));
+    link_->publish_console_state(console_state_view(result));
   }
 }
 
@@ -208,7 +209,7 @@ SessionReport TeleopSession::report() const {
     report.measured_jaw[teleop::index_of(arm)] = measured_jaw_[teleop::index_of(arm)].load();
   }
   {
-    const std::lock_guard lock(const_cast<std::mutex&>(rejected_mutex_));
+    const std::lock_guard lock(rejected_mutex_);
     report.rejected = rejected_;
   }
   report.events = events_;

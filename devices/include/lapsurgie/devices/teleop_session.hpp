@@ -83,8 +83,9 @@ class TeleopSession {
   std::atomic<std::uint64_t> master_samples_{0};
   std::atomic<std::uint64_t> deadline_missed_{0};
   std::array<std::atomic<double>, 2> measured_jaw_{};  ///< rad, latest from the robot
-  std::mutex rejected_mutex_;
+  mutable std::mutex rejected_mutex_;
   std::vector<std::string> rejected_;  ///< first few rejected messages, for the report
+  std::uint64_t cycles_per_console_state_;  ///< console state every this many cycles
   std::uint64_t cycles_since_state_ = 0;
   bool started_ = false;
   bool stopped_ = false;
