@@ -10,6 +10,7 @@
 #include "lapsurgie/math/rotations.hpp"
 #include "lapsurgie/teleop/config_file.hpp"
 #include "lapsurgie/teleop/master_script.hpp"
+#include "lapsurgie/teleop/sample_queue.hpp"
 #include "lapsurgie/teleop/teleop_cycle.hpp"
 
 namespace lapsurgie::teleop {
@@ -106,6 +107,18 @@ TEST(TeleopMeasuredState, ALinkLossReportedByTheTransportFaultsAtOnce) {
   // Newer measured states bring the link back, but the fault stays latched.
   EXPECT_EQ(rig.run(measured).state, ArmState::fault);
   EXPECT_EQ(rig.cycle.supervisor().latched_faults(Arm::left).size(), 1u);
+}
+
+TEST(SampleQueue, KeepsArrivalOrderAndDropsTheOldestWhenFull) {
+  SampleQueue queue;
+  const auto total = SampleQueue::kCapacity + 3;
+  for (std::size_t k = 0; k < total; ++k) queue.push(MasterSample{static_cast<double>(k), Eigen::Isometry3d::Identity(), 0.0});
+  ASSERT_EQ(queue.size(), SampleQueue::kCapacity);
+  for (std::size_t i = 0; i < queue.size(); ++i) EXPECT_EQ(queue[i].t, static_cast<double>(i + 3));
+  queue.clear();
+  EXPECT_TRUE(queue.empty());
+  queue.push(MasterSample{42.0, Eigen::Isometry3d::Identity(), 0.0});
+  EXPECT_EQ(queue[0].t, 42.0);
 }
 
 TEST(MasterScriptLine, ParsesEveryFieldAndKeepsABadPoseAsASample) {
