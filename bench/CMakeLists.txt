@@ -19,3 +19,9 @@ add_custom_target(bench-compare
   DEPENDS lapsurgie-kin
   USES_TERMINAL
   COMMENT "C++ inverse map vs the paper's SciPy TRF on the same targets")
+
+# The live θ plots' cost on the GUI thread (a shown PlotsPanel, 1 kHz
+# telemetry, 30 Hz pump): `bench_gui_plots [seconds]`, offscreen by default.
+add_executable(bench_gui_plots bench_gui_plots.cpp)
+target_link_libraries(bench_gui_plots PRIVATE lapsurgie::ui)
+lapsurgie_strict_warnings(bench_gui_plots)

@@ -32,6 +32,7 @@ add_library(lapsurgie_core STATIC
   src/teleop/teleop_cycle.cpp
   src/teleop/teleop_loop_thread.cpp
   src/teleop/master_script.cpp
+  src/teleop/demo_script.cpp
   src/teleop/realtime.cpp
   src/teleop/phase_aligner.cpp
   src/tools/replay_session.cpp

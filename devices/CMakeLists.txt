@@ -22,6 +22,7 @@ add_library(lapsurgie_devices STATIC
   src/dds/dvrk_master.cpp
   # scripted master and the teleoperation session
   src/master/scripted_master.cpp
+  src/master/interactive_master.cpp
   src/session/teleop_session.cpp
   src/session/session_report.cpp
 )

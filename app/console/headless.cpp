@@ -8,10 +8,10 @@
 #include <iostream>
 #include <thread>
 
-#include "lapsurgie/devices/dds/dvrk_master.hpp"
-#include "lapsurgie/devices/scripted_master.hpp"
 #include "lapsurgie/devices/teleop_session.hpp"
 #include "lapsurgie/teleop/config_file.hpp"
+#include "session_setup.hpp"
+#include "simulator_process.hpp"
 
 namespace lapsurgie::app {
 namespace {
@@ -26,27 +26,6 @@ void install_signal_handlers() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
-}
-
-devices::dds::DdsSettings dds_settings(const teleop::TeleopConfig& config) {
-  devices::dds::DdsSettings settings;
-  settings.domain_id = config.link.domain_id;
-  settings.topic_prefix = config.link.topic_prefix;
-  settings.arm_names = config.link.arm_names;
-  settings.master_names = config.link.master_names;
-  settings.console_namespace = config.link.console_namespace;
-  settings.measured_deadline = config.limits.robot_link_deadline;
-  return settings;
-}
-
-Expected<std::unique_ptr<devices::MasterInput>> make_master(const std::string& spec,
-                                                            const devices::dds::DdsSettings& settings) {
-  if (spec == "dvrk") return devices::dds::make_dvrk_master(settings);
-  const std::string script_prefix = "script:";
-  if (spec.rfind(script_prefix, 0) == 0 && spec.size() > script_prefix.size()) {
-    return devices::make_scripted_master(spec.substr(script_prefix.size()));
-  }
-  return Error{"--master: must be 'dvrk' or 'script:FILE' (got '" + spec + "')"};
 }
 
 void print_event(const teleop::Event& event, double t0) {
@@ -67,17 +46,28 @@ int run_headless(const HeadlessOptions& options) {
   devices::SessionOptions session_options;
   session_options.config = config.value();
   if (options.domain_id) session_options.config.link.domain_id = *options.domain_id;
+  else if (options.demo) session_options.config.link.domain_id = demo_domain();
   if (options.loop_rate_hz) session_options.config.loop_rate = *options.loop_rate_hz;
   session_options.dds = dds_settings(session_options.config);
+  session_options.dds.loopback_only = options.demo;
   session_options.auto_engage = options.auto_engage;
   session_options.align_to_master = options.align_to_master;
 
-  auto master = make_master(options.master, session_options.dds);
+  auto master = make_master(options.master.value_or(options.demo ? "demo" : "dvrk"), session_options.config,
+                            session_options.dds, false);
   if (!master) {
     std::cerr << "lapsurgie-console: " << master.error().message << "\n";
     return 1;
   }
-  auto created = devices::TeleopSession::create(std::move(session_options), std::move(master).value());
+  SimulatorProcess simulator;  // before the session: it outlives it
+  if (options.demo) {
+    if (auto started = simulator.start(session_options.dds.domain_id); !started) {
+      std::cerr << "lapsurgie-console: " << started.error().message << "\n";
+      return 1;
+    }
+    std::cerr << "lapsurgie-console: demo: " << simulator.describe() << "\n";
+  }
+  auto created = devices::TeleopSession::create(std::move(session_options), std::move(std::move(master).value().input));
   if (!created) {
     std::cerr << "lapsurgie-console: " << created.error().message << "\n";
     return 1;

@@ -9,7 +9,10 @@
 namespace lapsurgie::app {
 
 struct HeadlessOptions {
-  std::string master = "dvrk";            ///< "dvrk" or "script:FILE"
+  /// The embedded demo: lapsurgie-sim as a child on a private domain of this
+  /// machine, the shipped configuration and (by default) the demo master.
+  bool demo = false;
+  std::optional<std::string> master;      ///< "dvrk", "script:FILE" or "demo"; default dvrk (demo with --demo)
   std::optional<std::string> config_file; ///< default: the shipped configuration
   std::optional<int> domain_id;           ///< overrides the configuration's dds.domain_id
   std::optional<double> loop_rate_hz;     ///< overrides loop_rate_hz

@@ -13,12 +13,12 @@
 #include <sstream>
 #include <variant>
 
+#include "gui_console.hpp"
 #include "headless.hpp"
 #include "lapsurgie/build_info.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
 #include "lapsurgie/ui/about_dialog.hpp"
 #include "lapsurgie/ui/instrument_panel_controller.hpp"
-#include "lapsurgie/ui/main_window.hpp"
 
 namespace {
 
@@ -38,9 +38,15 @@ const QCommandLineOption kQuitAfterOption(
 const QCommandLineOption kHeadlessOption(
     QStringLiteral("headless"),
     QStringLiteral("Run the teleoperation loop without a window: DDS robot link, a master, a report."));
+const QCommandLineOption kDemoOption(
+    QStringLiteral("demo"),
+    QStringLiteral("The embedded demo: starts lapsurgie-sim on a private DDS domain of this machine and plays a "
+                   "peg transfer with clutching on the shipped configuration."));
 const QCommandLineOption kMasterOption(
-    QStringLiteral("master"), QStringLiteral("Master input: 'dvrk' (over DDS) or 'script:FILE'. Default dvrk."),
-    QStringLiteral("SPEC"), QStringLiteral("dvrk"));
+    QStringLiteral("master"),
+    QStringLiteral("Master input: 'dvrk' (over DDS), 'script:FILE', 'demo' (the demo's peg transfer) or, with a "
+                   "window, 'interactive' (mouse and keyboard). Default: dvrk, or demo with --demo."),
+    QStringLiteral("SPEC"));
 const QCommandLineOption kConfigOption(
     QStringLiteral("config"), QStringLiteral("Console configuration (JSON). Default: the shipped one."),
     QStringLiteral("FILE"));
@@ -54,7 +60,7 @@ const QCommandLineOption kRunForOption(QStringLiteral("run-for"),
                                        QStringLiteral("Headless: stop after SECONDS (default: on SIGINT/SIGTERM)."),
                                        QStringLiteral("SECONDS"));
 const QCommandLineOption kReportOption(QStringLiteral("report"),
-                                       QStringLiteral("Headless: write the session report (JSON) to FILE."),
+                                       QStringLiteral("Write the session report (JSON) to FILE at exit (with a window: plus the GUI thread's CPU share)."),
                                        QStringLiteral("FILE"));
 const QCommandLineOption kNoAutoEngageOption(
     QStringLiteral("no-auto-engage"),
@@ -71,6 +77,15 @@ struct Launch {
   std::optional<double> quit_after_s;
 };
 
+// The options the headless and the window share.
+struct SessionArguments {
+  std::optional<std::string> master;
+  std::optional<std::string> config_file;
+  std::optional<int> domain_id;
+  std::optional<double> loop_rate_hz;
+  std::optional<std::string> report_file;
+};
+
 void add_options(QCommandLineParser& parser) {
   parser.setApplicationDescription(
       QStringLiteral("LapSurgie surgeon console for humanoid laparoscopy."));
@@ -79,7 +94,7 @@ void add_options(QCommandLineParser& parser) {
   parser.addOption(kProfileOption);
   parser.addOption(kQuitAfterOption);
   for (const QCommandLineOption* option :
-       {&kHeadlessOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
+       {&kHeadlessOption, &kDemoOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
         &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kFreeRunningOption, &kQuietOption}) {
     parser.addOption(*option);
   }
@@ -98,23 +113,41 @@ std::optional<double> number_option(const QCommandLineParser& parser, const QCom
   return value;
 }
 
-// Headless runs need no display: answered before any QApplication exists.
-int run_headless(const QCommandLineParser& parser) {
-  lapsurgie::app::HeadlessOptions options;
-  options.master = parser.value(kMasterOption).toStdString();
-  if (parser.isSet(kConfigOption)) options.config_file = QFile::encodeName(parser.value(kConfigOption)).toStdString();
-  if (parser.isSet(kReportOption)) options.report_file = QFile::encodeName(parser.value(kReportOption)).toStdString();
+std::optional<std::string> file_option(const QCommandLineParser& parser, const QCommandLineOption& option) {
+  if (!parser.isSet(option)) return std::nullopt;
+  return QFile::encodeName(parser.value(option)).toStdString();
+}
+
+// False (with a message printed) when a value is refused.
+bool session_arguments(const QCommandLineParser& parser, SessionArguments& out) {
+  if (parser.isSet(kMasterOption)) out.master = parser.value(kMasterOption).toStdString();
+  out.config_file = file_option(parser, kConfigOption);
+  out.report_file = file_option(parser, kReportOption);
   bool bad = false;
   if (const auto domain = number_option(parser, kDomainOption, 0, 232, bad)) {
     if (*domain != std::floor(*domain)) {
       std::cerr << "lapsurgie-console: --domain: must be an integer in [0, 232]\n";
       bad = true;
     }
-    options.domain_id = static_cast<int>(*domain);
+    out.domain_id = static_cast<int>(*domain);
   }
-  options.loop_rate_hz = number_option(parser, kLoopRateOption, 100, 2000, bad);
+  out.loop_rate_hz = number_option(parser, kLoopRateOption, 100, 2000, bad);
+  return !bad;
+}
+
+// Headless runs need no display: answered before any QApplication exists.
+int run_headless(const QCommandLineParser& parser) {
+  lapsurgie::app::HeadlessOptions options;
+  SessionArguments arguments;
+  bool bad = !session_arguments(parser, arguments);
   options.run_for_s = number_option(parser, kRunForOption, 0, 1e7, bad);
   if (bad) return kUsageError;
+  options.demo = parser.isSet(kDemoOption);
+  options.master = arguments.master;
+  options.config_file = arguments.config_file;
+  options.report_file = arguments.report_file;
+  options.domain_id = arguments.domain_id;
+  options.loop_rate_hz = arguments.loop_rate_hz;
   options.auto_engage = !parser.isSet(kNoAutoEngageOption);
   options.quiet = parser.isSet(kQuietOption);
   options.align_to_master = !parser.isSet(kFreeRunningOption);
@@ -190,6 +223,7 @@ std::string startup_line(const kin::InstrumentProfile& profile,
 }  // namespace
 
 int main(int argc, char** argv) {
+  QCoreApplication::setOrganizationName(QStringLiteral("lapsurgie"));
   QCoreApplication::setApplicationName(QStringLiteral("lapsurgie-console"));
   QCoreApplication::setApplicationVersion(
       QString::fromStdString(lapsurgie::core_build_info().project_version));
@@ -227,19 +261,20 @@ int main(int argc, char** argv) {
     launch = std::get<Launch>(std::move(prepared));
   }
 
-  lapsurgie::ui::InstrumentPanelController instrument(launch->profile);
-  std::cout << startup_line(instrument.profile(), instrument.result()) << std::endl;
-
-  lapsurgie::ui::MainWindow window(instrument);
-  window.resize(1280, 800);
-  window.show();
-
-  if (launch->quit_after_s) {
-    const auto delay = std::chrono::milliseconds(std::llround(*launch->quit_after_s * 1000.0));
-    QTimer::singleShot(delay, &window, [&window] {
-      window.close();
-      QCoreApplication::quit();
-    });
+  {
+    const lapsurgie::ui::InstrumentPanelController probe_instrument(launch->profile);
+    std::cout << startup_line(probe_instrument.profile(), probe_instrument.result()) << std::endl;
   }
-  return QApplication::exec();
+  lapsurgie::app::GuiOptions gui;
+  SessionArguments arguments;
+  if (!session_arguments(parser, arguments)) return kUsageError;
+  gui.demo = parser.isSet(kDemoOption);
+  gui.master = arguments.master;
+  gui.config_file = arguments.config_file;
+  gui.domain_id = arguments.domain_id;
+  gui.loop_rate_hz = arguments.loop_rate_hz;
+  gui.report_file = arguments.report_file;
+  gui.quit_after_s = launch->quit_after_s;
+  gui.profile = launch->profile;
+  return lapsurgie::app::run_gui(gui);
 }

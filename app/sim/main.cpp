@@ -111,6 +111,7 @@ int run(const app::SimOptions& options) {
   lapsurgie::teleop::MonotonicClock clock;
   dds::DdsSettings settings;
   settings.domain_id = options.domain;
+  settings.loopback_only = options.loopback_only;
   settings.command_deadline = options.follower.command_timeout;
   auto valid = dds::validate(settings);
   if (!valid) {

@@ -24,6 +24,7 @@ constexpr std::string_view kUsage =
     "  --max-speed M_S          wrist linear speed limit, (0, 2] m/s (default 0.25)\n"
     "  --max-angular-speed RAD_S  wrist angular speed limit, (0, 20] rad/s (default 4)\n"
     "  --start-disabled         report operating_state DISABLED and follow nothing\n"
+    "  --loopback-only          DDS on this machine only (UDP 127.0.0.1, shared memory)\n"
     "  --run-for SECONDS        stop after this long (default: until SIGINT/SIGTERM)\n"
     "  --report FILE            write a JSON report at exit: commands received/refused per arm\n"
     "                           (first refusal messages), hold episodes, measured samples\n"
@@ -72,6 +73,10 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
     if (arg == "--version") {
       command.action = SimCommand::Action::version;
       return command;
+    }
+    if (arg == "--loopback-only") {
+      o.loopback_only = true;
+      continue;
     }
     if (arg == "--start-disabled") {
       o.start_disabled = true;

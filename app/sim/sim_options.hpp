@@ -17,6 +17,7 @@ struct SimOptions {
   double rate = 500.0;                      ///< Hz of the measured loop
   sim::FollowerLimits follower;             ///< τ, speeds, command timeout
   bool start_disabled = false;
+  bool loopback_only = false;  ///< DDS stays on this machine (the console's demo)
   std::optional<double> run_for;            ///< s; none: until SIGINT/SIGTERM
   std::optional<std::string> report_file;
   bool quiet = false;

@@ -18,6 +18,7 @@ add_executable(lapsurgie_core_tests
   teleop_replay_test.cpp
   teleop_cycle_test.cpp
   teleop_measured_state_test.cpp
+  teleop_demo_script_test.cpp
   sim_trainer_box_test.cpp
   sim_arm_follower_test.cpp
   sim_instrument_test.cpp

@@ -12,6 +12,7 @@ add_executable(lapsurgie_devices_tests
   dvrk_master_test.cpp
   dds_participant_test.cpp
   scripted_master_test.cpp
+  interactive_master_test.cpp
 )
 # lapsurgie_dds_types and Fast DDS directly: the tests play the other side
 # (dVRK, a robot bridge, ros2 topic echo) with plain generated types.

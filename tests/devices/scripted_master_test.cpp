@@ -15,6 +15,13 @@
 namespace lapsurgie::devices {
 namespace {
 
+ScriptedMasterOptions stream_at(double rate_hz) {
+  ScriptedMasterOptions options;
+  options.stream_rate_hz = rate_hz;
+  return options;
+}
+
+
 using teleop::Arm;
 
 struct Recorded {
@@ -64,7 +71,7 @@ TEST(ScriptedMaster, PlaysEveryLineAndStreamsThePosesBetweenThem) {
       R"({"t":10.15,"arm":"left","pose":{"p":[0,0,0],"q":[0,0,0,2]}})",
       R"({"t":10.2,"clutch":false,"acknowledge":true})",
   };
-  auto master = make_scripted_master_from_lines("test.jsonl", lines, ScriptedMasterOptions{500.0});
+  auto master = make_scripted_master_from_lines("test.jsonl", lines, stream_at(500.0));
   ASSERT_TRUE(master) << master.error().message;
   EXPECT_NE((*master)->describe().find("test.jsonl"), std::string::npos);
   Recorded recorded;
@@ -135,9 +142,45 @@ TEST(ScriptedMaster, ABadScriptIsRefusedNamingTheFileTheLineAndTheRule) {
   auto missing = make_scripted_master("/nonexistent/master.jsonl");
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message.find("/nonexistent/master.jsonl"), std::string::npos);
-  auto bad_rate = make_scripted_master_from_lines("x", {R"({"t":0})"}, ScriptedMasterOptions{0.0});
+  auto bad_rate = make_scripted_master_from_lines("x", {R"({"t":0})"}, stream_at(0.0));
   ASSERT_FALSE(bad_rate);
   EXPECT_NE(bad_rate.error().message.find("stream rate"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lapsurgie::devices
+
+namespace lapsurgie::devices {
+namespace {
+
+TEST(ScriptedMaster, RepeatsEveryPeriodAndNeverFinishes) {
+  const std::vector<std::string> lines{
+      R"({"t":0.0,"arm":"left","pose":{"p":[0.1,0,0],"q":[0,0,0,1]},"engage":true})",
+      R"({"t":0.02,"arm":"left","pose":{"p":[0.1,0,0],"q":[0,0,0,1]}})",
+  };
+  ScriptedMasterOptions options = stream_at(500.0);
+  options.repeat_period = 0.05;
+  auto master = make_scripted_master_from_lines("loop.jsonl", lines, options);
+  ASSERT_TRUE(master) << master.error().message;
+  EXPECT_NE((*master)->describe().find("repeating"), std::string::npos);
+  Recorded recorded;
+  ASSERT_TRUE((*master)->start(recording_sink(recorded)));
+  // Each pass replays the engage line: three of them prove two repeats.
+  EXPECT_TRUE(wait_for([&] {
+    const std::lock_guard lock(recorded.mutex);
+    return recorded.engage.size() >= 3;
+  }));
+  EXPECT_FALSE((*master)->finished());
+  (*master)->stop();
+}
+
+TEST(ScriptedMaster, RefusesARepeatPeriodShorterThanTheScript) {
+  const std::vector<std::string> lines{R"({"t":0.0,"operator_present":true})", R"({"t":1.0,"clutch":true})"};
+  ScriptedMasterOptions options = stream_at(500.0);
+  options.repeat_period = 0.5;
+  auto master = make_scripted_master_from_lines("short.jsonl", lines, options);
+  ASSERT_FALSE(master);
+  EXPECT_NE(master.error().message.find("repeat period"), std::string::npos) << master.error().message;
 }
 
 }  // namespace

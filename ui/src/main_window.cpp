@@ -1,13 +1,25 @@
 #include "lapsurgie/ui/main_window.hpp"
 
 #include <QAction>
+#include <QCloseEvent>
 #include <QDockWidget>
+#include <QLabel>
 #include <QMenuBar>
 #include <QScrollArea>
+#include <QSettings>
+#include <QSplitter>
 #include <QStatusBar>
+#include <QVBoxLayout>
 
 #include "lapsurgie/ui/about_dialog.hpp"
+#include "lapsurgie/ui/arms_panel.hpp"
+#include "lapsurgie/ui/console_panels.hpp"
+#include "lapsurgie/ui/controls_panel.hpp"
+#include "lapsurgie/ui/events_panel.hpp"
 #include "lapsurgie/ui/instrument_panel.hpp"
+#include "lapsurgie/ui/link_panel.hpp"
+#include "lapsurgie/ui/master_pad.hpp"
+#include "lapsurgie/ui/plots_panel.hpp"
 
 namespace lapsurgie::ui {
 namespace {
@@ -25,12 +37,25 @@ QScrollArea* scrollable(QWidget* panel) {
 }  // namespace
 
 MainWindow::MainWindow(InstrumentPanelController& instrument, QWidget* parent)
-    : QMainWindow(parent), instrument_panel_(new InstrumentPanel(instrument, this)) {
+    : QMainWindow(parent), instrument_panel_(new InstrumentPanel(instrument, this)), notice_(new QLabel(this)) {
   setObjectName(QStringLiteral("mainWindow"));
   setWindowTitle(tr("LapSurgie Console"));
-  // Docks only, no central widget yet: the stereo view takes the centre later.
   setDockNestingEnabled(true);
   build_menus();
+
+  notice_->setObjectName(QStringLiteral("noticeLabel"));
+  notice_->setWordWrap(true);
+  notice_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  notice_->setMargin(6);
+  notice_->hide();
+  auto* centre = new QWidget(this);
+  centre->setObjectName(QStringLiteral("centre"));
+  auto* centre_layout = new QVBoxLayout(centre);
+  centre_layout->setContentsMargins(0, 0, 0, 0);
+  centre_layout->addWidget(notice_);
+  centre_layout->addStretch(1);
+  setCentralWidget(centre);
+
   dock_panel(scrollable(instrument_panel_), tr("Instrument"), QStringLiteral("instrumentDock"),
              Qt::LeftDockWidgetArea);
 
@@ -50,6 +75,60 @@ QDockWidget* MainWindow::dock_panel(QWidget* panel, const QString& title,
   return dock;
 }
 
+void MainWindow::attach_console(ConsolePanels& panels) {
+  if (console_panels_) return;
+  console_panels_ = &panels;
+  // The centre is what the operator looks at: the arms, large, over the plots.
+  auto* splitter = new QSplitter(Qt::Vertical, centralWidget());
+  splitter->setObjectName(QStringLiteral("centreSplitter"));
+  splitter->addWidget(panels.arms());
+  splitter->addWidget(panels.plots());
+  splitter->setStretchFactor(0, 2);
+  splitter->setStretchFactor(1, 3);
+  auto* centre_layout = static_cast<QVBoxLayout*>(centralWidget()->layout());
+  centre_layout->insertWidget(1, splitter, 1);
+  centre_layout->removeItem(centre_layout->itemAt(2));  // the stretch: the splitter takes the room
+
+  QDockWidget* instrument = findChild<QDockWidget*>(QStringLiteral("instrumentDock"));
+  QDockWidget* controls = dock_panel(scrollable(panels.controls()), tr("Controls"), QStringLiteral("controlsDock"),
+                                     Qt::LeftDockWidgetArea);
+  if (panels.master_pad()) {
+    dock_panel(panels.master_pad(), tr("Master pad"), QStringLiteral("masterPadDock"), Qt::LeftDockWidgetArea);
+  }
+  if (instrument) tabifyDockWidget(controls, instrument);
+  controls->raise();
+  dock_panel(scrollable(panels.link()), tr("Link"), QStringLiteral("linkDock"), Qt::RightDockWidgetArea);
+  dock_panel(panels.events(), tr("Events"), QStringLiteral("eventsDock"), Qt::BottomDockWidgetArea);
+}
+
+void MainWindow::show_notice(const QString& text, bool warning) {
+  notice_->setText(text);
+  notice_->setProperty("warning", warning);
+  notice_->setStyleSheet(warning ? QStringLiteral("QLabel { background: #fff3cd; color: #5c3c00; "
+                                                  "border: 2px solid #d9a400; font-weight: bold; }")
+                                 : QStringLiteral("QLabel { background: #e7f1ff; color: #0b3d91; }"));
+  notice_->setVisible(!text.isEmpty());
+}
+
+QString MainWindow::notice() const { return notice_->isVisible() ? notice_->text() : QString(); }
+
+void MainWindow::restore_layout() {
+  QSettings settings;
+  restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
+  restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+}
+
+void MainWindow::save_layout() const {
+  QSettings settings;
+  settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
+  settings.setValue(QStringLiteral("window/state"), saveState());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  save_layout();
+  QMainWindow::closeEvent(event);
+}
+
 void MainWindow::build_menus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->setObjectName(QStringLiteral("fileMenu"));
@@ -58,6 +137,10 @@ void MainWindow::build_menus() {
   open_profile->setShortcut(QKeySequence::Open);
   connect(open_profile, &QAction::triggered, instrument_panel_,
           &InstrumentPanel::choose_profile_file);
+  QAction* settings = file->addAction(tr("&Settings…"));
+  settings->setObjectName(QStringLiteral("settingsAction"));
+  settings->setShortcut(QKeySequence::Preferences);
+  connect(settings, &QAction::triggered, this, &MainWindow::settingsRequested);
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"));
   quit->setObjectName(QStringLiteral("quitAction"));

@@ -234,7 +234,7 @@ TeleopConfig config_from_json(const json& document, const std::filesystem::path&
   }
   TeleopConfig out;
   out.loop_rate = ranged(document, "", "loop_rate_hz", {100.0, 2000.0, true, true, "Hz"});
-  out.scale = ranged(document, "", "scale", {0.05, 1.0, true, true, ""});
+  out.scale = ranged(document, "", "scale", {kMinScale, kMaxScale, true, true, ""});
   out.absolute_orientation = boolean(document, "", "absolute_orientation");
   out.base_T_cam = pose(document, "", "base_T_cam");
   out.view_R_master = quaternion(document, "", "view_R_master").toRotationMatrix();

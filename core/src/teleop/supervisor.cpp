@@ -68,7 +68,7 @@ void Supervisor::latch_fault(Arm arm, FaultCause cause, std::string_view details
   a.latched.set(index_of(cause));
   a.active.set(index_of(cause));
   leave_engagement(arm, ArmState::fault);
-  if (newly_active) emit(fault_event(cause, arm, details, t));
+  if (newly_active) push_event(fault_event(cause, arm, details, t));
 }
 
 void Supervisor::clear_cause(Arm arm, FaultCause cause, double t) {
@@ -99,6 +99,18 @@ bool Supervisor::master_fresh(Arm arm, double t) const {
   const ArmSupervision& a = arms_[index_of(arm)];
   return a.last_accepted && !a.stale_reported &&
          t - a.last_accepted->t <= limits_.master_staleness;
+}
+
+std::optional<double> Supervisor::master_sample_age(Arm arm, double t) const {
+  const ArmSupervision& a = arms_[index_of(arm)];
+  if (!a.last_accepted) return std::nullopt;
+  return t - a.last_accepted->t;
+}
+
+std::optional<double> Supervisor::measured_state_age(Arm arm, double t) const {
+  const ArmSupervision& a = arms_[index_of(arm)];
+  if (!a.last_measured_t) return std::nullopt;
+  return t - *a.last_measured_t;
 }
 
 bool Supervisor::robot_link_up(Arm arm, double t) const {
@@ -165,7 +177,7 @@ void Supervisor::update_arm(Arm arm, double t) {
     leave_engagement(arm, ArmState::disabled);
     const FaultCause cause = robot_ == RobotOperatingState::fault ? FaultCause::robot_fault
                                                                   : FaultCause::robot_disabled;
-    emit(fault_event(cause, arm, "robot operating state " + std::string(to_string(robot_)), t));
+    push_event(fault_event(cause, arm, "robot operating state " + std::string(to_string(robot_)), t));
   } else if (active_state && !a.calibration_valid) {
     leave_engagement(arm, ArmState::disabled);
     emit_transition(transition_events::calibration_invalid, arm,

@@ -69,14 +69,14 @@ std::string Supervisor::fault_message_or_plain(Arm arm, std::optional<FaultCause
 
 void Supervisor::report_stale(Arm arm, std::string_view details, double t) {
   ArmSupervision& a = arm_data(arm);
-  if (!a.stale_reported) emit(fault_event(FaultCause::master_stale, arm, details, t));
+  if (!a.stale_reported) push_event(fault_event(FaultCause::master_stale, arm, details, t));
   a.stale_reported = true;
   if (is_engaged_or_clutched(a.state)) leave_engagement(arm, ArmState::ready);
 }
 
 void Supervisor::emit_transition(std::string_view name, std::optional<Arm> arm,
                                  std::string message, double t) {
-  emit(Event{t, arm, std::string(name), std::move(message), false});
+  push_event(Event{t, arm, std::string(name), std::move(message), false});
 }
 
 void Supervisor::report_rate_limited(Arm arm, FaultCause cause, std::string_view details,
@@ -87,7 +87,7 @@ void Supervisor::report_rate_limited(Arm arm, FaultCause cause, std::string_view
     if (report.ongoing && report.suppressed > 0) {
       text += printf_string(" (%ld more cycles since the last report)", report.suppressed);
     }
-    emit(fault_event(cause, arm, text, t));
+    push_event(fault_event(cause, arm, text, t));
     report.last_reported_t = t;
     report.suppressed = 0;
   } else {

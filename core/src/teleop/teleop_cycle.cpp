@@ -8,8 +8,6 @@
 namespace lapsurgie::teleop {
 namespace {
 
-constexpr double kMinScale = 0.05;
-constexpr double kMaxScale = 1.0;
 
 kinematics::InverseResult not_solved() {
   kinematics::InverseResult result;
@@ -40,6 +38,7 @@ void TeleopCycle::on_master_sample(Arm arm, const MasterSample& sample) {
 }
 
 void TeleopCycle::set_pedals(const Pedals& pedals) {
+  pedals_ = pedals;
   // As on the dVRK, the camera pedal suspends the instruments like the clutch:
   // they hold while the masters move the view, and re-anchor on release.
   Pedals effective = pedals;
@@ -74,6 +73,11 @@ bool TeleopCycle::set_scale(double scale) {
     }
   }
   return true;
+}
+
+void TeleopCycle::set_absolute_orientation(bool requested) {
+  config_.absolute_orientation = requested;
+  for (ArmPipeline& arm : arms_) arm.mapping.set_absolute_orientation(requested);
 }
 
 void TeleopCycle::reanchor(ArmPipeline& arm, double t) {
@@ -162,6 +166,11 @@ ArmCycle TeleopCycle::run_arm(Arm arm, const ArmEdges& edges, double t) {
   }
 
   out.state = supervisor_.state(arm);
+  out.orientation_mode = pipeline.mapping.orientation_state().mode;
+  out.master_fresh = supervisor_.master_fresh(arm, t);
+  out.robot_link_up = supervisor_.robot_link_up(arm, t);
+  out.master_age = supervisor_.master_sample_age(arm, t);
+  out.measured_age = supervisor_.measured_state_age(arm, t);
   out.published = decision.publish;
   out.fresh = decision.publish && decision.fresh;
   if (decision.publish) {

@@ -50,6 +50,16 @@ void TeleopLoopThread::post_acknowledge() {
   inputs_.acknowledge = true;
 }
 
+void TeleopLoopThread::post_scale(double scale) {
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.scale = scale;
+}
+
+void TeleopLoopThread::post_absolute_orientation(bool requested) {
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.absolute_orientation = requested;
+}
+
 void TeleopLoopThread::post_measured_state(Arm arm, double t,
                                            const std::optional<Eigen::Isometry3d>& base_T_ee) {
   const std::lock_guard lock(inputs_mutex_);
@@ -86,6 +96,8 @@ void TeleopLoopThread::take_inputs() {
   }
   if (taken.robot) cycle_.set_robot_operating_state(*taken.robot);
   if (taken.pedals) cycle_.set_pedals(*taken.pedals);
+  if (taken.scale) cycle_.set_scale(*taken.scale);
+  if (taken.absolute_orientation) cycle_.set_absolute_orientation(*taken.absolute_orientation);
   for (Arm arm : kArms) {
     const std::size_t i = index_of(arm);
     if (taken.measured[i]) {
@@ -121,6 +133,9 @@ void TeleopLoopThread::run_cycle(const CycleTiming& timing) {
   record.cycle = timing.index;
   record.lateness = timing.lateness;
   record.compute = last_compute_;
+  record.missed_deadlines = loop_.statistics().missed_deadlines;
+  record.scale = cycle_.config().scale;
+  record.pedals = cycle_.pedals();
   telemetry_->push(record);
   hand_over_events(std::move(result.events));
   last_compute_ = clock_.now() - timing.started;

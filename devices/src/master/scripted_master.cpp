@@ -47,7 +47,8 @@ class ScriptedMaster final : public MasterInput {
   [[nodiscard]] std::string describe() const override {
     std::ostringstream text;
     text << "script " << name_ << " (" << lines_.size() << " lines, "
-         << (lines_.empty() ? 0.0 : lines_.back().t - lines_.front().t) << " s)";
+         << (lines_.empty() ? 0.0 : lines_.back().t - lines_.front().t) << " s"
+         << (options_.repeat_period ? ", repeating" : "") << ")";
     return text.str();
   }
   [[nodiscard]] bool finished() const override { return finished_; }
@@ -103,7 +104,7 @@ class ScriptedMaster final : public MasterInput {
   void play() {
     const auto period = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(1.0 / options_.stream_rate_hz));
-    const Clock::time_point start = Clock::now();
+    Clock::time_point start = Clock::now();
     const double t0 = lines_.empty() ? 0.0 : lines_.front().t;
     auto due_of = [&](double t) {
       return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t - t0));
@@ -118,7 +119,14 @@ class ScriptedMaster final : public MasterInput {
         // Lines due at the same time are applied together, in file order.
         const double t = lines_[next_line].t;
         while (next_line < lines_.size() && lines_[next_line].t == t) apply(lines_[next_line++]);
-        if (next_line == lines_.size()) finished_ = true;
+        if (next_line == lines_.size()) {
+          if (options_.repeat_period) {
+            start += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*options_.repeat_period));
+            next_line = 0;
+          } else {
+            finished_ = true;
+          }
+        }
         next_stream = Clock::now() + period;
       } else {
         if (!wait_until(next_stream)) return;
@@ -163,6 +171,12 @@ Expected<std::unique_ptr<MasterInput>> make_scripted_master_from_lines(
     parsed.push_back(std::move(line).value());
   }
   if (parsed.empty()) return Error{name + ": no master lines"};
+  if (options.repeat_period &&
+      !(std::isfinite(*options.repeat_period) && *options.repeat_period > 0.0 &&
+        *options.repeat_period >= parsed.back().t - parsed.front().t)) {
+    return Error{name + ": repeat period must be at least the script's duration (" +
+                 std::to_string(parsed.back().t - parsed.front().t) + " s)"};
+  }
   return std::unique_ptr<MasterInput>(std::make_unique<ScriptedMaster>(name, std::move(parsed), options));
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "lapsurgie/devices/dds/messages.hpp"
 #include "lapsurgie/kinematics/status.hpp"
@@ -60,6 +61,7 @@ Expected<std::unique_ptr<TeleopSession>> TeleopSession::create(SessionOptions op
     self->loop_->post_robot_link_lost(arm);
   };
   callbacks.on_rejected = [self](const std::string& topic, const std::string& problem) {
+    ++self->rejected_total_;
     const std::lock_guard lock(self->rejected_mutex_);
     if (self->rejected_.size() < kRejectedKept) self->rejected_.push_back(topic + ": " + problem);
   };
@@ -96,7 +98,13 @@ Expected<bool> TeleopSession::start() {
     ++master_samples_;
     loop_->post_master_sample(arm, stamped);
   };
-  sink.pedals = [this](const teleop::Pedals& pedals) { loop_->post_pedals(pedals); };
+  sink.pedals = [this](const teleop::Pedals& pedals) {
+    {
+      const std::lock_guard lock(pedals_mutex_);
+      master_pedals_ = pedals;
+    }
+    post_merged_pedals();
+  };
   sink.engage = [this](Arm arm, bool engage) { loop_->post_engage(arm, engage); };
   sink.acknowledge = [this] { loop_->post_acknowledge(); };
   auto started = master_->start(std::move(sink));
@@ -127,6 +135,48 @@ void TeleopSession::request_engage(Arm arm, bool engage) { loop_->post_engage(ar
 
 void TeleopSession::acknowledge() { loop_->post_acknowledge(); }
 
+Expected<bool> TeleopSession::set_scale(double scale) {
+  if (!(std::isfinite(scale) && scale >= teleop::kMinScale && scale <= teleop::kMaxScale)) {
+    std::ostringstream message;
+    message << "scale: must be " << teleop::kMinScale << "–" << teleop::kMaxScale << " (got " << scale << ")";
+    return Error{message.str()};
+  }
+  loop_->post_scale(scale);
+  return true;
+}
+
+void TeleopSession::set_absolute_orientation(bool requested) { loop_->post_absolute_orientation(requested); }
+
+void TeleopSession::set_keyboard_pedals(const teleop::Pedals& pedals) {
+  {
+    const std::lock_guard lock(pedals_mutex_);
+    keyboard_pedals_ = pedals;
+  }
+  post_merged_pedals();
+}
+
+void TeleopSession::post_merged_pedals() {
+  const std::lock_guard lock(pedals_mutex_);  // held while posting: the loop sees changes in order
+  teleop::Pedals merged;
+  merged.clutch = master_pedals_.clutch || keyboard_pedals_.clutch;
+  merged.operator_present = master_pedals_.operator_present || keyboard_pedals_.operator_present;
+  merged.camera = master_pedals_.camera || keyboard_pedals_.camera;
+  loop_->post_pedals(merged);
+}
+
+LinkStatus TeleopSession::link_status() const {
+  LinkStatus status;
+  status.domain_id = options_.dds.domain_id;
+  status.master_description = master_->describe();
+  status.configured_loop_rate = options_.config.loop_rate;
+  status.loop_realtime = loop_->realtime();
+  status.master_samples = master_samples_;
+  status.deadline_missed = deadline_missed_;
+  status.rejected_inputs = rejected_total_;
+  status.link = link_statistics();
+  return status;
+}
+
 const teleop::TeleopLoopThread::Telemetry& TeleopSession::telemetry() const { return loop_->telemetry(); }
 
 void TeleopSession::poll(const std::function<void(const teleop::Event&)>& on_event) {
@@ -134,6 +184,8 @@ void TeleopSession::poll(const std::function<void(const teleop::Event&)>& on_eve
     if (on_event) on_event(event);
     events_.push_back(std::move(event));
   }
+  // A console left running for a day keeps the newest events, not all.
+  if (events_.size() > kKeptEvents) events_.erase(events_.begin(), events_.end() - kKeptEvents / 2);
   if (options_.auto_engage && !stopped_) apply_engage_policy();
 }
 

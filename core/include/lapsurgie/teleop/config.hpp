@@ -48,6 +48,10 @@ struct LinkConfig {
   std::string console_namespace = "/console";               ///< dVRK pedals
 };
 
+/// The motion scale's range (teleop.md); the file and the live control use it.
+inline constexpr double kMinScale = 0.05;
+inline constexpr double kMaxScale = 1.0;
+
 struct TeleopConfig {
   double loop_rate = 500.0;                   ///< Hz
   std::array<ArmConfig, 2> arms;              ///< indexed by index_of(Arm)

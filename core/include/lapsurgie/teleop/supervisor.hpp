@@ -158,6 +158,9 @@ class Supervisor {
   [[nodiscard]] ConsoleState console_state() const;
   [[nodiscard]] bool master_fresh(Arm arm, double t) const;
   [[nodiscard]] bool robot_link_up(Arm arm, double t) const;
+  /// s since the newest accepted master sample / measured robot state (none yet: nullopt).
+  [[nodiscard]] std::optional<double> master_sample_age(Arm arm, double t) const;
+  [[nodiscard]] std::optional<double> measured_state_age(Arm arm, double t) const;
   /// Causes latched and not yet acknowledged, and whether each has cleared.
   [[nodiscard]] std::vector<FaultCause> latched_faults(Arm arm) const;
   [[nodiscard]] std::vector<FaultCause> active_latched_faults(Arm arm) const;
@@ -197,7 +200,8 @@ class Supervisor {
   };
 
   ArmSupervision& arm_data(Arm arm) { return arms_[index_of(arm)]; }
-  void emit(Event event) { events_.push_back(std::move(event)); }
+  // Not "emit": Qt defines that word as a macro and the GUI includes this header.
+  void push_event(Event event) { events_.push_back(std::move(event)); }
   void emit_transition(std::string_view name, std::optional<Arm> arm, std::string message,
                        double t);
   static std::string fault_message_or_plain(Arm arm, std::optional<FaultCause> cause,

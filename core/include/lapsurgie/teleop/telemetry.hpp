@@ -25,6 +25,11 @@ struct ArmTelemetry {
   bool tracking_valid = false;        ///< a command and a measured pose exist
   double tracking_position_error = 0.0;     ///< m, measured − commanded wrist
   double tracking_orientation_error = 0.0;  ///< rad
+  OrientationMode orientation_mode = OrientationMode::relative;
+  bool master_fresh = false;
+  bool robot_link_up = false;
+  double master_age = -1.0;    ///< s since the newest accepted master sample; < 0: none yet
+  double measured_age = -1.0;  ///< s since the newest measured robot state; < 0: none yet
 };
 
 struct TelemetryRecord {
@@ -33,6 +38,11 @@ struct TelemetryRecord {
   double compute = 0.0;   ///< s, of the previous cycle (this one is still running when written)
   std::uint64_t cycle = 0;
   std::uint32_t events = 0;  ///< events this cycle (their text goes to the event queue)
+  std::uint64_t missed_deadlines = 0;  ///< since the loop started
+  double scale = 0.0;                  ///< motion scale in use
+  Pedals pedals;                       ///< as this cycle saw them
+  RobotOperatingState robot = RobotOperatingState::disabled;
+  bool any_fault_latched = false;
   std::array<ArmTelemetry, 2> arms{};
 };
 
@@ -41,6 +51,8 @@ inline TelemetryRecord make_telemetry(const CycleResult& result) {
   TelemetryRecord record;
   record.t = result.t;
   record.events = static_cast<std::uint32_t>(result.events.size());
+  record.robot = result.console.robot;
+  record.any_fault_latched = result.console.any_fault_latched;
   for (Arm arm : kArms) {
     const ArmCycle& in = result.arm(arm);
     ArmTelemetry& out = record.arms[index_of(arm)];
@@ -59,6 +71,11 @@ inline TelemetryRecord make_telemetry(const CycleResult& result) {
     out.tracking_valid = in.tracking_position_error.has_value();
     out.tracking_position_error = in.tracking_position_error.value_or(0.0);
     out.tracking_orientation_error = in.tracking_orientation_error.value_or(0.0);
+    out.orientation_mode = in.orientation_mode;
+    out.master_fresh = in.master_fresh;
+    out.robot_link_up = in.robot_link_up;
+    out.master_age = in.master_age.value_or(-1.0);
+    out.measured_age = in.measured_age.value_or(-1.0);
   }
   return record;
 }

@@ -44,6 +44,14 @@ struct ArmCycle {
   /// Measured wrist pose against the last command, when both exist.
   std::optional<double> tracking_position_error;     ///< m
   std::optional<double> tracking_orientation_error;  ///< rad
+  /// The orientation mapping's mode (absolute waits for alignment).
+  OrientationMode orientation_mode = OrientationMode::relative;
+  bool master_fresh = false;
+  bool robot_link_up = false;
+  /// Age of the newest accepted master sample and of the newest measured
+  /// robot state at this cycle, s (none before the first).
+  std::optional<double> master_age;
+  std::optional<double> measured_age;
 };
 
 struct CycleResult {
@@ -80,12 +88,17 @@ class TeleopCycle {
   /// Changes the motion scale for both arms without a jump (re-anchors).
   /// Returns false (and changes nothing) outside the range 0.05–1.
   bool set_scale(double scale);
+  /// Requests (true) or drops absolute orientation for both arms; when
+  /// requested it engages only once master and tip agree (teleop.md).
+  void set_absolute_orientation(bool requested);
 
   /// Runs one cycle at loop time t.
   CycleResult step(double t);
 
   [[nodiscard]] const Supervisor& supervisor() const { return supervisor_; }
   [[nodiscard]] const TeleopConfig& config() const { return config_; }
+  /// The pedals as last set (before the camera pedal counts as a clutch).
+  [[nodiscard]] const Pedals& pedals() const { return pedals_; }
   /// The current tip target of the arm (the last published, or neutral).
   [[nodiscard]] const Eigen::Isometry3d& tip_target(Arm arm) const {
     return arms_[index_of(arm)].base_T_tt;
@@ -115,6 +128,7 @@ class TeleopCycle {
   ArmCycle run_arm(Arm arm, const ArmEdges& edges, double t);
 
   TeleopConfig config_;
+  Pedals pedals_;
   Supervisor supervisor_;
   std::array<ArmPipeline, 2> arms_;
 };

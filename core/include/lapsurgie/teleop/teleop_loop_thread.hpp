@@ -46,6 +46,10 @@ class TeleopLoopThread {
   void post_pedals(const Pedals& pedals);
   void post_engage(Arm arm, bool engage);
   void post_acknowledge();
+  /// Motion scale (re-anchors, no jump); a value outside 0.05–1 is ignored
+  /// by the cycle, so check it first (the telemetry shows the scale in use).
+  void post_scale(double scale);
+  void post_absolute_orientation(bool requested);
   void post_measured_state(Arm arm, double t,
                            const std::optional<Eigen::Isometry3d>& base_T_ee = std::nullopt);
   void post_robot_operating_state(RobotOperatingState state);
@@ -68,6 +72,8 @@ class TeleopLoopThread {
     std::optional<Pedals> pedals;
     std::array<std::optional<bool>, 2> engage;
     bool acknowledge = false;
+    std::optional<double> scale;
+    std::optional<bool> absolute_orientation;
     std::array<std::optional<double>, 2> measured;
     std::array<std::optional<Eigen::Isometry3d>, 2> measured_base_T_ee;
     std::optional<RobotOperatingState> robot;

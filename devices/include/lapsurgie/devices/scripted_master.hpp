@@ -8,6 +8,7 @@
 // `robot_link` fields are a replay-only input and are ignored here.
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "lapsurgie/devices/master_input.hpp"
@@ -17,6 +18,10 @@ namespace lapsurgie::devices {
 
 struct ScriptedMasterOptions {
   double stream_rate_hz = 500.0;  ///< pose samples per second per arm
+  /// Play the script again every this many seconds (none: once). At least
+  /// the script's duration; the script should end where it starts (the
+  /// demo's does), or the supervisor sees a master jump.
+  std::optional<double> repeat_period;
 };
 
 /// Reads and validates the whole script first: a bad line refuses the file,

@@ -17,6 +17,7 @@
 #include <mutex>
 #include <vector>
 
+#include "lapsurgie/devices/console_control.hpp"
 #include "lapsurgie/devices/dds/dds_settings.hpp"
 #include "lapsurgie/devices/dds/robot_link.hpp"
 #include "lapsurgie/devices/master_input.hpp"
@@ -38,12 +39,12 @@ struct SessionOptions {
   double spin_margin = 0.0;  ///< s, see teleop::MonotonicClock
 };
 
-class TeleopSession {
+class TeleopSession final : public ConsoleControl {
  public:
   /// Creates the robot link; the master input is owned from now on.
   static Expected<std::unique_ptr<TeleopSession>> create(SessionOptions options,
                                                          std::unique_ptr<MasterInput> master);
-  ~TeleopSession();
+  ~TeleopSession() override;
   TeleopSession(const TeleopSession&) = delete;
   TeleopSession& operator=(const TeleopSession&) = delete;
 
@@ -52,14 +53,22 @@ class TeleopSession {
   void stop();
 
   // ---- operator actions (any thread) ------------------------------------------
-  void request_engage(teleop::Arm arm, bool engage);
-  void acknowledge();
+  void request_engage(teleop::Arm arm, bool engage) override;
+  void acknowledge() override;
+  Expected<bool> set_scale(double scale) override;
+  void set_absolute_orientation(bool requested) override;
+  void set_keyboard_pedals(const teleop::Pedals& pedals) override;
 
-  /// Owner's thread: hands over the loop's events (also kept for the report)
-  /// and applies the engage policy. `on_event` sees each event once.
-  void poll(const std::function<void(const teleop::Event&)>& on_event = {});
+  /// Owner's thread: hands over the loop's events (the newest kKeptEvents are
+  /// also kept for the report) and applies the engage policy. `on_event`
+  /// sees each event once.
+  void poll(const std::function<void(const teleop::Event&)>& on_event) override;
+  void poll() { poll({}); }
 
-  [[nodiscard]] const teleop::TeleopLoopThread::Telemetry& telemetry() const;
+  [[nodiscard]] const teleop::TeleopLoopThread::Telemetry& telemetry() const override;
+  [[nodiscard]] LinkStatus link_status() const override;
+  [[nodiscard]] const teleop::TeleopConfig& config() const override { return options_.config; }
+  static constexpr std::size_t kKeptEvents = 20000;
   [[nodiscard]] const MasterInput& master() const { return *master_; }
   [[nodiscard]] dds::RobotLinkStatistics link_statistics() const;
   [[nodiscard]] const SessionOptions& options() const { return options_; }
@@ -70,6 +79,8 @@ class TeleopSession {
   TeleopSession(SessionOptions options, std::unique_ptr<MasterInput> master);
   void on_cycle(const teleop::CycleResult& result);  ///< loop thread
   void apply_engage_policy();
+  /// Posts the pedals the loop sees: each pressed on the master or the keyboard.
+  void post_merged_pedals();
 
   SessionOptions options_;
   std::unique_ptr<MasterInput> master_;
@@ -85,6 +96,10 @@ class TeleopSession {
   std::array<std::atomic<double>, 2> measured_jaw_{};  ///< rad, latest from the robot
   mutable std::mutex rejected_mutex_;
   std::vector<std::string> rejected_;  ///< first few rejected messages, for the report
+  std::atomic<std::uint64_t> rejected_total_{0};
+  std::mutex pedals_mutex_;
+  teleop::Pedals master_pedals_;
+  teleop::Pedals keyboard_pedals_;
   std::uint64_t cycles_per_console_state_;  ///< console state every this many cycles
   std::uint64_t cycles_since_state_ = 0;
   bool started_ = false;

@@ -1,13 +1,18 @@
 #pragma once
-// The console's main window. It only assembles: panels in dock widgets, the
-// menus and the status bar. Panels and their controllers hold the logic.
+// The console's main window. It only assembles: the operator's panels (arms
+// and plots in the centre, controls, link, events and the master pad in
+// docks), the technician's instrument panel, menus, a notice line and the
+// status bar. Panels and their controllers hold the logic; the layout is
+// kept in QSettings.
 
 #include <QMainWindow>
 
 class QDockWidget;
+class QLabel;
 
 namespace lapsurgie::ui {
 
+class ConsolePanels;
 class InstrumentPanel;
 class InstrumentPanelController;
 
@@ -17,18 +22,38 @@ class MainWindow : public QMainWindow {
  public:
   explicit MainWindow(InstrumentPanelController& instrument, QWidget* parent = nullptr);
 
-  /// Puts `panel` into a dock widget named `object_name` (later panels: arms,
-  /// link, events, controls, plots) and lists it in View.
+  /// Puts `panel` into a dock widget named `object_name` and lists it in View.
   QDockWidget* dock_panel(QWidget* panel, const QString& title, const QString& object_name,
                           Qt::DockWidgetArea area);
 
+  /// Docks the panels of a running session (once).
+  void attach_console(ConsolePanels& panels);
+  /// A line above the panels that says what the console runs with, or what
+  /// is missing; `warning` shows it as such (text and colour).
+  void show_notice(const QString& text, bool warning);
+  [[nodiscard]] QString notice() const;
+
+  /// Window geometry and dock layout from / to QSettings ("window/…").
+  void restore_layout();
+  void save_layout() const;
+
   [[nodiscard]] InstrumentPanel* instrument_panel() const { return instrument_panel_; }
+  [[nodiscard]] ConsolePanels* console_panels() const { return console_panels_; }
+
+ signals:
+  /// File → Settings…: the application opens the dialog (it owns the files).
+  void settingsRequested();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
 
  private:
   void build_menus();
   void show_about();
 
   InstrumentPanel* instrument_panel_;
+  ConsolePanels* console_panels_ = nullptr;
+  QLabel* notice_;
   QMenu* view_menu_ = nullptr;
 };
 

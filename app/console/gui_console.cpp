@@ -1,0 +1,222 @@
+#include "gui_console.hpp"
+
+#include <QApplication>
+#include <QFile>
+#include <QFileInfo>
+#include <QMessageBox>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTimer>
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "lapsurgie/devices/session_report.hpp"
+#include "lapsurgie/devices/teleop_session.hpp"
+#include "lapsurgie/io/text_file.hpp"
+#include "lapsurgie/teleop/config_file.hpp"
+#include "lapsurgie/teleop/shipped_config.hpp"
+#include "lapsurgie/ui/console_panels.hpp"
+#include "lapsurgie/ui/instrument_panel_controller.hpp"
+#include "lapsurgie/ui/main_window.hpp"
+#include "lapsurgie/ui/preferences.hpp"
+#include "lapsurgie/ui/settings_dialog.hpp"
+#include "session_setup.hpp"
+#include "simulator_process.hpp"
+
+namespace lapsurgie::app {
+namespace {
+
+double thread_cpu_seconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+/// The configuration document the console runs with: its text, where it
+/// came from (for messages and the settings dialog) and the parsed config.
+struct ConfigurationSource {
+  std::string json_text;
+  std::string file;  ///< "" for the shipped default
+  std::optional<teleop::TeleopConfig> config;
+  QString problem;  ///< why there is no config, for the notice
+};
+
+ConfigurationSource load_configuration(const GuiOptions& options) {
+  ConfigurationSource source;
+  if (options.demo && !options.config_file) {
+    source.json_text = std::string(teleop::shipped_config_json());
+    source.config = teleop::default_config();
+    return source;
+  }
+  source.file = options.config_file ? *options.config_file : QFile::encodeName(ui::user_config_path()).toStdString();
+  if (!options.config_file && !QFileInfo::exists(QString::fromStdString(source.file))) {
+    source.problem = QObject::tr("No console configuration at %1, so no session is running. "
+                                 "File → Settings… creates one from the shipped default (the simulator's "
+                                 "trainer box); or try the demo: lapsurgie-console --demo")
+                         .arg(QString::fromStdString(source.file));
+    source.json_text = std::string(teleop::shipped_config_json());
+    return source;
+  }
+  auto text = io::read_text_file(source.file);
+  if (!text) {
+    source.problem = QString::fromStdString(text.error().message);
+    return source;
+  }
+  source.json_text = text.value();
+  auto parsed = teleop::load_config(source.file);
+  if (!parsed) {
+    source.problem = QObject::tr("Configuration refused, no session is running: %1")
+                         .arg(QString::fromStdString(parsed.error().message));
+    return source;
+  }
+  source.config = std::move(parsed).value();
+  return source;
+}
+
+void write_report(const std::string& file, const devices::SessionReport& report, double gui_cpu_s, double wall_s) {
+  nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
+  document["gui"] = {{"thread_cpu_s", gui_cpu_s},
+                     {"wall_s", wall_s},
+                     {"thread_cpu_share_of_core", wall_s > 0.0 ? gui_cpu_s / wall_s : 0.0}};
+  std::ofstream out(file);
+  out << document.dump(2) << "\n";
+  if (!out) std::cerr << "lapsurgie-console: cannot write the report to " << file << "\n";
+}
+
+/// File → Settings…: edit, validate with the loader's rules, save to the
+/// user's file and apply the console preferences at once.
+void open_settings(ui::MainWindow& window, const ConfigurationSource& source, ui::Preferences& preferences) {
+  const QString name = source.file.empty() ? QStringLiteral("shipped default") : QString::fromStdString(source.file);
+  const std::filesystem::path base_dir =
+      source.file.empty() ? std::filesystem::current_path() : std::filesystem::path(source.file).parent_path();
+  ui::SettingsDialog dialog(source.json_text, name, base_dir, preferences, &window);
+  if (dialog.exec() != QDialog::Accepted) return;
+  preferences = dialog.preferences();
+  QSettings settings;
+  preferences.save(settings);
+  if (window.console_panels()) window.console_panels()->apply_preferences(preferences);
+  const QString target = source.file.empty() ? ui::user_config_path() : QString::fromStdString(source.file);
+  if (auto saved = ui::save_user_configuration(target, dialog.configJson()); !saved) {
+    QMessageBox::warning(&window, QObject::tr("Settings not saved"), QString::fromStdString(saved.error().message));
+    return;
+  }
+  window.statusBar()->showMessage(
+      QObject::tr("Saved %1: the configuration takes effect when the console starts again.").arg(target));
+}
+
+}  // namespace
+
+int run_gui(const GuiOptions& options) {
+  QString preferences_warning;
+  QSettings settings;
+  ui::Preferences preferences = ui::Preferences::load(settings, &preferences_warning);
+  if (!preferences_warning.isEmpty()) std::cerr << "lapsurgie-console: " << preferences_warning.toStdString() << "\n";
+
+  // Declared before the window: the window and its panels (which hold the
+  // session's ConsoleControl) go first, the session next, the simulator last.
+  SimulatorProcess simulator;
+  std::unique_ptr<devices::TeleopSession> session;
+  ui::InstrumentPanelController instrument(options.profile);
+  ui::MainWindow window(instrument);
+  window.resize(1440, 900);
+  window.restore_layout();
+
+  const ConfigurationSource source = load_configuration(options);
+  ui::ConsolePanels* panels = nullptr;
+  if (source.config) {
+    devices::SessionOptions session_options;
+    session_options.config = *source.config;
+    if (options.loop_rate_hz) session_options.config.loop_rate = *options.loop_rate_hz;
+    if (options.domain_id) session_options.config.link.domain_id = *options.domain_id;
+    else if (options.demo) session_options.config.link.domain_id = demo_domain();
+    session_options.dds = dds_settings(session_options.config);
+    session_options.dds.loopback_only = options.demo;
+    const std::string master_spec = options.master.value_or(options.demo ? "demo" : "dvrk");
+    auto master = make_master(master_spec, session_options.config, session_options.dds, true);
+    if (!master) {
+      std::cerr << "lapsurgie-console: " << master.error().message << "\n";
+      return 1;
+    }
+    if (options.demo) {
+      if (auto started = simulator.start(session_options.dds.domain_id); !started) {
+        std::cerr << "lapsurgie-console: " << started.error().message << "\n";
+        return 1;
+      }
+      std::cerr << "lapsurgie-console: demo: " << simulator.describe() << "\n";
+    }
+    MasterChoice chosen = std::move(master).value();
+    auto created = devices::TeleopSession::create(std::move(session_options), std::move(chosen.input));
+    if (!created) {
+      std::cerr << "lapsurgie-console: " << created.error().message << "\n";
+      return 1;
+    }
+    session = std::move(created).value();
+    if (auto started = session->start(); !started) {
+      std::cerr << "lapsurgie-console: " << started.error().message << "\n";
+      return 1;
+    }
+    panels = new ui::ConsolePanels(*session, preferences, chosen.hands, &window);
+    window.attach_console(*panels);
+    panels->start();
+    const devices::LinkStatus status = session->link_status();
+    window.show_notice(
+        options.demo
+            ? QObject::tr("Demo: the simulated patient side (lapsurgie-sim) runs on DDS domain %1, on this machine "
+                          "only; a scripted master repeats a peg transfer with clutching. Pedal keys: operator "
+                          "present %2, clutch %3, camera %4. Esc disengages both arms.")
+                  .arg(status.domain_id)
+                  .arg(preferences.operator_present_key.toString(), preferences.clutch_key.toString(),
+                       preferences.camera_key.toString())
+            : QObject::tr("Session on DDS domain %1 with %2.")
+                  .arg(status.domain_id)
+                  .arg(QString::fromStdString(status.master_description)),
+        false);
+  } else {
+    window.show_notice(source.problem, true);
+    std::cerr << "lapsurgie-console: " << source.problem.toStdString() << "\n";
+  }
+  ui::Preferences& live_preferences = preferences;
+  QObject::connect(&window, &ui::MainWindow::settingsRequested, &window,
+                   [&] { open_settings(window, source, live_preferences); });
+  QTimer simulator_watch;
+  if (options.demo) {
+    QObject::connect(&simulator_watch, &QTimer::timeout, &window, [&] {
+      if (auto ended = simulator.ended()) {
+        window.show_notice(QObject::tr("The simulated patient side stopped (%1): the arms are disabled.")
+                               .arg(QString::fromStdString(*ended)),
+                           true);
+        simulator_watch.stop();
+      }
+    });
+    simulator_watch.start(500);
+  }
+  window.show();
+
+  if (options.quit_after_s) {
+    const auto delay = std::chrono::milliseconds(std::llround(*options.quit_after_s * 1000.0));
+    QTimer::singleShot(delay, &window, [&window] { window.close(); });
+  }
+  const double cpu_start = thread_cpu_seconds();
+  const auto wall_start = std::chrono::steady_clock::now();
+  const int exit_code = QApplication::exec();
+  const double gui_cpu_s = thread_cpu_seconds() - cpu_start;
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  if (session) {
+    session->stop();
+    const devices::SessionReport report = session->report();
+    std::cout << "lapsurgie-console: " << report.loop.cycles << " cycles, "
+              << report.observations.arms[0].published + report.observations.arms[1].published
+              << " commands published, " << report.events.size() << " events; GUI thread "
+              << 100.0 * gui_cpu_s / std::max(wall_s, 1e-9) << " % of a core over " << wall_s << " s\n";
+    if (options.report_file) write_report(*options.report_file, report, gui_cpu_s, wall_s);
+  }
+  simulator.stop();
+  return exit_code;
+}
+
+}  // namespace lapsurgie::app

@@ -1,0 +1,56 @@
+#include "session_setup.hpp"
+
+#include "lapsurgie/devices/dds/dvrk_master.hpp"
+#include "lapsurgie/teleop/demo_script.hpp"
+
+#include <unistd.h>
+
+namespace lapsurgie::app {
+
+devices::dds::DdsSettings dds_settings(const teleop::TeleopConfig& config) {
+  devices::dds::DdsSettings settings;
+  settings.domain_id = config.link.domain_id;
+  settings.topic_prefix = config.link.topic_prefix;
+  settings.arm_names = config.link.arm_names;
+  settings.master_names = config.link.master_names;
+  settings.console_namespace = config.link.console_namespace;
+  settings.measured_deadline = config.limits.robot_link_deadline;
+  return settings;
+}
+
+int demo_domain() { return 100 + static_cast<int>(::getpid() % 100); }
+
+Expected<MasterChoice> make_master(const std::string& spec, const teleop::TeleopConfig& config,
+                                   const devices::dds::DdsSettings& settings, bool interactive_allowed) {
+  MasterChoice choice;
+  Expected<std::unique_ptr<devices::MasterInput>> input = Error{""};
+  const std::string script_prefix = "script:";
+  if (spec == "dvrk") {
+    input = devices::dds::make_dvrk_master(settings);
+  } else if (spec.rfind(script_prefix, 0) == 0 && spec.size() > script_prefix.size()) {
+    input = devices::make_scripted_master(spec.substr(script_prefix.size()));
+  } else if (spec == "demo") {
+    const teleop::DemoScript demo = teleop::make_demo_script(config);
+    devices::ScriptedMasterOptions options;
+    options.repeat_period = demo.period;
+    input = devices::make_scripted_master_from_lines("demo peg transfer", demo.lines, options);
+  } else if (spec == "interactive" && interactive_allowed) {
+    // The hands start where the demo's do: a shoulder width apart in the view.
+    std::array<Eigen::Isometry3d, 2> start{Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()};
+    start[teleop::index_of(teleop::Arm::left)].translation() =
+        config.view_R_master.transpose() * Eigen::Vector3d(-0.1, 0.0, 0.0);
+    start[teleop::index_of(teleop::Arm::right)].translation() =
+        config.view_R_master.transpose() * Eigen::Vector3d(0.1, 0.0, 0.0);
+    choice.hands = std::make_shared<devices::InteractiveHands>(start);
+    input = devices::make_interactive_master(choice.hands);
+  } else {
+    return Error{std::string("--master: must be 'dvrk', 'script:FILE', 'demo'") +
+                 (interactive_allowed ? " or 'interactive'" : " (headless: no 'interactive')") + " (got '" + spec +
+                 "')"};
+  }
+  if (!input) return input.error();
+  choice.input = std::move(input).value();
+  return choice;
+}
+
+}  // namespace lapsurgie::app

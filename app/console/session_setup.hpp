@@ -1,0 +1,34 @@
+#pragma once
+// What the headless and the GUI console share to start a session: the DDS
+// settings from the configuration and the master input from its spec.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "lapsurgie/devices/dds/dds_settings.hpp"
+#include "lapsurgie/devices/interactive_master.hpp"
+#include "lapsurgie/devices/master_input.hpp"
+#include "lapsurgie/devices/scripted_master.hpp"
+#include "lapsurgie/teleop/config.hpp"
+
+namespace lapsurgie::app {
+
+devices::dds::DdsSettings dds_settings(const teleop::TeleopConfig& config);
+
+/// The demo's DDS domain: private to this run (two demos on one machine do
+/// not meet) and away from 0, where a real robot would be: 100 + pid % 100.
+int demo_domain();
+
+/// A master input and, for the interactive one, the hands its pad moves.
+struct MasterChoice {
+  std::unique_ptr<devices::MasterInput> input;
+  std::shared_ptr<devices::InteractiveHands> hands;  ///< null unless interactive
+};
+
+/// "dvrk", "script:FILE", "interactive" (only where a pad exists: the GUI)
+/// or "demo" (the embedded peg-transfer cycle, repeating).
+Expected<MasterChoice> make_master(const std::string& spec, const teleop::TeleopConfig& config,
+                                   const devices::dds::DdsSettings& settings, bool interactive_allowed);
+
+}  // namespace lapsurgie::app

@@ -1,0 +1,111 @@
+#include "simulator_process.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <csignal>
+#include <cstdlib>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace lapsurgie::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr auto kStopGrace = std::chrono::seconds(3);
+
+bool executable(const fs::path& path) {
+  std::error_code error;
+  return fs::is_regular_file(path, error) && ::access(path.c_str(), X_OK) == 0;
+}
+
+std::string how_it_ended(int status) {
+  if (WIFEXITED(status)) return "lapsurgie-sim exited with code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "lapsurgie-sim was killed by signal " + std::to_string(WTERMSIG(status));
+  return "lapsurgie-sim ended";
+}
+
+}  // namespace
+
+SimulatorProcess::~SimulatorProcess() { stop(); }
+
+std::string SimulatorProcess::find_executable() {
+  std::error_code error;
+  const fs::path self = fs::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    for (const fs::path& candidate : {self.parent_path() / "lapsurgie-sim", self.parent_path() / "../sim/lapsurgie-sim"}) {
+      if (executable(candidate)) return fs::weakly_canonical(candidate).string();
+    }
+  }
+  if (const char* path = std::getenv("PATH")) {
+    std::string dirs = path;
+    for (std::size_t begin = 0; begin <= dirs.size();) {
+      const std::size_t end = std::min(dirs.find(':', begin), dirs.size());
+      const fs::path candidate = fs::path(dirs.substr(begin, end - begin)) / "lapsurgie-sim";
+      if (end > begin && executable(candidate)) return candidate.string();
+      begin = end + 1;
+    }
+  }
+  return {};
+}
+
+Expected<bool> SimulatorProcess::start(int domain_id) {
+  if (pid_ > 0) return Error{"lapsurgie-sim already started"};
+  const std::string program = find_executable();
+  if (program.empty()) return Error{"lapsurgie-sim not found next to lapsurgie-console nor on PATH"};
+  const std::string domain = std::to_string(domain_id);
+  std::array<std::string, 6> words{program, "--domain", domain, "--loopback-only", "--quiet", ""};
+  std::vector<char*> argv;
+  for (std::size_t i = 0; i + 1 < words.size(); ++i) argv.push_back(words[i].data());
+  argv.push_back(nullptr);
+  const int failed = ::posix_spawn(&pid_, program.c_str(), nullptr, nullptr, argv.data(), environ);
+  if (failed != 0) {
+    pid_ = -1;
+    return Error{"cannot start " + program + ": " + std::strerror(failed)};
+  }
+  command_ = program + " --domain " + domain + " --loopback-only --quiet";
+  ended_.reset();
+  return true;
+}
+
+std::optional<std::string> SimulatorProcess::ended() {
+  if (pid_ > 0) {
+    int status = 0;
+    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+      ended_ = how_it_ended(status);
+      pid_ = -1;
+    }
+  }
+  return ended_;
+}
+
+void SimulatorProcess::stop() {
+  if (pid_ <= 0) return;
+  ::kill(pid_, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + kStopGrace;
+  int status = 0;
+  while (::waitpid(pid_, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, &status, 0);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ended_ = "stopped";
+  pid_ = -1;
+}
+
+std::string SimulatorProcess::describe() const {
+  return pid_ > 0 ? "lapsurgie-sim (pid " + std::to_string(pid_) + "): " + command_ : "lapsurgie-sim not running";
+}
+
+}  // namespace lapsurgie::app

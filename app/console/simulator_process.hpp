@@ -1,0 +1,41 @@
+#pragma once
+// The demo's patient side: lapsurgie-sim as a child process on the demo's
+// DDS domain, on this machine only. Started before the session, stopped
+// (SIGTERM — it publishes DISABLED — then SIGKILL after a grace period)
+// when the console exits, so a demo never leaves a simulator behind.
+// Plain POSIX: the headless and the GUI console both use it.
+
+#include <sys/types.h>
+
+#include <optional>
+#include <string>
+
+#include "lapsurgie/common/expected.hpp"
+
+namespace lapsurgie::app {
+
+class SimulatorProcess {
+ public:
+  SimulatorProcess() = default;
+  ~SimulatorProcess();
+  SimulatorProcess(const SimulatorProcess&) = delete;
+  SimulatorProcess& operator=(const SimulatorProcess&) = delete;
+
+  /// lapsurgie-sim next to this executable (installed, AppImage) or in the
+  /// build tree's app/sim, else on PATH; empty when not found.
+  static std::string find_executable();
+
+  /// Starts `lapsurgie-sim --domain D --loopback-only --quiet`.
+  Expected<bool> start(int domain_id);
+  void stop();
+  /// None while it runs; otherwise how it ended (once it was started).
+  [[nodiscard]] std::optional<std::string> ended();
+  [[nodiscard]] std::string describe() const;
+
+ private:
+  pid_t pid_ = -1;
+  std::string command_;
+  std::optional<std::string> ended_;
+};
+
+}  // namespace lapsurgie::app

@@ -1,0 +1,52 @@
+#pragma once
+// What the GUI may do with a running teleoperation session: read its
+// telemetry and events, and forward the operator's actions. Nothing here
+// decides what is published (the supervisor does); the GUI holds a
+// ConsoleControl& and never the loop itself. TeleopSession implements it.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "lapsurgie/common/expected.hpp"
+#include "lapsurgie/devices/dds/robot_link.hpp"
+#include "lapsurgie/teleop/teleop_loop_thread.hpp"
+#include "lapsurgie/teleop/types.hpp"
+
+namespace lapsurgie::devices {
+
+/// The link as the Link panel shows it (the per-arm ages are in the telemetry).
+struct LinkStatus {
+  int domain_id = 0;
+  std::string master_description;     ///< "dVRK over DDS domain 0 (MTML, MTMR)"
+  double configured_loop_rate = 0.0;  ///< Hz
+  bool loop_realtime = false;         ///< the loop thread got SCHED_FIFO
+  std::uint64_t master_samples = 0;   ///< received from the master input
+  std::uint64_t deadline_missed = 0;  ///< measured_cp deadlines the transport reported
+  std::uint64_t rejected_inputs = 0;  ///< messages that failed validation at the edge
+  dds::RobotLinkStatistics link;
+};
+
+class ConsoleControl {
+ public:
+  virtual ~ConsoleControl() = default;
+
+  // ---- operator actions (forwarded to the loop; the supervisor decides) ------
+  virtual void request_engage(teleop::Arm arm, bool engage) = 0;
+  virtual void acknowledge() = 0;
+  /// Refuses a scale outside 0.05–1 (teleop.md) with a message.
+  virtual Expected<bool> set_scale(double scale) = 0;
+  virtual void set_absolute_orientation(bool requested) = 0;
+  /// The keyboard stand-in of the foot pedals. The loop sees each pedal
+  /// pressed when it is pressed on the master's pedals or here.
+  virtual void set_keyboard_pedals(const teleop::Pedals& pedals) = 0;
+
+  // ---- what the GUI shows -------------------------------------------------------
+  /// Owner's thread, ≥ 20 Hz: hands over each new event once.
+  virtual void poll(const std::function<void(const teleop::Event&)>& on_event) = 0;
+  [[nodiscard]] virtual const teleop::TeleopLoopThread::Telemetry& telemetry() const = 0;
+  [[nodiscard]] virtual LinkStatus link_status() const = 0;
+  [[nodiscard]] virtual const teleop::TeleopConfig& config() const = 0;
+};
+
+}  // namespace lapsurgie::devices

@@ -1,0 +1,4 @@
+# console: the whole window on a real session (real loop, real Fast DDS on
+# loopback, a patient side in the test process).
+target_sources(lapsurgie_gui_tests PRIVATE console_rig.hpp console_rig.cpp test_console_window.cpp)
+lapsurgie_gui_test(NAME gui.console_window CLASS ConsoleWindowTest LABELS integration)

@@ -1,0 +1,43 @@
+#pragma once
+// A ConsoleControl for panel tests: the panels forward operator actions to
+// it (recorded in order, for the test to check) and read the telemetry and
+// events the test puts in. The ring is the loop's real TelemetryRing. For
+// the whole console against a real session, see test_console_window.cpp.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lapsurgie/devices/console_control.hpp"
+
+namespace lapsurgie::gui_test {
+
+class RecordingControl final : public devices::ConsoleControl {
+ public:
+  explicit RecordingControl(teleop::TeleopConfig config = {});
+
+  // What the panels forwarded, in order: "engage left", "disengage right",
+  // "acknowledge", "scale 0.3", "absolute on", "pedals clutch=1 operator=0 camera=0".
+  std::vector<std::string> actions;
+
+  /// Test side: a record as the loop would write it; an event for the next poll.
+  void push(const teleop::TelemetryRecord& record) { ring_->push(record); }
+  void queue_event(const teleop::Event& event) { pending_.push_back(event); }
+  devices::LinkStatus status;
+
+  void request_engage(teleop::Arm arm, bool engage) override;
+  void acknowledge() override;
+  Expected<bool> set_scale(double scale) override;
+  void set_absolute_orientation(bool requested) override;
+  void set_keyboard_pedals(const teleop::Pedals& pedals) override;
+  void poll(const std::function<void(const teleop::Event&)>& on_event) override;
+  [[nodiscard]] const teleop::TeleopLoopThread::Telemetry& telemetry() const override { return *ring_; }
+  [[nodiscard]] devices::LinkStatus link_status() const override { return status; }
+  [[nodiscard]] const teleop::TeleopConfig& config() const override { return config_; }
+
+ private:
+  teleop::TeleopConfig config_;
+  std::unique_ptr<teleop::TeleopLoopThread::Telemetry> ring_;
+  std::vector<teleop::Event> pending_;
+};
+
+}  // namespace lapsurgie::gui_test

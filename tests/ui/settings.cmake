@@ -1,0 +1,3 @@
+# settings: GUI tests of this area (target_sources on lapsurgie_gui_tests, lapsurgie_gui_test(...)).
+target_sources(lapsurgie_gui_tests PRIVATE test_settings_dialog.cpp)
+lapsurgie_gui_test(NAME gui.settings_dialog CLASS SettingsDialogTest)

@@ -1,0 +1,61 @@
+#pragma once
+// The operator's panels of a running session, wired to it: one SessionPump
+// (≤ 30 Hz) feeds every panel; the keyboard pedals and every panel's
+// buttons forward to the ConsoleControl. The main window only docks them.
+
+#include <QObject>
+#include <memory>
+
+#include "lapsurgie/devices/console_control.hpp"
+#include "lapsurgie/devices/interactive_master.hpp"
+#include "lapsurgie/ui/preferences.hpp"
+
+class QWidget;
+
+namespace lapsurgie::ui {
+
+class ArmsPanel;
+class ControlsPanel;
+class EventsPanel;
+class KeyboardPedals;
+class LinkPanel;
+class MasterPad;
+class PlotsPanel;
+class SessionPump;
+
+class ConsolePanels : public QObject {
+  Q_OBJECT
+
+ public:
+  /// Panels are created as children of `window` (docking reparents them).
+  /// `hands`: the interactive master's, or null (no master pad).
+  ConsolePanels(devices::ConsoleControl& control, const Preferences& preferences,
+                std::shared_ptr<devices::InteractiveHands> hands, QWidget* window);
+  ~ConsolePanels() override;
+
+  void start();
+  void apply_preferences(const Preferences& preferences);
+
+  [[nodiscard]] ArmsPanel* arms() const { return arms_; }
+  [[nodiscard]] LinkPanel* link() const { return link_; }
+  [[nodiscard]] EventsPanel* events() const { return events_; }
+  [[nodiscard]] ControlsPanel* controls() const { return controls_; }
+  [[nodiscard]] PlotsPanel* plots() const { return plots_; }
+  [[nodiscard]] MasterPad* master_pad() const { return master_pad_; }  ///< null without hands
+  [[nodiscard]] SessionPump& pump() const { return *pump_; }
+  [[nodiscard]] KeyboardPedals& keyboard_pedals() const { return *keyboard_pedals_; }
+  [[nodiscard]] devices::ConsoleControl& control() const { return control_; }
+
+ private:
+  devices::ConsoleControl& control_;
+  SessionPump* pump_;
+  KeyboardPedals* keyboard_pedals_;
+  ArmsPanel* arms_;
+  LinkPanel* link_;
+  EventsPanel* events_;
+  ControlsPanel* controls_;
+  PlotsPanel* plots_;
+  MasterPad* master_pad_ = nullptr;
+};
+
+}  // namespace lapsurgie::ui
