@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: installs the Debian packages
 # (packaging/setup-debian.sh), configures with the CMake presets, builds, then
-#   demo   starts the console (offscreen smoke run when there is no display)
+#   demo   starts the console demo: lapsurgie-console --demo (the simulator as
+#          a child, a scripted peg transfer); offscreen smoke run without a display
 #   test   runs every test (dev preset) and proves core builds without Qt
 #   bench  builds the release preset and runs the benchmarks
 set -euo pipefail
@@ -21,13 +22,13 @@ configure_and_build() {
 
 case "$command" in
   demo)
-    configure_and_build dev --target lapsurgie-console
+    configure_and_build dev --target lapsurgie-console lapsurgie-sim
     if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ] && [ -z "${QT_QPA_PLATFORM:-}" ]; then
-      echo "dev.sh: no display (DISPLAY and WAYLAND_DISPLAY unset): running the console" \
-           "offscreen for 5 s as a smoke run. Run it under X/Wayland (or xvfb-run) to see it."
-      exec env QT_QPA_PLATFORM=offscreen build/dev/app/console/lapsurgie-console --quit-after 5 "$@"
+      echo "dev.sh: no display (DISPLAY and WAYLAND_DISPLAY unset): running the console demo" \
+           "offscreen for 10 s as a smoke run. Run it under X/Wayland (or xvfb-run) to see it."
+      exec env QT_QPA_PLATFORM=offscreen build/dev/app/console/lapsurgie-console --demo --quit-after 10 "$@"
     fi
-    exec build/dev/app/console/lapsurgie-console "$@"
+    exec build/dev/app/console/lapsurgie-console --demo "$@"
     ;;
   test)
     configure_and_build dev

@@ -123,7 +123,6 @@ int run_gui(const GuiOptions& options) {
   ui::InstrumentPanelController instrument(options.profile);
   ui::MainWindow window(instrument);
   window.resize(1440, 900);
-  window.restore_layout();
 
   const ConfigurationSource source = load_configuration(options);
   ui::ConsolePanels* panels = nullptr;
@@ -194,6 +193,7 @@ int run_gui(const GuiOptions& options) {
     });
     simulator_watch.start(500);
   }
+  window.restore_layout();  // after the docks exist: the saved state names them
   window.show();
 
   if (options.quit_after_s) {

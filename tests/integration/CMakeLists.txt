@@ -47,3 +47,10 @@ list(APPEND lapsurgie_dds_tests integration.interop_cyclone_drives_console)
 # at most two of them at a time on a 2-core machine (RESOURCE_LOCK would
 # serialise them all; PROCESSORS lets CTest -j plan for it).
 set_tests_properties(${lapsurgie_dds_tests} PROPERTIES LABELS integration TIMEOUT 180 PROCESSORS 2)
+
+# lapsurgie-console --demo, headless and with an offscreen window: the
+# console starts and stops lapsurgie-sim itself on a private domain.
+add_test(NAME integration.console_demo
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/demo_check.py
+                 --console $<TARGET_FILE:lapsurgie-console>)
+set_tests_properties(integration.console_demo PROPERTIES LABELS "integration;gui" TIMEOUT 240 PROCESSORS 2)

@@ -86,7 +86,7 @@ EventsPanel::EventsPanel(devices::ConsoleControl& control, QWidget* parent)
       acknowledge_(new QPushButton(tr("Acknowledge faults"), this)) {
   setObjectName(QStringLiteral("eventsPanel"));
   model_->setHorizontalHeaderLabels(
-      {tr("Arrival"), tr("Loop t (s)"), tr("Arm"), tr("Kind"), tr("Event"), tr("Message")});
+      {tr("Arrival"), tr("Session t (s)"), tr("Arm"), tr("Kind"), tr("Event"), tr("Message")});
   table_->setObjectName(QStringLiteral("eventsTable"));
   table_->setModel(model_);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -137,7 +137,7 @@ void EventsPanel::addEvent(const teleop::Event& event) {
 
   QList<QStandardItem*> row{
       new QStandardItem(QTime::currentTime().toString(QStringLiteral("hh:mm:ss.zzz"))),
-      new QStandardItem(locale().toString(event.t, 'f', 3)),
+      new QStandardItem(locale().toString(event.t - session_start_.value_or(0.0), 'f', 3)),
       new QStandardItem(arm_name(event.arm)),
       new QStandardItem(event.latches ? tr("FAULT") : QString()),
       new QStandardItem(QString::fromStdString(event.name)),
@@ -162,6 +162,8 @@ void EventsPanel::addEvent(const teleop::Event& event) {
 
 void EventsPanel::showTelemetry(const TelemetryBatch& batch) {
   if (!batch.latest) return;
+  // The loop clock counts from boot; people read seconds since the session began.
+  if (!session_start_ && !batch.records.empty()) session_start_ = batch.records.front().t;
   faults_.on_states({batch.latest->arms[0].state, batch.latest->arms[1].state},
                     batch.latest->any_fault_latched);
   show_faults();

@@ -97,8 +97,15 @@ void MainWindow::attach_console(ConsolePanels& panels) {
   }
   if (instrument) tabifyDockWidget(controls, instrument);
   controls->raise();
-  dock_panel(scrollable(panels.link()), tr("Link"), QStringLiteral("linkDock"), Qt::RightDockWidgetArea);
-  dock_panel(panels.events(), tr("Events"), QStringLiteral("eventsDock"), Qt::BottomDockWidgetArea);
+  QDockWidget* link = dock_panel(scrollable(panels.link()), tr("Link"), QStringLiteral("linkDock"),
+                                 Qt::RightDockWidgetArea);
+  QDockWidget* events = dock_panel(panels.events(), tr("Events"), QStringLiteral("eventsDock"),
+                                   Qt::BottomDockWidgetArea);
+  // A first layout that shows every figure; restore_layout() replaces it with the user's.
+  constexpr int kSideWidth = 340;
+  constexpr int kEventsHeight = 200;
+  resizeDocks({controls, link}, {kSideWidth + 80, kSideWidth}, Qt::Horizontal);
+  resizeDocks({events}, {kEventsHeight}, Qt::Vertical);
 }
 
 void MainWindow::show_notice(const QString& text, bool warning) {

@@ -52,13 +52,21 @@ PlotsPanel::PlotsPanel(const teleop::TeleopConfig& config, double warning_band_d
   layout->addWidget(charts_area_, 1);
 
   connect(pause_button_, &QPushButton::toggled, this, &PlotsPanel::setPaused);
+  pending_redraw_.setSingleShot(true);
+  connect(&pending_redraw_, &QTimer::timeout, this, &PlotsPanel::redraw_pending);
   connect(png_button, &QPushButton::clicked, this, &PlotsPanel::choose_png_file);
   connect(csv_button, &QPushButton::clicked, this, &PlotsPanel::choose_csv_file);
 }
 
 PlotsPanel::~PlotsPanel() = default;
 
+void PlotsPanel::redraw_pending() {
+  if (charts_stale_ && !paused_ && isVisible()) redraw();
+}
+
 int PlotsPanel::pointCount(teleop::Arm arm) const {
+  // What the charts show once brought up to date (a pending redraw is drawn now).
+  if (charts_stale_ && !paused_ && isVisible()) redraw();
   return charts_[teleop::index_of(arm)]->theta1_point_count();
 }
 
@@ -67,12 +75,21 @@ void PlotsPanel::appendTelemetry(const TelemetryBatch& batch) {
   window_->append(batch.records);
   charts_stale_ = true;
   // Hidden (a closed or tabbed-away dock): no drawing at all until shown.
-  if (!paused_ && isVisible()) redraw();
+  if (paused_ || !isVisible()) return;
+  // Repainting two charts costs far more than buffering: at most kMaxRedrawHz,
+  // the rest of the batches are drawn by the pending redraw.
+  const qint64 since = last_redraw_.isValid() ? last_redraw_.elapsed() : kMinRedrawIntervalMs;
+  if (since >= kMinRedrawIntervalMs) {
+    redraw();
+  } else if (!pending_redraw_.isActive()) {
+    pending_redraw_.start(static_cast<int>(kMinRedrawIntervalMs - since));
+  }
 }
 
 void PlotsPanel::redraw() const {
   for (detail::ArmChart* chart : charts_) chart->show_window(*window_);
   charts_stale_ = false;
+  last_redraw_.start();
 }
 
 void PlotsPanel::showEvent(QShowEvent* event) {

@@ -6,10 +6,10 @@
 
 namespace lapsurgie::teleop {
 
-bool make_current_thread_realtime() {
+bool make_current_thread_realtime(int priority) {
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   sched_param parameters{};
-  parameters.sched_priority = 80;
+  parameters.sched_priority = priority;
   return pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters) == 0;
 }
 

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "lapsurgie/devices/dds/messages.hpp"
+#include "lapsurgie/teleop/realtime.hpp"
 
 namespace lapsurgie::devices {
 
@@ -86,6 +87,9 @@ class InteractiveMaster final : public MasterInput {
   }
 
   void stream() {
+    // Like an MTM's driver: a stream the supervisor calls stale after 20 ms
+    // must not wait behind the GUI's painting (best effort without the right).
+    teleop::make_current_thread_realtime(teleop::kInputStreamPriority);
     const auto period = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(1.0 / options_.stream_rate_hz));
     Clock::time_point next = Clock::now();

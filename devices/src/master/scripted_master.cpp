@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lapsurgie/devices/dds/messages.hpp"
+#include "lapsurgie/teleop/realtime.hpp"
 #include "lapsurgie/io/text_file.hpp"
 
 namespace lapsurgie::devices {
@@ -102,6 +103,9 @@ class ScriptedMaster final : public MasterInput {
   }
 
   void play() {
+    // Like an MTM's driver: a stream the supervisor calls stale after 20 ms
+    // must not wait behind the GUI's painting (best effort without the right).
+    teleop::make_current_thread_realtime(teleop::kInputStreamPriority);
     const auto period = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(1.0 / options_.stream_rate_hz));
     Clock::time_point start = Clock::now();

@@ -1,11 +1,16 @@
 #pragma once
 // Wake-ups on time for a fixed-rate loop thread: no timer slack (default
-// 50 µs) and SCHED_FIFO priority 80 where the process may have it (root or
+// 50 µs) and SCHED_FIFO (priority 80 for the loop) where the process may have it (root or
 // CAP_SYS_NICE). Returns whether SCHED_FIFO was granted; without it the loop
 // still runs, with ordinary scheduling, and its owner says so.
 
 namespace lapsurgie::teleop {
 
-bool make_current_thread_realtime();
+inline constexpr int kLoopPriority = 80;
+/// Threads that feed the loop like a device driver (a simulated master's
+/// stream): below the loop, above everything else (the GUI, DDS).
+inline constexpr int kInputStreamPriority = 70;
+
+bool make_current_thread_realtime(int priority = kLoopPriority);
 
 }  // namespace lapsurgie::teleop

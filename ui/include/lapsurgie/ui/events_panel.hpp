@@ -70,6 +70,7 @@ class EventsPanel : public QWidget {
   QLabel* active_faults_;
   QLabel* acknowledge_result_;
   QPushButton* acknowledge_;
+  std::optional<double> session_start_;  ///< loop time of the first telemetry seen
   ActiveFaults faults_;
 };
 

@@ -10,7 +10,9 @@
 // QXYSeries::replace per line, and not at all while the panel is hidden. Raster drawing (no OpenGL: the offscreen and
 // remote-display cases have none, and ~1000 points per line do not need it).
 
+#include <QElapsedTimer>
 #include <QString>
+#include <QTimer>
 #include <QWidget>
 #include <array>
 #include <memory>
@@ -61,6 +63,7 @@ class PlotsPanel : public QWidget {
   void showEvent(QShowEvent* event) override;
   /// Const: it only brings the charts up to the buffered data.
   void redraw() const;
+  void redraw_pending();
   void choose_png_file();
   void choose_csv_file();
   void show_export_error(const QString& message);
@@ -72,6 +75,10 @@ class PlotsPanel : public QWidget {
   double warning_band_deg_;
   bool paused_ = false;
   mutable bool charts_stale_ = false;  ///< the window has data the charts do not show yet
+  static constexpr double kMaxRedrawHz = 15.0;
+  static constexpr qint64 kMinRedrawIntervalMs = static_cast<qint64>(1000.0 / kMaxRedrawHz);
+  mutable QElapsedTimer last_redraw_;
+  QTimer pending_redraw_;  ///< draws batches that arrived within the interval
 };
 
 }  // namespace lapsurgie::ui

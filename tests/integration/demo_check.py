@@ -1,0 +1,96 @@
+"""`lapsurgie-console --demo`, headless and with a window (offscreen): the
+console starts lapsurgie-sim itself on a private DDS domain, the scripted
+peg transfer engages both arms, clutches and moves them, and when the
+console exits the simulator is gone too. The window run also reports the
+GUI thread's CPU share."""
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+
+from dds_processes import events, fail
+
+NAME = "demo"
+
+
+def simulators_of(console_pid):
+    """lapsurgie-sim processes whose parent is the console."""
+    found = []
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            with open(f"/proc/{entry}/comm") as f:
+                comm = f.read().strip()
+        except OSError:
+            continue
+        if comm.startswith("lapsurgie-sim") and int(fields[1]) == console_pid:
+            found.append(int(entry))
+    return found
+
+
+def run(console, extra, seconds, env):
+    workdir = tempfile.mkdtemp(prefix="lapsurgie-demo-")
+    report = os.path.join(workdir, "report.json")
+    command = [console, "--demo", "--report", report, *extra]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env, text=True)
+    try:
+        out, err = process.communicate(timeout=seconds + 60)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        out, err = process.communicate()
+        fail(NAME, f"{' '.join(command)} did not end\n{err[-3000:]}")
+    if process.returncode != 0:
+        fail(NAME, f"{' '.join(command)} exited {process.returncode}\n{err[-3000:]}")
+    if "lapsurgie-sim (pid" not in err:
+        fail(NAME, f"the console did not say which simulator it started\n{err[-2000:]}")
+    if simulators_of(process.pid):
+        fail(NAME, "a lapsurgie-sim started by the console is still running")
+    import json
+    with open(report) as f:
+        return json.load(f), err
+
+
+def check(report, label):
+    for arm in ("left", "right"):
+        observed = report["arms"][arm]
+        visited = observed["states_visited"]
+        for state in ("ready", "engaged", "clutched"):
+            if state not in visited:
+                fail(NAME, f"{label}: {arm} never {state}: visited {visited}\nevents: {report['events'][:20]}")
+        if observed["published_commands"] < 500:
+            fail(NAME, f"{label}: {arm} published only {observed['published_commands']} commands")
+        if not events(report, "clutch_pressed", arm) or not events(report, "clutch_released", arm):
+            fail(NAME, f"{label}: {arm}: no clutch press and release")
+    if report["dds"]["domain"] < 100:
+        fail(NAME, f"{label}: the demo ran on domain {report['dds']['domain']}, not a private one (>= 100)")
+    print(f"{NAME}: {label}: states {report['arms']['left']['states_visited']}, "
+          f"{report['arms']['left']['published_commands']} + {report['arms']['right']['published_commands']} "
+          f"commands, max |theta| {max(report['arms'][a]['max_abs_theta_rad'] for a in ('left', 'right')):.3f} rad")
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--console", required=True)
+    parser.add_argument("--seconds", type=float, default=13.0)  # the script's first clutch ends at 11.2 s
+    args = parser.parse_args()
+    env = dict(os.environ, QT_QPA_PLATFORM="offscreen", XDG_CONFIG_HOME=tempfile.mkdtemp(prefix="lapsurgie-xdg-"))
+
+    headless, _ = run(args.console, ["--headless", "--run-for", str(args.seconds), "--quiet"], args.seconds, env)
+    check(headless, "headless")
+
+    window, _ = run(args.console, ["--quit-after", str(args.seconds)], args.seconds, env)
+    check(window, "window")
+    gui = window.get("gui")
+    if not gui or not (0.0 < gui["thread_cpu_share_of_core"] < 1.5) or gui["wall_s"] < args.seconds * 0.9:
+        fail(NAME, f"window: the report has no plausible GUI CPU figures: {gui}")
+    print(f"{NAME}: window: GUI thread {100 * gui['thread_cpu_share_of_core']:.1f} % of a core "
+          f"over {gui['wall_s']:.1f} s (offscreen)")
+    print(f"{NAME}: PASS")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
