@@ -38,7 +38,7 @@ case "$command" in
     ctest --preset core-only --output-on-failure
     ;;
   bench)
-    configure_and_build release --target bench_kinematics bench_teleop lapsurgie-kin \
+    configure_and_build release --target bench_kinematics bench_teleop bench_gui_plots lapsurgie-kin \
       lapsurgie-sim lapsurgie-console lapsurgie-cyclone-peer
     build/release/bench/bench_kinematics --benchmark_min_time=1 "$@"
     /usr/bin/python3 bench/compare_scipy.py --kin build/release/app/lapsurgie-kin \
@@ -47,6 +47,11 @@ case "$command" in
     build/release/bench/bench_teleop loop --seconds 60 --rate 1000
     build/release/bench/bench_teleop loop --seconds 60 --rate 500
     /usr/bin/python3 bench/end_to_end_latency.py --build build/release --rate 1000 --samples 10000
+    # The GUI thread's share of a core at 1 kHz telemetry: the plots alone, then
+    # the whole demo window (offscreen raster painting).
+    QT_QPA_PLATFORM=offscreen build/release/bench/bench_gui_plots 20
+    QT_QPA_PLATFORM=offscreen XDG_CONFIG_HOME=$(mktemp -d) build/release/app/console/lapsurgie-console \
+      --demo --loop-rate 1000 --quit-after 60 --report /tmp/lapsurgie-gui-bench.json
     ;;
   *)
     echo "usage: bash packaging/dev.sh demo|test|bench [extra arguments]" >&2

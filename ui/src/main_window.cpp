@@ -92,19 +92,20 @@ void MainWindow::attach_console(ConsolePanels& panels) {
   QDockWidget* instrument = findChild<QDockWidget*>(QStringLiteral("instrumentDock"));
   QDockWidget* controls = dock_panel(scrollable(panels.controls()), tr("Controls"), QStringLiteral("controlsDock"),
                                      Qt::LeftDockWidgetArea);
+  if (instrument) tabifyDockWidget(controls, instrument);
   if (panels.master_pad()) {
     dock_panel(panels.master_pad(), tr("Master pad"), QStringLiteral("masterPadDock"), Qt::LeftDockWidgetArea);
   }
-  if (instrument) tabifyDockWidget(controls, instrument);
   controls->raise();
   QDockWidget* link = dock_panel(scrollable(panels.link()), tr("Link"), QStringLiteral("linkDock"),
                                  Qt::RightDockWidgetArea);
   QDockWidget* events = dock_panel(panels.events(), tr("Events"), QStringLiteral("eventsDock"),
                                    Qt::BottomDockWidgetArea);
   // A first layout that shows every figure; restore_layout() replaces it with the user's.
-  constexpr int kSideWidth = 340;
-  constexpr int kEventsHeight = 200;
-  resizeDocks({controls, link}, {kSideWidth + 80, kSideWidth}, Qt::Horizontal);
+  constexpr int kLinkWidth = 420;  // both arms' columns of figures
+  constexpr int kEventsHeight = 180;
+  link->setMinimumWidth(kLinkWidth);  // its labels and figures, never clipped
+  resizeDocks({link}, {kLinkWidth}, Qt::Horizontal);
   resizeDocks({events}, {kEventsHeight}, Qt::Vertical);
 }
 

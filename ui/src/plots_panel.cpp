@@ -22,7 +22,8 @@ PlotsPanel::PlotsPanel(const teleop::TeleopConfig& config, double warning_band_d
       pause_button_(new QPushButton(tr("Pause"), this)),
       warning_band_deg_(warning_band_deg) {
   charts_area_->setObjectName(QStringLiteral("plots.charts"));
-  auto* charts_layout = new QVBoxLayout(charts_area_);
+  // Side by side, like the arm columns above them: each chart keeps its height.
+  auto* charts_layout = new QHBoxLayout(charts_area_);
   charts_layout->setContentsMargins(0, 0, 0, 0);
   for (teleop::Arm arm : teleop::kArms) {
     auto* chart = new detail::ArmChart(arm, config.arm(arm).profile.theta_max, warning_band_deg,
