@@ -89,6 +89,14 @@ def main():
         fail(NAME, f"window: the report has no plausible GUI CPU figures: {gui}")
     print(f"{NAME}: window: GUI thread {100 * gui['thread_cpu_share_of_core']:.1f} % of a core "
           f"over {gui['wall_s']:.1f} s (offscreen)")
+
+    # Without --demo and without a user configuration: no session, and it says what is missing.
+    xdg = env["XDG_CONFIG_HOME"]
+    plain = subprocess.run([args.console, "--quit-after", "1"], capture_output=True, text=True, env=env, timeout=60)
+    expected = os.path.join(xdg, "lapsurgie-console", "console.json")
+    if plain.returncode != 0 or "No console configuration at " + expected not in plain.stderr:
+        fail(NAME, f"without a configuration: exit {plain.returncode}, stderr:\n{plain.stderr[-2000:]}")
+    print(f"{NAME}: without a configuration the console names {expected}")
     print(f"{NAME}: PASS")
 
 
