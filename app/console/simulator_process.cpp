@@ -1,10 +1,11 @@
 #include "simulator_process.hpp"
 
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <csignal>
 #include <cstdlib>
 #include <chrono>
@@ -28,6 +29,7 @@ bool executable(const fs::path& path) {
 }
 
 std::string how_it_ended(int status) {
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) return "lapsurgie-sim could not be executed";
   if (WIFEXITED(status)) return "lapsurgie-sim exited with code " + std::to_string(WEXITSTATUS(status));
   if (WIFSIGNALED(status)) return "lapsurgie-sim was killed by signal " + std::to_string(WTERMSIG(status));
   return "lapsurgie-sim ended";
@@ -66,11 +68,19 @@ Expected<bool> SimulatorProcess::start(int domain_id) {
   std::vector<char*> argv;
   for (std::size_t i = 0; i + 1 < words.size(); ++i) argv.push_back(words[i].data());
   argv.push_back(nullptr);
-  const int failed = ::posix_spawn(&pid_, program.c_str(), nullptr, nullptr, argv.data(), environ);
-  if (failed != 0) {
-    pid_ = -1;
-    return Error{"cannot start " + program + ": " + std::strerror(failed)};
+  const pid_t parent = ::getpid();
+  const pid_t child = ::fork();
+  if (child < 0) return Error{"cannot start " + program + ": " + std::strerror(errno)};
+  if (child == 0) {
+    // Only async-signal-safe calls between fork and exec. If the console
+    // dies without stopping it (a crash, SIGKILL), the kernel sends the
+    // simulator SIGTERM: a demo never leaves a patient side running.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(126);  // the console died before prctl
+    ::execve(program.c_str(), argv.data(), environ);
+    ::_exit(127);
   }
+  pid_ = child;
   command_ = program + " --domain " + domain + " --loopback-only --quiet";
   ended_.reset();
   return true;

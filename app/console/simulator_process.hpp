@@ -2,8 +2,10 @@
 // The demo's patient side: lapsurgie-sim as a child process on the demo's
 // DDS domain, on this machine only. Started before the session, stopped
 // (SIGTERM — it publishes DISABLED — then SIGKILL after a grace period)
-// when the console exits, so a demo never leaves a simulator behind.
-// Plain POSIX: the headless and the GUI console both use it.
+// when the console exits, and by the kernel (PR_SET_PDEATHSIG) if the console
+// dies, so a demo never leaves a simulator behind. Plain POSIX: the headless
+// and the GUI console both use it; start() from the thread that lives as
+// long as the process (the main thread: the death signal follows the thread).
 
 #include <sys/types.h>
 

@@ -8,6 +8,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 
 from dds_processes import events, fail
 
@@ -30,6 +31,37 @@ def simulators_of(console_pid):
         if comm.startswith("lapsurgie-sim") and int(fields[1]) == console_pid:
             found.append(int(entry))
     return found
+
+
+def alive(pid):
+    """Running (not gone, not a zombie waiting for a reaper)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+def simulator_outlives_a_killed_console(console, env):
+    """SIGKILL the console: the kernel's parent-death signal stops its simulator."""
+    process = subprocess.Popen([console, "--demo", "--headless", "--quiet"], stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, env=env, text=True)
+    line = process.stderr.readline()
+    while line and "lapsurgie-sim (pid" not in line:
+        line = process.stderr.readline()
+    if not line:
+        process.kill()
+        fail(NAME, "the headless demo never said which simulator it started")
+    sim_pid = int(line.split("lapsurgie-sim (pid", 1)[1].split(")", 1)[0])
+    process.kill()
+    process.wait()
+    end = time.monotonic() + 20.0
+    while alive(sim_pid) and time.monotonic() < end:
+        time.sleep(0.05)
+    if alive(sim_pid):
+        os.kill(sim_pid, 9)
+        fail(NAME, f"lapsurgie-sim {sim_pid} kept running after its console was killed")
+    print(f"{NAME}: the console was killed and its simulator (pid {sim_pid}) stopped too")
 
 
 def run(console, extra, seconds, env):
@@ -89,6 +121,8 @@ def main():
         fail(NAME, f"window: the report has no plausible GUI CPU figures: {gui}")
     print(f"{NAME}: window: GUI thread {100 * gui['thread_cpu_share_of_core']:.1f} % of a core "
           f"over {gui['wall_s']:.1f} s (offscreen)")
+
+    simulator_outlives_a_killed_console(args.console, env)
 
     # Without --demo and without a user configuration: no session, and it says what is missing.
     xdg = env["XDG_CONFIG_HOME"]
