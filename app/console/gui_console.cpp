@@ -134,6 +134,10 @@ int run_gui(const GuiOptions& options) {
     else if (options.demo) session_options.config.link.domain_id = demo_domain();
     session_options.dds = dds_settings(session_options.config);
     session_options.dds.loopback_only = options.demo;
+    // The demo plays the operator too: an arm the supervisor disengaged (a
+    // stale master on a busy machine) is asked to engage again once ready,
+    // as the headless console does. Faults still wait for Acknowledge.
+    session_options.auto_engage = options.demo;
     const std::string master_spec = options.master.value_or(options.demo ? "demo" : "dvrk");
     auto master = make_master(master_spec, session_options.config, session_options.dds, true);
     if (!master) {
@@ -165,7 +169,8 @@ int run_gui(const GuiOptions& options) {
     window.show_notice(
         options.demo
             ? QObject::tr("Demo: the simulated patient side (lapsurgie-sim) runs on DDS domain %1, on this machine "
-                          "only; a scripted master repeats a peg transfer with clutching. Pedal keys: operator "
+                          "only; a scripted master repeats a peg transfer with clutching and engages the arms whenever they are "
+                          "ready (a fault waits for Acknowledge faults). Pedal keys: operator "
                           "present %2, clutch %3, camera %4. Esc disengages both arms.")
                   .arg(status.domain_id)
                   .arg(preferences.operator_present_key.toString(), preferences.clutch_key.toString(),

@@ -44,7 +44,7 @@ def main():
 
     # Refusals first: a bad master or option never starts a loop.
     for extra, code, text in ((["--master", "script:/nonexistent.jsonl"], 1, "/nonexistent.jsonl"),
-                              (["--master", "mouse"], 1, "must be 'dvrk' or 'script:FILE'"),
+                              (["--master", "mouse"], 1, "must be 'dvrk', 'script:FILE'"),
                               (["--domain", "300"], 2, "--domain"),
                               (["--run-for", "-1"], 2, "--run-for")):
         refused = subprocess.run([args.console, "--headless", *extra], capture_output=True, timeout=30)

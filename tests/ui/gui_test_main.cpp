@@ -1,6 +1,8 @@
 // The GUI test runner: runs the registered Qt Test class named by argv[1].
 #include <QApplication>
 #include <QDir>
+#include <QSettings>
+#include <QTemporaryDir>
 #include <QtTest>
 #include <cstdio>
 #include <vector>
@@ -29,9 +31,12 @@ QString artifacts_dir() {
 
 int main(int argc, char** argv) {
   QApplication app(argc, argv);
-  // Settings written by tests go to a scratch scope, never the user's.
+  // Settings written by tests (layout, preferences) go to a scratch folder,
+  // never the user's, and start empty each run.
   QCoreApplication::setOrganizationName(QStringLiteral("lapsurgie-gui-tests"));
   QCoreApplication::setApplicationName(QStringLiteral("lapsurgie-gui-tests"));
+  const QTemporaryDir settings_dir;
+  QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settings_dir.path());
   const auto& classes = lapsurgie::gui_test::registry();
   if (argc < 2 || !classes.count(QString::fromLocal8Bit(argv[1]))) {
     std::fprintf(stderr, "usage: %s <test class> [QTest options]\nclasses:", argv[0]);

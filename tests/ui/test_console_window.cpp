@@ -2,12 +2,15 @@
 // on loopback and a patient side in this process. Operator actions go in
 // through keys and buttons, as an operator gives them; what the window
 // shows is the supervisor's answer.
+#include <QDockWidget>
 #include <QPushButton>
 #include <QtTest>
 
 #include "console_rig.hpp"
+#include "recording_control.hpp"
 #include "gui_test_registry.hpp"
 #include "lapsurgie/kinematics/shipped_profiles.hpp"
+#include "lapsurgie/teleop/config_file.hpp"
 #include "lapsurgie/ui/arms_panel.hpp"
 #include "lapsurgie/ui/console_panels.hpp"
 #include "lapsurgie/ui/controls_panel.hpp"
@@ -30,10 +33,42 @@ bool has_event(const ui::EventsPanel& events, const QString& name) {
   return false;
 }
 
+void save_screenshot(QWidget& window, const QString& name) {
+  const QImage screenshot = window.grab().toImage();
+  QVERIFY(!screenshot.isNull());
+  QVERIFY(screenshot.save(QDir(lapsurgie::gui_test::artifacts_dir()).filePath(name)));
+}
+
 class ConsoleWindowTest : public QObject {
   Q_OBJECT
 
  private slots:
+  void theLayoutIsKeptInQSettings() {
+    lapsurgie::gui_test::RecordingControl control(lapsurgie::teleop::default_config());
+    ui::InstrumentPanelController instrument(lapsurgie::kinematics::shipped_profile());
+    {
+      ui::MainWindow window(instrument);
+      auto* panels = new ui::ConsolePanels(control, ui::Preferences{}, nullptr, &window);
+      window.attach_console(*panels);
+      window.show();
+      QVERIFY(QTest::qWaitForWindowExposed(&window));
+      auto* events = window.findChild<QDockWidget*>(QStringLiteral("eventsDock"));
+      QVERIFY(events && events->isVisible());
+      events->close();  // the operator closes the Events dock …
+      window.close();   // … and quits: the layout is saved
+    }
+    ui::MainWindow window(instrument);
+    auto* panels = new ui::ConsolePanels(control, ui::Preferences{}, nullptr, &window);
+    window.attach_console(*panels);
+    window.restore_layout();
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    auto* events = window.findChild<QDockWidget*>(QStringLiteral("eventsDock"));
+    QVERIFY(events);
+    QVERIFY(!events->isVisible());  // … and finds it closed next time
+    window.close();
+  }
+
   void operatorEngagesClutchesAndAcknowledgesAFaultOnlyOnceItsCauseIsGone() {
     lapsurgie::gui_test::ConsoleRig rig(171);
     QVERIFY2(rig.started(), rig.problem().c_str());
@@ -68,8 +103,9 @@ class ConsoleWindowTest : public QObject {
     QTest::keyRelease(&window, preferences.clutch_key[0].key());
     QTRY_COMPARE_WITH_TIMEOUT(left.stateText(), QStringLiteral("ENGAGED"), kDdsTimeoutMs);
 
-    // Plots receive the published θ.
+    // Plots receive the published θ (the pad bends nothing: θ stays at neutral's).
     QTRY_VERIFY_WITH_TIMEOUT(panels->plots()->pointCount(Arm::left) > 10, kDdsTimeoutMs);
+    save_screenshot(window, QStringLiteral("main_window_engaged.png"));
 
     // The robot goes quiet: a latched fault, in the arms and in Events.
     rig.set_robot_publishing(false);
@@ -93,9 +129,7 @@ class ConsoleWindowTest : public QObject {
     QTRY_COMPARE_WITH_TIMEOUT(right.stateText(), QStringLiteral("READY"), kDdsTimeoutMs);
     QTRY_VERIFY_WITH_TIMEOUT(!events.acknowledgeButton()->isEnabled(), kDdsTimeoutMs);
 
-    const QImage screenshot = window.grab().toImage();
-    QVERIFY(!screenshot.isNull());
-    QVERIFY(screenshot.save(QDir(lapsurgie::gui_test::artifacts_dir()).filePath(QStringLiteral("main_window.png"))));
+    save_screenshot(window, QStringLiteral("main_window.png"));
     QTest::keyRelease(&window, preferences.operator_present_key[0].key());
     window.close();
   }

@@ -12,7 +12,11 @@ namespace lapsurgie::ui::detail {
 inline const QString kNoValue = QStringLiteral("—");
 
 inline QString fixed(const QLocale& locale, double value, int decimals) {
-  return std::isfinite(value) ? locale.toString(value, 'f', decimals) : kNoValue;
+  if (!std::isfinite(value)) return kNoValue;
+  // A value that rounds to zero reads "0.0", not "-0.0".
+  const double step = std::pow(10.0, -decimals);
+  if (std::abs(value) < 0.5 * step) value = 0.0;
+  return locale.toString(value, 'f', decimals);
 }
 
 /// Small residuals (1e-12 mm) need significant digits, not fixed decimals.

@@ -89,8 +89,16 @@ std::vector<Event> TeleopLoopThread::take_events() {
 void TeleopLoopThread::take_inputs() {
   PendingInputs taken;
   {
-    const std::unique_lock lock(inputs_mutex_, std::try_to_lock);
-    if (!lock.owns_lock()) return;  // a poster holds it: take them next cycle
+    std::unique_lock lock(inputs_mutex_, std::try_to_lock);
+    if (!lock.owns_lock()) {
+      // A poster holds it: take them next cycle. A poster that keeps it (an
+      // ordinary thread preempted inside) is waited for on the second miss;
+      // priority inheritance runs it at the loop's priority meanwhile, so
+      // the wait is its few instructions, and samples never go stale here.
+      if (++missed_takes_ < kMissedTakesBeforeWaiting) return;
+      lock.lock();
+    }
+    missed_takes_ = 0;
     taken = std::move(inputs_);
     inputs_ = PendingInputs{};
   }

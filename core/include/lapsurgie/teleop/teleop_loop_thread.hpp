@@ -3,8 +3,10 @@
 // TeleopCycle at the configured rate. Other threads (DDS callbacks, the GUI)
 // post inputs and read telemetry and events; none of them can block the
 // loop: it takes inputs with try_lock (an input that misses a cycle is taken
-// on the next), writes telemetry to a lock-free ring, and hands events over
-// with try_lock too (kept and retried, never dropped).
+// on the next; on a second miss in a row it waits for the poster, whose
+// priority-inheritance mutex runs it at the loop's priority), writes
+// telemetry to a lock-free ring, and hands events over with try_lock too
+// (kept and retried, never dropped).
 
 #include <atomic>
 #include <deque>
@@ -16,6 +18,7 @@
 
 #include "lapsurgie/teleop/fixed_rate_loop.hpp"
 #include "lapsurgie/teleop/phase_aligner.hpp"
+#include "lapsurgie/teleop/priority_inheritance_mutex.hpp"
 #include "lapsurgie/teleop/sample_queue.hpp"
 #include "lapsurgie/teleop/telemetry.hpp"
 #include "lapsurgie/teleop/telemetry_ring.hpp"
@@ -91,9 +94,11 @@ class TeleopLoopThread {
   std::optional<PhaseAligner> aligner_;
   std::optional<double> newest_arrival_;  ///< loop thread only: of the samples taken this cycle
   std::unique_ptr<Telemetry> telemetry_;
-  std::mutex inputs_mutex_;
+  static constexpr int kMissedTakesBeforeWaiting = 2;
+  PriorityInheritanceMutex inputs_mutex_;
+  int missed_takes_ = 0;  ///< loop thread only: cycles in a row the inputs were held
   PendingInputs inputs_;
-  std::mutex events_mutex_;
+  PriorityInheritanceMutex events_mutex_;
   std::deque<Event> events_;
   std::vector<Event> unsent_events_;  ///< loop thread only
   double last_compute_ = 0.0;         ///< loop thread only
