@@ -81,7 +81,7 @@ struct Rig {
   }
 
   [[nodiscard]] QLineSeries* series(const QString& name) const {
-    (void)panel.pointCount(lapsurgie::teleop::Arm::left);  // draws what the 15 Hz redraw limit held back
+    (void)panel.pointCount(lapsurgie::teleop::Arm::left);  // draws what the redraw rate limit held back
     for (QChartView* view : panel.findChildren<QChartView*>()) {
       for (QAbstractSeries* series : view->chart()->series()) {
         if (series->objectName() == name) return qobject_cast<QLineSeries*>(series);
@@ -91,7 +91,7 @@ struct Rig {
   }
   /// Every line of one quantity ("left.theta1", "left.theta1.run1", …).
   [[nodiscard]] std::vector<QLineSeries*> runs(const QString& name) const {
-    (void)panel.pointCount(lapsurgie::teleop::Arm::left);  // draws what the 15 Hz redraw limit held back
+    (void)panel.pointCount(lapsurgie::teleop::Arm::left);  // draws what the redraw rate limit held back
     std::vector<QLineSeries*> found;
     for (QChartView* view : panel.findChildren<QChartView*>()) {
       for (QAbstractSeries* series : view->chart()->series()) {

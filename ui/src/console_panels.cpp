@@ -41,7 +41,7 @@ ConsolePanels::~ConsolePanels() {
   control_.set_keyboard_pedals(teleop::Pedals{});
 }
 
-void ConsolePanels::start() { pump_->start(); }
+void ConsolePanels::start() { pump_->start(kDisplayRateHz); }
 
 void ConsolePanels::apply_preferences(const Preferences& preferences) {
   keyboard_pedals_->setPreferences(preferences);

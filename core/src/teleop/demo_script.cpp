@@ -15,7 +15,9 @@ constexpr double kPi = 3.14159265358979323846;
 // Tip travel of the cycle (view frame, m) and the hand's wrist roll (rad).
 constexpr double kRowOffset = 0.020;     ///< from the neutral tip to a peg row, along view y
 constexpr double kPlunge = 0.015;        ///< along view z (depth)
-constexpr double kRoll = 88.0 * kPi / 180.0;  ///< a wrist bend: θ swings towards the warning band
+/// A wrist bend that swings θ; slow enough that a stream arriving in bursts
+/// (two lines in one 1 kHz cycle) stays under the 3 rad/s angular limit.
+constexpr double kRoll = 50.0 * kPi / 180.0;
 constexpr double kGripperRest = 0.3;     ///< rad of master gripper: jaw slightly open
 constexpr double kGripperOpen = 0.8;
 constexpr double kGripperClosed = 0.0;

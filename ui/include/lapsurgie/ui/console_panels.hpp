@@ -33,6 +33,9 @@ class ConsolePanels : public QObject {
                 std::shared_ptr<devices::InteractiveHands> hands, QWidget* window);
   ~ConsolePanels() override;
 
+  /// Figures change 20 times a second: faster than people read digits, and
+  /// the repainting stays a small share of the GUI thread (measured in bench/).
+  static constexpr double kDisplayRateHz = 20.0;
   void start();
   void apply_preferences(const Preferences& preferences);
 

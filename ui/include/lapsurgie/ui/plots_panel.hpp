@@ -75,7 +75,7 @@ class PlotsPanel : public QWidget {
   double warning_band_deg_;
   bool paused_ = false;
   mutable bool charts_stale_ = false;  ///< the window has data the charts do not show yet
-  static constexpr double kMaxRedrawHz = 15.0;
+  static constexpr double kMaxRedrawHz = 10.0;  ///< a 10 s trend: 1 % of its width per redraw
   static constexpr qint64 kMinRedrawIntervalMs = static_cast<qint64>(1000.0 / kMaxRedrawHz);
   mutable QElapsedTimer last_redraw_;
   QTimer pending_redraw_;  ///< draws batches that arrived within the interval
