@@ -43,6 +43,7 @@ struct Rig {
     record.t = t;
     auto& left = record.arms[lapsurgie::teleop::index_of(Arm::left)];
     left.state = state;
+    left.published = true;
     left.theta1 = deg_to_rad(theta1_deg);
     left.theta2 = deg_to_rad(theta2_deg);
     record.arms[lapsurgie::teleop::index_of(Arm::right)].state = ArmState::ready;
@@ -72,6 +73,7 @@ class ArmsPanelTest : public QObject {
   void display_shows_units_and_dashes() {
     lapsurgie::teleop::ArmTelemetry arm;
     arm.state = ArmState::engaged;
+    arm.published = true;
     arm.theta1 = deg_to_rad(12.34);
     arm.theta2 = deg_to_rad(-41.0);
     arm.insertion = 0.1234;
@@ -98,6 +100,13 @@ class ArmsPanelTest : public QObject {
     QCOMPARE(display.inverse_text, QStringLiteral("limited"));
     QCOMPARE(display.tracking_text, QStringLiteral("1.50 mm, 2.0°"));
     QCOMPARE(display.orientation_text, QStringLiteral("waiting for alignment"));
+
+    arm.published = false;  // nothing commanded (ready, held): no angles to show
+    display = lapsurgie::ui::arm_display(arm, deg_to_rad(45.0), deg_to_rad(kWarningBandDeg), c_locale);
+    QCOMPARE(display.theta1.value_text, QStringLiteral("—"));
+    QCOMPARE(display.theta2.value_text, QStringLiteral("—"));
+    QCOMPARE(display.theta_level, ThetaLevel::normal);
+    QCOMPARE(display.insertion_text, QStringLiteral("—"));
   }
 
   void theta_crossing_band_then_limit_changes_the_level() {

@@ -80,10 +80,18 @@ ArmDisplay arm_display(const teleop::ArmTelemetry& arm, double theta_max_rad, do
   display.state_text = arm_state_text(arm.state);
   display.state_background = arm_state_background(arm.state);
   display.state_foreground = arm_state_foreground(arm.state);
-  display.theta1 = theta_display(arm.theta1, theta_max_rad, warning_rad, locale);
-  display.theta2 = theta_display(arm.theta2, theta_max_rad, warning_rad, locale);
-  display.theta_level = std::max(display.theta1.level, display.theta2.level);
-  display.insertion_text = detail::fixed(locale, arm.insertion * 1000.0, 1) + QStringLiteral(" mm");
+  if (arm.published) {
+    display.theta1 = theta_display(arm.theta1, theta_max_rad, warning_rad, locale);
+    display.theta2 = theta_display(arm.theta2, theta_max_rad, warning_rad, locale);
+    display.theta_level = std::max(display.theta1.level, display.theta2.level);
+    display.insertion_text = detail::fixed(locale, arm.insertion * 1000.0, 1) + QStringLiteral(" mm");
+  } else {
+    // Nothing commanded this cycle: the telemetry's zeros are not angles.
+    display.theta1 = ThetaDisplay{detail::kNoValue, ThetaLevel::normal, theta_level_text(ThetaLevel::normal)};
+    display.theta2 = display.theta1;
+    display.theta_level = ThetaLevel::normal;
+    display.insertion_text = detail::kNoValue;
+  }
   const std::string_view status = kinematics::to_string(arm.inverse_status);
   display.inverse_text = arm.inverse_ran
                              ? QString::fromLatin1(status.data(), static_cast<qsizetype>(status.size()))
