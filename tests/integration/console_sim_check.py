@@ -30,6 +30,26 @@ def norm(v):
     return math.sqrt(sum(c * c for c in v))
 
 
+MAX_ATTEMPTS = 3
+
+
+def run_once(args):
+    """The simulator and the headless console with the script; their reports."""
+    harness = dp.Harness(NAME, args)
+    try:
+        sim = harness.sim()
+        console = harness.console("script:" + args.script, run_for=11.0)
+        if console.wait(timeout=60) != 0:
+            dp.fail(NAME, "the console failed:\n" + console.log())
+        if sim.stop() != 0:
+            dp.fail(NAME, "the simulator did not stop cleanly:\n" + sim.log())
+        return console.read_report(), sim.read_report()
+    except Exception as error:  # a crash or time-out: show what the programs said
+        harness.dump_logs()
+        harness.cleanup()
+        dp.fail(NAME, str(error))
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--sim", required=True)
@@ -51,20 +71,19 @@ def main():
         if refused.returncode != code or text not in refused.stderr.decode():
             dp.fail(NAME, f"{extra}: exit {refused.returncode}, stderr {refused.stderr.decode()!r}")
 
-    harness = dp.Harness(NAME, args)
-    try:
-        sim = harness.sim()
-        console = harness.console("script:" + args.script, run_for=11.0)
-        if console.wait(timeout=60) != 0:
-            dp.fail(NAME, "the console failed:\n" + console.log())
-        if sim.stop() != 0:
-            dp.fail(NAME, "the simulator did not stop cleanly:\n" + sim.log())
-        console_report = console.read_report()
-        sim_report = sim.read_report()
-    except Exception as error:  # a crash or time-out: show what the programs said
-        harness.dump_logs()
-        harness.cleanup()
-        dp.fail(NAME, str(error))
+    # The tips' end positions are exact only if the master stream was never
+    # stale: a stalled machine (this VM pauses every thread now and then)
+    # disengages an arm for a moment and the master motion meanwhile is not
+    # the tip's. Such a run is repeated, said so, and never counted as a pass.
+    for attempt in range(1, MAX_ATTEMPTS + 1):
+        console_report, sim_report = run_once(args)
+        stalls = dp.events(console_report, "master_stale")
+        if not stalls:
+            break
+        print(f"{NAME}: attempt {attempt}: the machine stalled (master_stale at "
+              f"{[round(e['t'], 3) for e in stalls][:4]}), repeating the run")
+    else:
+        dp.fail(NAME, f"every one of {MAX_ATTEMPTS} runs had a stale master stream: this machine is too busy")
 
     # The console went through the whole sequence on both arms.
     for arm in ("left", "right"):
