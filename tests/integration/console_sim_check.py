@@ -50,6 +50,27 @@ def run_once(args):
         dp.fail(NAME, str(error))
 
 
+def tip_misses(config, sim_report):
+    """Where the tips ended against neutral + scale · base_R_cam · view_R_master · Δmaster
+    (the clutch stroke brings the masters back without moving the tips)."""
+    scale = config["scale"]
+    base_R_cam = quat_to_matrix(config["base_T_cam"]["q"])
+    view_R_master = quat_to_matrix(config["view_R_master"])
+    master_strokes = {"right": [0.050, 0.0, 0.0], "left": [0.0, 0.030, 0.0]}
+    misses = []
+    for arm, stroke in master_strokes.items():
+        expected_move = [scale * c for c in matvec(base_R_cam, matvec(view_R_master, stroke))]
+        neutral = config["arms"][arm]["neutral_tip"]["p"]
+        final = sim_report["arms"][arm]["final_tip"]["p"]
+        moved = [final[i] - neutral[i] for i in range(3)]
+        error = norm([moved[i] - expected_move[i] for i in range(3)])
+        print(f"{NAME}: {arm} tip moved {[round(c * 1000, 2) for c in moved]} mm, "
+              f"expected {[round(c * 1000, 2) for c in expected_move]} mm (error {error * 1000:.3f} mm)")
+        if error > 0.0005:
+            misses.append(f"the {arm} tip did not follow the scaled master motion (error {error * 1000:.2f} mm)")
+    return misses
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--sim", required=True)
@@ -71,19 +92,23 @@ def main():
         if refused.returncode != code or text not in refused.stderr.decode():
             dp.fail(NAME, f"{extra}: exit {refused.returncode}, stderr {refused.stderr.decode()!r}")
 
-    # The tips' end positions are exact only if the master stream was never
-    # stale: a stalled machine (this VM pauses every thread now and then)
-    # disengages an arm for a moment and the master motion meanwhile is not
-    # the tip's. Such a run is repeated, said so, and never counted as a pass.
+    # The tips' end positions are exact unless the master stream went stale
+    # during a stroke: a stalled machine (this VM pauses every thread now and
+    # then) disengages an arm for a moment and the master motion meanwhile is
+    # not the tip's. Such a run is repeated and said so; a miss without a
+    # stall fails at once.
     for attempt in range(1, MAX_ATTEMPTS + 1):
         console_report, sim_report = run_once(args)
+        misses = tip_misses(config, sim_report)
         stalls = dp.events(console_report, "master_stale")
-        if not stalls:
+        if not misses:
             break
-        print(f"{NAME}: attempt {attempt}: the machine stalled (master_stale at "
-              f"{[round(e['t'], 3) for e in stalls][:4]}), repeating the run")
+        if not stalls:  # no stall to blame: the mapping is wrong
+            dp.fail(NAME, misses[0])
+        print(f"{NAME}: attempt {attempt}: {misses[0]}, after a machine stall (master_stale at "
+              f"{[round(e['t'], 3) for e in stalls][:4]}): repeating the run")
     else:
-        dp.fail(NAME, f"every one of {MAX_ATTEMPTS} runs had a stale master stream: this machine is too busy")
+        dp.fail(NAME, f"every one of {MAX_ATTEMPTS} runs stalled during a stroke: this machine is too busy")
 
     # The console went through the whole sequence on both arms.
     for arm in ("left", "right"):
@@ -102,23 +127,6 @@ def main():
         if commands["commands_received"] < 1000 or commands["commands_refused"] != 0:
             dp.fail(NAME, f"the simulator's {arm} arm received {commands['commands_received']} commands, "
                           f"refused {commands['commands_refused']}")
-
-    # Where the tips ended: neutral + scale · base_R_cam · view_R_master · Δmaster
-    # (the clutch stroke brings the masters back without moving the tips).
-    scale = config["scale"]
-    base_R_cam = quat_to_matrix(config["base_T_cam"]["q"])
-    view_R_master = quat_to_matrix(config["view_R_master"])
-    master_strokes = {"right": [0.050, 0.0, 0.0], "left": [0.0, 0.030, 0.0]}
-    for arm, stroke in master_strokes.items():
-        expected_move = [scale * c for c in matvec(base_R_cam, matvec(view_R_master, stroke))]
-        neutral = config["arms"][arm]["neutral_tip"]["p"]
-        final = sim_report["arms"][arm]["final_tip"]["p"]
-        moved = [final[i] - neutral[i] for i in range(3)]
-        error = norm([moved[i] - expected_move[i] for i in range(3)])
-        print(f"{NAME}: {arm} tip moved {[round(c * 1000, 2) for c in moved]} mm, "
-              f"expected {[round(c * 1000, 2) for c in expected_move]} mm (error {error * 1000:.3f} mm)")
-        if error > 0.0005:
-            dp.fail(NAME, f"the {arm} tip did not follow the scaled master motion (error {error * 1000:.2f} mm)")
 
     jaw = sim_report["arms"]["right"]["final_jaw_rad"]
     if abs(jaw - 0.6) > 0.01:
