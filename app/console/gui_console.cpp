@@ -132,7 +132,7 @@ int run_gui(const GuiOptions& options) {
     if (options.loop_rate_hz) session_options.config.loop_rate = *options.loop_rate_hz;
     if (options.domain_id) session_options.config.link.domain_id = *options.domain_id;
     else if (options.demo) session_options.config.link.domain_id = demo_domain();
-    session_options.dds = dds_settings(session_options.config);
+    session_options.dds = devices::dds::settings_from(session_options.config);
     session_options.dds.loopback_only = options.demo;
     // The demo plays the operator too: an arm the supervisor disengaged (a
     // stale master on a busy machine) is asked to engage again once ready,

@@ -48,7 +48,7 @@ int run_headless(const HeadlessOptions& options) {
   if (options.domain_id) session_options.config.link.domain_id = *options.domain_id;
   else if (options.demo) session_options.config.link.domain_id = demo_domain();
   if (options.loop_rate_hz) session_options.config.loop_rate = *options.loop_rate_hz;
-  session_options.dds = dds_settings(session_options.config);
+  session_options.dds = devices::dds::settings_from(session_options.config);
   session_options.dds.loopback_only = options.demo;
   session_options.auto_engage = options.auto_engage;
   session_options.align_to_master = options.align_to_master;

@@ -7,17 +7,6 @@
 
 namespace lapsurgie::app {
 
-devices::dds::DdsSettings dds_settings(const teleop::TeleopConfig& config) {
-  devices::dds::DdsSettings settings;
-  settings.domain_id = config.link.domain_id;
-  settings.topic_prefix = config.link.topic_prefix;
-  settings.arm_names = config.link.arm_names;
-  settings.master_names = config.link.master_names;
-  settings.console_namespace = config.link.console_namespace;
-  settings.measured_deadline = config.limits.robot_link_deadline;
-  return settings;
-}
-
 int demo_domain() { return 100 + static_cast<int>(::getpid() % 100); }
 
 Expected<MasterChoice> make_master(const std::string& spec, const teleop::TeleopConfig& config,
@@ -35,13 +24,7 @@ Expected<MasterChoice> make_master(const std::string& spec, const teleop::Teleop
     options.repeat_period = demo.period;
     input = devices::make_scripted_master_from_lines("demo peg transfer", demo.lines, options);
   } else if (spec == "interactive" && interactive_allowed) {
-    // The hands start where the demo's do: a shoulder width apart in the view.
-    std::array<Eigen::Isometry3d, 2> start{Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()};
-    start[teleop::index_of(teleop::Arm::left)].translation() =
-        config.view_R_master.transpose() * Eigen::Vector3d(-0.1, 0.0, 0.0);
-    start[teleop::index_of(teleop::Arm::right)].translation() =
-        config.view_R_master.transpose() * Eigen::Vector3d(0.1, 0.0, 0.0);
-    choice.hands = std::make_shared<devices::InteractiveHands>(start);
+    choice.hands = std::make_shared<devices::InteractiveHands>(teleop::demo_hand_start(config));
     input = devices::make_interactive_master(choice.hands);
   } else {
     return Error{std::string("--master: must be 'dvrk', 'script:FILE', 'demo'") +

@@ -1,6 +1,6 @@
 #pragma once
-// What the headless and the GUI console share to start a session: the DDS
-// settings from the configuration and the master input from its spec.
+// What the headless and the GUI console share to start a session: the demo's
+// domain and the master input from its spec.
 
 #include <memory>
 #include <optional>
@@ -13,8 +13,6 @@
 #include "lapsurgie/teleop/config.hpp"
 
 namespace lapsurgie::app {
-
-devices::dds::DdsSettings dds_settings(const teleop::TeleopConfig& config);
 
 /// The demo's DDS domain: private to this run (two demos on one machine do
 /// not meet) and away from 0, where a real robot would be: 100 + pid % 100.

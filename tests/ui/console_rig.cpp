@@ -10,18 +10,6 @@ namespace {
 
 using teleop::Arm;
 
-devices::dds::DdsSettings settings_for(const teleop::TeleopConfig& config, int domain_id) {
-  devices::dds::DdsSettings settings;
-  settings.domain_id = domain_id;
-  settings.topic_prefix = config.link.topic_prefix;
-  settings.arm_names = config.link.arm_names;
-  settings.master_names = config.link.master_names;
-  settings.console_namespace = config.link.console_namespace;
-  settings.measured_deadline = config.limits.robot_link_deadline;
-  settings.loopback_only = true;
-  return settings;
-}
-
 }  // namespace
 
 ConsoleRig::ConsoleRig(int domain_id) {
@@ -37,7 +25,8 @@ ConsoleRig::ConsoleRig(int domain_id) {
   devices::SessionOptions options;
   options.config = config;
   options.config.link.domain_id = domain_id;
-  options.dds = settings_for(options.config, domain_id);
+  options.dds = devices::dds::settings_from(options.config);
+  options.dds.loopback_only = true;
   auto master = devices::make_interactive_master(hands_);
   if (!master) {
     problem_ = master.error().message;

@@ -94,6 +94,14 @@ class ScriptWriter {
 
 }  // namespace
 
+std::array<Eigen::Isometry3d, 2> demo_hand_start(const TeleopConfig& config) {
+  constexpr double kHalfShoulder = 0.1;  ///< m from the view's centre
+  std::array<Eigen::Isometry3d, 2> start{Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()};
+  start[index_of(Arm::left)].translation() = config.view_R_master.transpose() * Eigen::Vector3d(-kHalfShoulder, 0, 0);
+  start[index_of(Arm::right)].translation() = config.view_R_master.transpose() * Eigen::Vector3d(kHalfShoulder, 0, 0);
+  return start;
+}
+
 DemoScript make_demo_script(const TeleopConfig& config, double line_rate_hz) {
   // Master travel for a tip travel: the mapping divides by nothing, it multiplies by scale.
   const double per_tip = 1.0 / config.scale;
@@ -125,11 +133,7 @@ DemoScript make_demo_script(const TeleopConfig& config, double line_rate_hz) {
   };
   const double period = 23.0;
 
-  // Hands start a shoulder width apart, palms as the master's base frame.
-  std::array<Eigen::Isometry3d, 2> start{Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()};
-  start[index_of(Arm::left)].translation() = config.view_R_master.transpose() * Eigen::Vector3d(-0.1, 0.0, 0.0);
-  start[index_of(Arm::right)].translation() = config.view_R_master.transpose() * Eigen::Vector3d(0.1, 0.0, 0.0);
-  ScriptWriter writer(config, start);
+  ScriptWriter writer(config, demo_hand_start(config));
 
   Hand hand;
   writer.pedals(0.0, "operator_present", true);

@@ -108,4 +108,15 @@ TopicNames topic_names(const DdsSettings& settings) {
   return names;
 }
 
+DdsSettings settings_from(const teleop::TeleopConfig& config) {
+  DdsSettings settings;
+  settings.domain_id = config.link.domain_id;
+  settings.topic_prefix = config.link.topic_prefix;
+  settings.arm_names = config.link.arm_names;
+  settings.master_names = config.link.master_names;
+  settings.console_namespace = config.link.console_namespace;
+  settings.measured_deadline = config.limits.robot_link_deadline;
+  return settings;
+}
+
 }  // namespace lapsurgie::devices::dds

@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "lapsurgie/devices/dds/messages.hpp"
-#include "lapsurgie/teleop/realtime.hpp"
+#include "stream_thread.hpp"
 
 namespace lapsurgie::devices {
 
@@ -38,7 +38,7 @@ double InteractiveHands::gripper(Arm arm) const {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = detail::StreamThread::Clock;
 
 class InteractiveMaster final : public MasterInput {
  public:
@@ -47,21 +47,13 @@ class InteractiveMaster final : public MasterInput {
   ~InteractiveMaster() override { stop(); }
 
   Expected<bool> start(MasterSink sink) override {
-    if (thread_.joinable()) return Error{"interactive master already started"};
+    if (thread_.started()) return Error{"interactive master already started"};
     sink_ = std::move(sink);
-    stopping_ = false;
-    thread_ = std::thread([this] { stream(); });
+    thread_.start([this] { stream(); });
     return true;
   }
 
-  void stop() override {
-    {
-      const std::lock_guard lock(mutex_);
-      stopping_ = true;
-    }
-    wake_.notify_all();
-    if (thread_.joinable()) thread_.join();
-  }
+  void stop() override { thread_.stop(); }
 
   [[nodiscard]] std::string describe() const override {
     std::ostringstream text;
@@ -70,12 +62,6 @@ class InteractiveMaster final : public MasterInput {
   }
 
  private:
-  // Waits until `deadline` or stop; false when stopping.
-  bool wait_until(Clock::time_point deadline) {
-    std::unique_lock lock(mutex_);
-    return !wake_.wait_until(lock, deadline, [this] { return stopping_; });
-  }
-
   void send_current_hands() {
     for (Arm arm : teleop::kArms) {
       teleop::MasterSample sample;
@@ -87,13 +73,9 @@ class InteractiveMaster final : public MasterInput {
   }
 
   void stream() {
-    // Like an MTM's driver: a stream the supervisor calls stale after 20 ms
-    // must not wait behind the GUI's painting (best effort without the right).
-    teleop::make_current_thread_realtime(teleop::kInputStreamPriority);
-    const auto period = std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(1.0 / options_.stream_rate_hz));
+    const auto period = detail::StreamThread::period_of(options_.stream_rate_hz);
     Clock::time_point next = Clock::now();
-    while (wait_until(next)) {
+    while (thread_.wait_until(next)) {
       send_current_hands();
       next += period;
       // After a stall (a suspended process), resume the rhythm, no burst.
@@ -104,10 +86,7 @@ class InteractiveMaster final : public MasterInput {
   std::shared_ptr<const InteractiveHands> hands_;
   InteractiveMasterOptions options_;
   MasterSink sink_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool stopping_ = false;
-  std::thread thread_;
+  detail::StreamThread thread_;  ///< last: stopped (joined) before the members it uses go
 };
 
 }  // namespace

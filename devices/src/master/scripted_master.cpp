@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "lapsurgie/devices/dds/messages.hpp"
-#include "lapsurgie/teleop/realtime.hpp"
+#include "stream_thread.hpp"
 #include "lapsurgie/io/text_file.hpp"
 
 namespace lapsurgie::devices {
@@ -20,7 +20,7 @@ namespace {
 
 using teleop::Arm;
 using teleop::MasterScriptLine;
-using Clock = std::chrono::steady_clock;
+using Clock = detail::StreamThread::Clock;
 
 class ScriptedMaster final : public MasterInput {
  public:
@@ -29,21 +29,13 @@ class ScriptedMaster final : public MasterInput {
   ~ScriptedMaster() override { stop(); }
 
   Expected<bool> start(MasterSink sink) override {
-    if (thread_.joinable()) return Error{"scripted master '" + name_ + "' already started"};
+    if (thread_.started()) return Error{"scripted master '" + name_ + "' already started"};
     sink_ = std::move(sink);
-    stopping_ = false;
-    thread_ = std::thread([this] { play(); });
+    thread_.start([this] { play(); });
     return true;
   }
 
-  void stop() override {
-    {
-      const std::lock_guard lock(mutex_);
-      stopping_ = true;
-    }
-    wake_.notify_all();
-    if (thread_.joinable()) thread_.join();
-  }
+  void stop() override { thread_.stop(); }
 
   [[nodiscard]] std::string describe() const override {
     std::ostringstream text;
@@ -59,12 +51,6 @@ class ScriptedMaster final : public MasterInput {
     std::optional<Eigen::Isometry3d> master_T_m;
     double gripper = 0.0;
   };
-
-  // Waits until `deadline` or stop; false when stopping.
-  bool wait_until(Clock::time_point deadline) {
-    std::unique_lock lock(mutex_);
-    return !wake_.wait_until(lock, deadline, [this] { return stopping_; });
-  }
 
   void send_sample(Arm arm, const Eigen::Isometry3d& master_T_m) {
     teleop::MasterSample sample;
@@ -103,11 +89,7 @@ class ScriptedMaster final : public MasterInput {
   }
 
   void play() {
-    // Like an MTM's driver: a stream the supervisor calls stale after 20 ms
-    // must not wait behind the GUI's painting (best effort without the right).
-    teleop::make_current_thread_realtime(teleop::kInputStreamPriority);
-    const auto period = std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(1.0 / options_.stream_rate_hz));
+    const auto period = detail::StreamThread::period_of(options_.stream_rate_hz);
     Clock::time_point start = Clock::now();
     const double t0 = lines_.empty() ? 0.0 : lines_.front().t;
     auto due_of = [&](double t) {
@@ -119,7 +101,7 @@ class ScriptedMaster final : public MasterInput {
       const bool lines_left = next_line < lines_.size();
       const Clock::time_point line_due = lines_left ? due_of(lines_[next_line].t) : Clock::time_point::max();
       if (line_due <= next_stream) {
-        if (!wait_until(line_due)) return;
+        if (!thread_.wait_until(line_due)) return;
         // Lines due at the same time are applied together, in file order.
         const double t = lines_[next_line].t;
         while (next_line < lines_.size() && lines_[next_line].t == t) apply(lines_[next_line++]);
@@ -133,7 +115,7 @@ class ScriptedMaster final : public MasterInput {
         }
         next_stream = Clock::now() + period;
       } else {
-        if (!wait_until(next_stream)) return;
+        if (!thread_.wait_until(next_stream)) return;
         stream_current_poses();
         next_stream += period;
         // After a stall (a suspended process), resume the rhythm, no burst.
@@ -148,11 +130,8 @@ class ScriptedMaster final : public MasterInput {
   MasterSink sink_;
   std::array<ArmState, 2> arms_{};
   teleop::Pedals pedals_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool stopping_ = false;
   std::atomic<bool> finished_{false};
-  std::thread thread_;
+  detail::StreamThread thread_;  ///< last: stopped (joined) before the members it uses go
 };
 
 }  // namespace

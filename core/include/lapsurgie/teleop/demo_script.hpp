@@ -9,6 +9,8 @@
 // Motions are written in the view frame (what the surgeon sees) and turned
 // into master poses with the configuration's view_R_master and scale.
 
+#include <Eigen/Geometry>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,11 @@ struct DemoScript {
   std::vector<std::string> lines;  ///< JSON Lines, times from 0
   double period = 0.0;             ///< s: repeat after this long
 };
+
+/// Where the demo's hands start (by index_of(arm)): a shoulder width apart
+/// in the view, 100 mm left and right of the centre, palms as the master's
+/// base frame. The interactive master starts its hands there too.
+std::array<Eigen::Isometry3d, 2> demo_hand_start(const TeleopConfig& config);
 
 /// Lines at `line_rate_hz` during motions (the scripted master streams the
 /// current pose in between). Dense enough that no loop cycle (up to 1 kHz)

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "lapsurgie/common/expected.hpp"
+#include "lapsurgie/teleop/config.hpp"
 #include "lapsurgie/teleop/types.hpp"
 
 namespace lapsurgie::devices::dds {
@@ -32,6 +33,10 @@ struct DdsSettings {
 /// and a measured_deadline below the 10 ms the patient side offers (the
 /// Deadline QoS would then refuse the match).
 Expected<DdsSettings> validate(DdsSettings settings);
+
+/// The settings a console configuration names: its `dds` section (domain,
+/// prefix, names) and the robot-link deadline of its limits.
+DdsSettings settings_from(const teleop::TeleopConfig& config);
 
 /// "rt" + ROS name: "/MTML/measured_cp" → "rt/MTML/measured_cp".
 std::string dds_topic_name(const std::string& ros_name);
