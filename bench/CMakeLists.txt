@@ -25,3 +25,9 @@ add_custom_target(bench-compare
 add_executable(bench_gui_plots bench_gui_plots.cpp)
 target_link_libraries(bench_gui_plots PRIVATE lapsurgie::ui)
 lapsurgie_strict_warnings(bench_gui_plots)
+
+# The video benchmark's replay sender (issue 6): encode a timestamp-striped
+# H.264 file once, then send it over RTP at real time (bench/video_latency.py).
+add_executable(bench_video_replay bench_video_replay.cpp)
+target_link_libraries(bench_video_replay PRIVATE lapsurgie::devices)
+lapsurgie_strict_warnings(bench_video_replay)

@@ -51,6 +51,9 @@ add_library(lapsurgie_core STATIC
   ${LAPSURGIE_SHIPPED_CONFIG_SOURCE}
 )
 add_library(lapsurgie::core ALIAS lapsurgie_core)
+# Each area lists its own files (one owner per fragment).
+include(video.cmake)
+include(sim_render.cmake)
 target_include_directories(lapsurgie_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(lapsurgie_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -27,6 +27,7 @@ add_library(lapsurgie_devices STATIC
   src/session/session_report.cpp
 )
 add_library(lapsurgie::devices ALIAS lapsurgie_devices)
+include(video.cmake)
 target_include_directories(lapsurgie_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(lapsurgie_devices

@@ -38,8 +38,8 @@ case "$command" in
     ctest --preset core-only --output-on-failure
     ;;
   bench)
-    configure_and_build release --target bench_kinematics bench_teleop bench_gui_plots lapsurgie-kin \
-      lapsurgie-sim lapsurgie-console lapsurgie-cyclone-peer
+    configure_and_build release --target bench_kinematics bench_teleop bench_gui_plots bench_video_replay \
+      lapsurgie-kin lapsurgie-sim lapsurgie-console lapsurgie-cyclone-peer
     build/release/bench/bench_kinematics --benchmark_min_time=1 "$@"
     /usr/bin/python3 bench/compare_scipy.py --kin build/release/app/lapsurgie-kin \
       --profile resources/instruments/artisential-fenestrated.json
@@ -52,6 +52,9 @@ case "$command" in
     QT_QPA_PLATFORM=offscreen build/release/bench/bench_gui_plots 20
     QT_QPA_PLATFORM=offscreen XDG_CONFIG_HOME=$(mktemp -d) build/release/app/console/lapsurgie-console \
       --demo --loop-rate 1000 --quit-after 60 --report /tmp/lapsurgie-gui-bench.json
+    # The stereo video path, 60 s each under Xvfb with Mesa's OpenGL: a replayed
+    # pre-encoded stream (the console's own latency) and the live simulator.
+    /usr/bin/python3 bench/video_latency.py --build build/release --seconds 60
     ;;
   *)
     echo "usage: bash packaging/dev.sh demo|test|bench [extra arguments]" >&2

@@ -31,6 +31,7 @@ include(panels.cmake)
 include(plots.cmake)
 include(settings.cmake)
 include(master_pad.cmake)
+include(video.cmake)
 
 add_library(lapsurgie::ui ALIAS lapsurgie_ui)
 # moc runs for this target only; core and devices stay free of Qt tooling.

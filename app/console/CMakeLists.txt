@@ -1,7 +1,8 @@
 # lapsurgie-console: the surgeon console GUI (composition root of ui) and,
 # with --headless, the teleoperation session alone. --demo starts
 # lapsurgie-sim as a child, so it is built with the console.
-add_executable(lapsurgie-console main.cpp headless.cpp gui_console.cpp session_setup.cpp simulator_process.cpp)
+add_executable(lapsurgie-console main.cpp headless.cpp gui_console.cpp session_setup.cpp simulator_process.cpp
+                                 video_setup.cpp video_monitor.cpp video_report.cpp gui_video.cpp)
 target_link_libraries(lapsurgie-console PRIVATE lapsurgie::ui lapsurgie::devices)
 add_dependencies(lapsurgie-console lapsurgie-sim)
 lapsurgie_strict_warnings(lapsurgie-console)

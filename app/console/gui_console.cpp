@@ -24,6 +24,7 @@
 #include "lapsurgie/ui/main_window.hpp"
 #include "lapsurgie/ui/preferences.hpp"
 #include "lapsurgie/ui/settings_dialog.hpp"
+#include "gui_video.hpp"
 #include "session_setup.hpp"
 #include "simulator_process.hpp"
 
@@ -47,13 +48,13 @@ struct ConfigurationSource {
 
 ConfigurationSource load_configuration(const GuiOptions& options) {
   ConfigurationSource source;
-  if (options.demo && !options.config_file) {
+  if (options.session.demo && !options.session.config_file) {
     source.json_text = std::string(teleop::shipped_config_json());
     source.config = teleop::default_config();
     return source;
   }
-  source.file = options.config_file ? *options.config_file : QFile::encodeName(ui::user_config_path()).toStdString();
-  if (!options.config_file && !QFileInfo::exists(QString::fromStdString(source.file))) {
+  source.file = options.session.config_file ? *options.session.config_file : QFile::encodeName(ui::user_config_path()).toStdString();
+  if (!options.session.config_file && !QFileInfo::exists(QString::fromStdString(source.file))) {
     source.problem = QObject::tr("No console configuration at %1, so no session is running. "
                                  "File → Settings… creates one from the shipped default (the simulator's "
                                  "trainer box); or try the demo: lapsurgie-console --demo")
@@ -77,8 +78,10 @@ ConfigurationSource load_configuration(const GuiOptions& options) {
   return source;
 }
 
-void write_report(const std::string& file, const devices::SessionReport& report, double gui_cpu_s, double wall_s) {
+void write_report(const std::string& file, const devices::SessionReport& report, double gui_cpu_s, double wall_s,
+                  nlohmann::json video) {
   nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
+  if (!video.is_null()) document["video"] = std::move(video);
   document["gui"] = {{"thread_cpu_s", gui_cpu_s},
                      {"wall_s", wall_s},
                      {"thread_cpu_share_of_core", wall_s > 0.0 ? gui_cpu_s / wall_s : 0.0}};
@@ -89,7 +92,8 @@ void write_report(const std::string& file, const devices::SessionReport& report,
 
 /// File → Settings…: edit, validate with the loader's rules, save to the
 /// user's file and apply the console preferences at once.
-void open_settings(ui::MainWindow& window, const ConfigurationSource& source, ui::Preferences& preferences) {
+void open_settings(ui::MainWindow& window, const ConfigurationSource& source, ui::Preferences& preferences,
+                   GuiVideo& video) {
   const QString name = source.file.empty() ? QStringLiteral("shipped default") : QString::fromStdString(source.file);
   const std::filesystem::path base_dir =
       source.file.empty() ? std::filesystem::current_path() : std::filesystem::path(source.file).parent_path();
@@ -99,6 +103,7 @@ void open_settings(ui::MainWindow& window, const ConfigurationSource& source, ui
   QSettings settings;
   preferences.save(settings);
   if (window.console_panels()) window.console_panels()->apply_preferences(preferences);
+  video.apply_preferences(preferences);
   const QString target = source.file.empty() ? ui::user_config_path() : QString::fromStdString(source.file);
   if (auto saved = ui::save_user_configuration(target, dialog.configJson()); !saved) {
     QMessageBox::warning(&window, QObject::tr("Settings not saved"), QString::fromStdString(saved.error().message));
@@ -125,27 +130,29 @@ int run_gui(const GuiOptions& options) {
   window.resize(1440, 900);
 
   const ConfigurationSource source = load_configuration(options);
+  // Video runs with or without a session (a technician checks the cameras).
+  auto video_plan = plan_video(source.config ? source.config->video : video::VideoConfig{}, options.session.video,
+                               options.session.demo);
+  if (!video_plan) {
+    std::cerr << "lapsurgie-console: " << video_plan.error().message << "\n";
+    return 2;
+  }
   ui::ConsolePanels* panels = nullptr;
   if (source.config) {
-    devices::SessionOptions session_options;
-    session_options.config = *source.config;
-    if (options.loop_rate_hz) session_options.config.loop_rate = *options.loop_rate_hz;
-    if (options.domain_id) session_options.config.link.domain_id = *options.domain_id;
-    else if (options.demo) session_options.config.link.domain_id = demo_domain();
-    session_options.dds = devices::dds::settings_from(session_options.config);
-    session_options.dds.loopback_only = options.demo;
+    devices::SessionOptions session_options = session_options_for(*source.config, options.session);
     // The demo plays the operator too: an arm the supervisor disengaged (a
     // stale master on a busy machine) is asked to engage again once ready,
     // as the headless console does. Faults still wait for Acknowledge.
-    session_options.auto_engage = options.demo;
-    const std::string master_spec = options.master.value_or(options.demo ? "demo" : "dvrk");
+    session_options.auto_engage = options.session.demo;
+    const std::string master_spec = options.session.master.value_or(options.session.demo ? "demo" : "dvrk");
     auto master = make_master(master_spec, session_options.config, session_options.dds, true);
     if (!master) {
       std::cerr << "lapsurgie-console: " << master.error().message << "\n";
       return 1;
     }
-    if (options.demo) {
-      if (auto started = simulator.start(session_options.dds.domain_id); !started) {
+    if (options.session.demo) {
+      if (auto started = simulator.start(session_options.dds.domain_id, video_plan->simulator_arguments());
+          !started) {
         std::cerr << "lapsurgie-console: " << started.error().message << "\n";
         return 1;
       }
@@ -167,7 +174,7 @@ int run_gui(const GuiOptions& options) {
     panels->start();
     const devices::LinkStatus status = session->link_status();
     window.show_notice(
-        options.demo
+        options.session.demo
             ? QObject::tr("Demo: the simulated patient side (lapsurgie-sim) runs on DDS domain %1, on this machine "
                           "only; a scripted master repeats a peg transfer with clutching and engages the arms whenever they are "
                           "ready (a fault waits for Acknowledge faults). Pedal keys: operator "
@@ -183,11 +190,13 @@ int run_gui(const GuiOptions& options) {
     window.show_notice(source.problem, true);
     std::cerr << "lapsurgie-console: " << source.problem.toStdString() << "\n";
   }
+  GuiVideo video(*video_plan, preferences, window);
+  if (panels && source.config) video.follow_session(*panels, *source.config);
   ui::Preferences& live_preferences = preferences;
   QObject::connect(&window, &ui::MainWindow::settingsRequested, &window,
-                   [&] { open_settings(window, source, live_preferences); });
+                   [&] { open_settings(window, source, live_preferences, video); });
   QTimer simulator_watch;
-  if (options.demo) {
+  if (options.session.demo) {
     QObject::connect(&simulator_watch, &QTimer::timeout, &window, [&] {
       if (auto ended = simulator.ended()) {
         window.show_notice(QObject::tr("The simulated patient side stopped (%1): the arms are disabled.")
@@ -200,6 +209,7 @@ int run_gui(const GuiOptions& options) {
   }
   window.restore_layout();  // after the docks exist: the saved state names them
   window.show();
+  if (options.open_hmd) video.open_hmd();
 
   if (options.quit_after_s) {
     const auto delay = std::chrono::milliseconds(std::llround(*options.quit_after_s * 1000.0));
@@ -218,7 +228,9 @@ int run_gui(const GuiOptions& options) {
               << report.observations.arms[0].published + report.observations.arms[1].published
               << " commands published, " << report.events.size() << " events; GUI thread "
               << 100.0 * gui_cpu_s / std::max(wall_s, 1e-9) << " % of a core over " << wall_s << " s\n";
-    if (options.report_file) write_report(*options.report_file, report, gui_cpu_s, wall_s);
+    if (options.session.report_file) {
+      write_report(*options.session.report_file, report, gui_cpu_s, wall_s, video.report());
+    }
   }
   simulator.stop();
   return exit_code;

@@ -8,18 +8,15 @@
 #include <optional>
 #include <string>
 
+#include "console_options.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
 
 namespace lapsurgie::app {
 
 struct GuiOptions {
-  bool demo = false;
-  std::optional<std::string> master;       ///< default: "demo" with --demo, else "dvrk"
-  std::optional<std::string> config_file;  ///< default: the user's (or the shipped one with --demo)
-  std::optional<int> domain_id;
-  std::optional<double> loop_rate_hz;
+  SessionArguments session;  ///< config default: the user's (or the shipped one with --demo); the report adds the GUI
   std::optional<double> quit_after_s;
-  std::optional<std::string> report_file;  ///< session report + the GUI thread's CPU share
+  bool open_hmd = false;                   ///< open the HMD window at start (--hmd)
   kinematics::InstrumentProfile profile;   ///< of the instrument panel
 };
 

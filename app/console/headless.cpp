@@ -6,12 +6,15 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "lapsurgie/devices/teleop_session.hpp"
 #include "lapsurgie/teleop/config_file.hpp"
 #include "session_setup.hpp"
 #include "simulator_process.hpp"
+#include "video_monitor.hpp"
+#include "video_setup.hpp"
 
 namespace lapsurgie::app {
 namespace {
@@ -37,35 +40,45 @@ void print_event(const teleop::Event& event, double t0) {
 }  // namespace
 
 int run_headless(const HeadlessOptions& options) {
-  auto config = options.config_file ? teleop::load_config(*options.config_file)
-                                    : Expected<teleop::TeleopConfig>(teleop::default_config());
+  const SessionArguments& arguments = options.session;
+  auto config = arguments.config_file ? teleop::load_config(*arguments.config_file)
+                                      : Expected<teleop::TeleopConfig>(teleop::default_config());
   if (!config) {
     std::cerr << "lapsurgie-console: " << config.error().message << "\n";
     return 1;
   }
-  devices::SessionOptions session_options;
-  session_options.config = config.value();
-  if (options.domain_id) session_options.config.link.domain_id = *options.domain_id;
-  else if (options.demo) session_options.config.link.domain_id = demo_domain();
-  if (options.loop_rate_hz) session_options.config.loop_rate = *options.loop_rate_hz;
-  session_options.dds = devices::dds::settings_from(session_options.config);
-  session_options.dds.loopback_only = options.demo;
+  devices::SessionOptions session_options = session_options_for(config.value(), arguments);
   session_options.auto_engage = options.auto_engage;
   session_options.align_to_master = options.align_to_master;
 
-  auto master = make_master(options.master.value_or(options.demo ? "demo" : "dvrk"), session_options.config,
+  auto master = make_master(arguments.master.value_or(arguments.demo ? "demo" : "dvrk"), session_options.config,
                             session_options.dds, false);
   if (!master) {
     std::cerr << "lapsurgie-console: " << master.error().message << "\n";
     return 1;
   }
+  auto video_plan = plan_video(config.value().video, arguments.video, arguments.demo);
+  if (!video_plan) {
+    std::cerr << "lapsurgie-console: " << video_plan.error().message << "\n";
+    return 1;
+  }
   SimulatorProcess simulator;  // before the session: it outlives it
-  if (options.demo) {
-    if (auto started = simulator.start(session_options.dds.domain_id); !started) {
+  if (arguments.demo) {
+    if (auto started = simulator.start(session_options.dds.domain_id, video_plan->simulator_arguments()); !started) {
       std::cerr << "lapsurgie-console: " << started.error().message << "\n";
       return 1;
     }
     std::cerr << "lapsurgie-console: demo: " << simulator.describe() << "\n";
+  }
+  std::unique_ptr<VideoMonitor> video;
+  if (video_plan->enabled) {
+    auto started = VideoMonitor::start(*video_plan, !options.quiet);
+    if (!started) {
+      std::cerr << "lapsurgie-console: video (" << video_plan->describe() << "): " << started.error().message << "\n";
+      return 1;
+    }
+    video = std::move(started).value();
+    std::cerr << "lapsurgie-console: video: " << video_plan->describe() << "\n";
   }
   auto created = devices::TeleopSession::create(std::move(session_options), std::move(std::move(master).value().input));
   if (!created) {
@@ -94,16 +107,19 @@ int run_headless(const HeadlessOptions& options) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   session.stop();
+  if (video) video->stop();
   const devices::SessionReport report = session.report();
   std::cout << "lapsurgie-console: " << report.loop.cycles << " cycles, "
             << report.observations.arms[0].published + report.observations.arms[1].published
             << " commands published, " << report.loop.missed_deadlines << " missed deadlines, "
             << report.events.size() << " events\n";
-  if (options.report_file) {
-    std::ofstream out(*options.report_file);
-    out << devices::to_json(report) << "\n";
+  if (arguments.report_file) {
+    nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
+    if (video) document["video"] = video->report();
+    std::ofstream out(*arguments.report_file);
+    out << document.dump(2) << "\n";
     if (!out) {
-      std::cerr << "lapsurgie-console: cannot write the report to " << *options.report_file << "\n";
+      std::cerr << "lapsurgie-console: cannot write the report to " << *arguments.report_file << "\n";
       return 1;
     }
   }

@@ -6,18 +6,13 @@
 #include <optional>
 #include <string>
 
+#include "console_options.hpp"
+
 namespace lapsurgie::app {
 
 struct HeadlessOptions {
-  /// The embedded demo: lapsurgie-sim as a child on a private domain of this
-  /// machine, the shipped configuration and (by default) the demo master.
-  bool demo = false;
-  std::optional<std::string> master;      ///< "dvrk", "script:FILE" or "demo"; default dvrk (demo with --demo)
-  std::optional<std::string> config_file; ///< default: the shipped configuration
-  std::optional<int> domain_id;           ///< overrides the configuration's dds.domain_id
-  std::optional<double> loop_rate_hz;     ///< overrides loop_rate_hz
-  std::optional<double> run_for_s;        ///< default: until SIGINT/SIGTERM
-  std::optional<std::string> report_file;
+  SessionArguments session;  ///< master "dvrk", "script:FILE" or "demo"; config default: the shipped one
+  std::optional<double> run_for_s;  ///< default: until SIGINT/SIGTERM
   bool auto_engage = true;
   bool align_to_master = true;
   bool quiet = false;

@@ -72,19 +72,24 @@ const QCommandLineOption kQuietOption(QStringLiteral("quiet"), QStringLiteral("H
 const QCommandLineOption kVersionOption(QStringLiteral("version"),
                                         QStringLiteral("Print the versions of every component."));
 
+const QCommandLineOption kVideoOption(
+    QStringLiteral("video"),
+    QStringLiteral("Stereo video source: 'none', 'config' (the configuration's video section), 'test' (test "
+                   "pattern), 'simulator', 'rtp:PORT' (RTP/H.264 side by side), 'v4l2:LEFT,RIGHT' (two cameras) or "
+                   "'v4l2-sbs:DEVICE' (one side-by-side capture). Default: config, or the simulator's rendered "
+                   "endoscope with --demo."),
+    QStringLiteral("SPEC"));
+const QCommandLineOption kHmdOption(
+    QStringLiteral("hmd"),
+    QStringLiteral("Open the head-mounted display's window at start, on the screen and in the side-by-side mode "
+                   "of the settings."));
+
 struct Launch {
   kin::InstrumentProfile profile;
   std::optional<double> quit_after_s;
 };
 
-// The options the headless and the window share.
-struct SessionArguments {
-  std::optional<std::string> master;
-  std::optional<std::string> config_file;
-  std::optional<int> domain_id;
-  std::optional<double> loop_rate_hz;
-  std::optional<std::string> report_file;
-};
+using lapsurgie::app::SessionArguments;
 
 void add_options(QCommandLineParser& parser) {
   parser.setApplicationDescription(
@@ -95,7 +100,8 @@ void add_options(QCommandLineParser& parser) {
   parser.addOption(kQuitAfterOption);
   for (const QCommandLineOption* option :
        {&kHeadlessOption, &kDemoOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
-        &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kFreeRunningOption, &kQuietOption}) {
+        &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kFreeRunningOption, &kQuietOption, &kVideoOption,
+        &kHmdOption}) {
     parser.addOption(*option);
   }
 }
@@ -120,7 +126,9 @@ std::optional<std::string> file_option(const QCommandLineParser& parser, const Q
 
 // False (with a message printed) when a value is refused.
 bool session_arguments(const QCommandLineParser& parser, SessionArguments& out) {
+  out.demo = parser.isSet(kDemoOption);
   if (parser.isSet(kMasterOption)) out.master = parser.value(kMasterOption).toStdString();
+  if (parser.isSet(kVideoOption)) out.video = parser.value(kVideoOption).toStdString();
   out.config_file = file_option(parser, kConfigOption);
   out.report_file = file_option(parser, kReportOption);
   bool bad = false;
@@ -138,16 +146,9 @@ bool session_arguments(const QCommandLineParser& parser, SessionArguments& out) 
 // Headless runs need no display: answered before any QApplication exists.
 int run_headless(const QCommandLineParser& parser) {
   lapsurgie::app::HeadlessOptions options;
-  SessionArguments arguments;
-  bool bad = !session_arguments(parser, arguments);
+  bool bad = !session_arguments(parser, options.session);
   options.run_for_s = number_option(parser, kRunForOption, 0, 1e7, bad);
   if (bad) return kUsageError;
-  options.demo = parser.isSet(kDemoOption);
-  options.master = arguments.master;
-  options.config_file = arguments.config_file;
-  options.report_file = arguments.report_file;
-  options.domain_id = arguments.domain_id;
-  options.loop_rate_hz = arguments.loop_rate_hz;
   options.auto_engage = !parser.isSet(kNoAutoEngageOption);
   options.quiet = parser.isSet(kQuietOption);
   options.align_to_master = !parser.isSet(kFreeRunningOption);
@@ -266,14 +267,8 @@ int main(int argc, char** argv) {
     std::cout << startup_line(probe_instrument.profile(), probe_instrument.result()) << std::endl;
   }
   lapsurgie::app::GuiOptions gui;
-  SessionArguments arguments;
-  if (!session_arguments(parser, arguments)) return kUsageError;
-  gui.demo = parser.isSet(kDemoOption);
-  gui.master = arguments.master;
-  gui.config_file = arguments.config_file;
-  gui.domain_id = arguments.domain_id;
-  gui.loop_rate_hz = arguments.loop_rate_hz;
-  gui.report_file = arguments.report_file;
+  if (!session_arguments(parser, gui.session)) return kUsageError;
+  gui.open_hmd = parser.isSet(kHmdOption);
   gui.quit_after_s = launch->quit_after_s;
   gui.profile = launch->profile;
   return lapsurgie::app::run_gui(gui);

@@ -9,6 +9,17 @@ namespace lapsurgie::app {
 
 int demo_domain() { return 100 + static_cast<int>(::getpid() % 100); }
 
+devices::SessionOptions session_options_for(const teleop::TeleopConfig& config, const SessionArguments& arguments) {
+  devices::SessionOptions options;
+  options.config = config;
+  if (arguments.domain_id) options.config.link.domain_id = *arguments.domain_id;
+  else if (arguments.demo) options.config.link.domain_id = demo_domain();
+  if (arguments.loop_rate_hz) options.config.loop_rate = *arguments.loop_rate_hz;
+  options.dds = devices::dds::settings_from(options.config);
+  options.dds.loopback_only = arguments.demo;
+  return options;
+}
+
 Expected<MasterChoice> make_master(const std::string& spec, const teleop::TeleopConfig& config,
                                    const devices::dds::DdsSettings& settings, bool interactive_allowed) {
   MasterChoice choice;

@@ -6,7 +6,9 @@
 #include <optional>
 #include <string>
 
+#include "console_options.hpp"
 #include "lapsurgie/devices/dds/dds_settings.hpp"
+#include "lapsurgie/devices/teleop_session.hpp"
 #include "lapsurgie/devices/interactive_master.hpp"
 #include "lapsurgie/devices/master_input.hpp"
 #include "lapsurgie/devices/scripted_master.hpp"
@@ -17,6 +19,10 @@ namespace lapsurgie::app {
 /// The demo's DDS domain: private to this run (two demos on one machine do
 /// not meet) and away from 0, where a real robot would be: 100 + pid % 100.
 int demo_domain();
+
+/// The session the arguments ask for on `config`: the overrides, the demo's
+/// private domain on this machine only, the DDS settings.
+devices::SessionOptions session_options_for(const teleop::TeleopConfig& config, const SessionArguments& arguments);
 
 /// A master input and, for the interactive one, the hands its pad moves.
 struct MasterChoice {

@@ -4,7 +4,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
@@ -59,14 +58,15 @@ std::string SimulatorProcess::find_executable() {
   return {};
 }
 
-Expected<bool> SimulatorProcess::start(int domain_id) {
+Expected<bool> SimulatorProcess::start(int domain_id, const std::vector<std::string>& extra_arguments) {
   if (pid_ > 0) return Error{"lapsurgie-sim already started"};
   const std::string program = find_executable();
   if (program.empty()) return Error{"lapsurgie-sim not found next to lapsurgie-console nor on PATH"};
   const std::string domain = std::to_string(domain_id);
-  std::array<std::string, 6> words{program, "--domain", domain, "--loopback-only", "--quiet", ""};
+  std::vector<std::string> words{program, "--domain", domain, "--loopback-only", "--quiet"};
+  words.insert(words.end(), extra_arguments.begin(), extra_arguments.end());
   std::vector<char*> argv;
-  for (std::size_t i = 0; i + 1 < words.size(); ++i) argv.push_back(words[i].data());
+  for (std::string& word : words) argv.push_back(word.data());
   argv.push_back(nullptr);
   const pid_t parent = ::getpid();
   const pid_t child = ::fork();
@@ -81,7 +81,8 @@ Expected<bool> SimulatorProcess::start(int domain_id) {
     ::_exit(127);
   }
   pid_ = child;
-  command_ = program + " --domain " + domain + " --loopback-only --quiet";
+  command_ = program;
+  for (std::size_t i = 1; i < words.size(); ++i) command_ += " " + words[i];
   ended_.reset();
   return true;
 }

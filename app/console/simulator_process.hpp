@@ -11,6 +11,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "lapsurgie/common/expected.hpp"
 
@@ -27,8 +28,9 @@ class SimulatorProcess {
   /// build tree's app/sim, else on PATH; empty when not found.
   static std::string find_executable();
 
-  /// Starts `lapsurgie-sim --domain D --loopback-only --quiet`.
-  Expected<bool> start(int domain_id);
+  /// Starts `lapsurgie-sim --domain D --loopback-only --quiet` plus
+  /// `extra_arguments` (the demo's video stream: --video-port P).
+  Expected<bool> start(int domain_id, const std::vector<std::string>& extra_arguments = {});
   void stop();
   /// None while it runs; otherwise how it ended (once it was started).
   [[nodiscard]] std::optional<std::string> ended();

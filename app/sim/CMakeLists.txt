@@ -8,5 +8,6 @@ add_executable(lapsurgie-sim
   sim_report.cpp
   shutdown_signal.cpp
 )
+include(video.cmake)
 target_link_libraries(lapsurgie-sim PRIVATE lapsurgie::devices Threads::Threads)
 lapsurgie_strict_warnings(lapsurgie-sim)

@@ -1,7 +1,7 @@
 // lapsurgie-sim: the patient side without a robot (architecture.md). The
 // composition root: options, trainer box and profile, the simulator, the DDS
-// patient-side link, the measured loop thread, and an orderly stop on
-// SIGINT/SIGTERM or --run-for.
+// patient-side link, the measured loop thread, the rendered endoscope stream
+// (--video-port), and an orderly stop on SIGINT/SIGTERM or --run-for.
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -17,12 +17,14 @@
 #include "lapsurgie/devices/runtime_info.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
 #include "lapsurgie/sim/patient_simulator.hpp"
+#include "lapsurgie/sim/stereo_camera.hpp"
 #include "lapsurgie/sim/trainer_box.hpp"
 #include "lapsurgie/teleop/loop_clock.hpp"
 #include "shutdown_signal.hpp"
 #include "sim_loop.hpp"
 #include "sim_options.hpp"
 #include "sim_report.hpp"
+#include "video_stream.hpp"
 
 namespace {
 
@@ -67,10 +69,26 @@ dds::PatientSideCallbacks mailbox_callbacks(app::CommandMailbox& mailbox,
   return callbacks;
 }
 
+// "1234 frames rendered (59.9 fps), 1230 pushed, 4 dropped by the sender, …,
+// render p50 3.1 ms p99 5.2 ms".
+std::string describe(const app::VideoStreamStatistics& s) {
+  std::ostringstream line;
+  line.setf(std::ios::fixed);
+  line.precision(1);
+  line << s.frames_rendered << " frames rendered (" << s.sustained_fps() << " fps), "
+       << s.frames_pushed << " pushed, " << s.frames_dropped_by_sender
+       << " dropped by the sender, " << s.ticks_skipped << " frame times skipped, render p50 "
+       << s.render.quantile(0.5) * 1e3 << " ms p99 " << s.render.quantile(0.99) * 1e3 << " ms";
+  if (!s.error.empty()) line << ", error: " << s.error;
+  return line.str();
+}
+
 struct Loaded {
   sim::TrainerBox box;
   lapsurgie::kinematics::InstrumentProfile profile;
   std::string profile_source;
+  sim::StereoCamera camera;
+  std::string camera_source;
 };
 
 std::optional<Loaded> load_inputs(const app::SimOptions& options) {
@@ -97,6 +115,18 @@ std::optional<Loaded> load_inputs(const app::SimOptions& options) {
     loaded.profile = lapsurgie::kinematics::shipped_profile();
     loaded.profile_source = "shipped (" + loaded.profile.name + ")";
   }
+  loaded.camera = sim::kDefaultStereoCamera;
+  loaded.camera_source = "default";
+  if (options.video.camera_file) {
+    auto camera = sim::load_stereo_camera(*options.video.camera_file);
+    if (!camera) {
+      std::cerr << kName << ": " << camera.error().message << "\n";
+      return std::nullopt;
+    }
+    loaded.camera = camera.value();
+    loaded.camera_source = *options.video.camera_file;
+  }
+  if (options.video.fps) loaded.camera.fps = *options.video.fps;
   return loaded;
 }
 
@@ -138,6 +168,21 @@ int run(const app::SimOptions& options) {
   }
   sim::PatientSimulator simulator = std::move(created).value();
   app::SimLoop loop(simulator, *link.value(), mailbox, clock, options.rate);
+  std::unique_ptr<app::VideoStream> video;
+  if (options.video.enabled()) {
+    // A requested stream that cannot exist is an error, never a silent absence.
+    app::VideoStreamSettings stream;
+    stream.host = options.video.host;
+    stream.port = options.video.port;
+    stream.camera = inputs->camera;
+    stream.camera_source = inputs->camera_source;
+    auto created_video = app::VideoStream::create(stream, loop.scene());
+    if (!created_video) {
+      std::cerr << kName << ": video: " << created_video.error().message << "\n";
+      return 1;
+    }
+    video = std::move(created_video).value();
+  }
   if (!options.quiet) {
     std::ostringstream what;
     what << "domain " << options.domain << ", trainer box " << inputs->box.source << ", profile "
@@ -145,9 +190,17 @@ int run(const app::SimOptions& options) {
          << options.follower.tau * 1e3 << " ms, command timeout "
          << options.follower.command_timeout * 1e3 << " ms, robot "
          << lapsurgie::teleop::to_string(simulator.operating_state());
+    if (video) {
+      const sim::StereoCamera& c = inputs->camera;
+      what << ", video RTP/H.264 to " << options.video.host << ":" << options.video.port << ", "
+           << 2 * c.eye_width << "x" << c.eye_height << " side by side at " << c.fps
+           << " fps, camera " << inputs->camera_source;
+    }
     print_event(0.0, "start", what.str());
   }
   loop.start();
+  if (video) video->start();
+  bool video_failed = false;
 
   std::string stop_reason = "run-for";
   const auto print_events = [&] {
@@ -156,6 +209,12 @@ int run(const app::SimOptions& options) {
     }
     for (const auto& text : mailbox.take_rejected()) {
       if (!options.quiet) print_event(clock.now() - t0, "message_rejected", text);
+    }
+    if (video) {
+      if (auto failure = video->take_failure()) {
+        video_failed = true;  // printed even when quiet: the stream the user asked for is gone
+        print_event(clock.now() - t0, "video_failed", *failure + " (the stream has stopped)");
+      }
     }
   };
   while (true) {
@@ -168,6 +227,7 @@ int run(const app::SimOptions& options) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 
+  if (video) video->stop();
   loop.stop();
   print_events();
   const double t_stop = clock.now();
@@ -187,6 +247,10 @@ int run(const app::SimOptions& options) {
          << link_statistics.servo_received << " servo_cp received";
     print_event(t_stop - t0, "stop", what.str());
   }
+  if (video) {
+    if (!video->statistics().error.empty()) video_failed = true;
+    if (!options.quiet) print_event(t_stop - t0, "video", describe(video->statistics()));
+  }
   if (options.report_file) {
     app::RunSummary summary;
     summary.options = &options;
@@ -203,6 +267,7 @@ int run(const app::SimOptions& options) {
     summary.matched_command_writers = link_statistics.matched_command_writers;
     summary.matched_measured_readers = link_statistics.matched_measured_readers;
     summary.link_rejected = link_statistics.rejected;
+    summary.video = video.get();
     const auto written =
         app::write_sim_report(app::make_sim_report(simulator, summary), *options.report_file);
     if (!written) {
@@ -210,7 +275,7 @@ int run(const app::SimOptions& options) {
       return 1;
     }
   }
-  return 0;
+  return video_failed ? 1 : 0;
 }
 
 }  // namespace

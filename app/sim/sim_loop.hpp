@@ -41,7 +41,7 @@ class SimLoop {
 
   /// Events the loop handed over since the last call (any thread).
   std::vector<teleop::Event> take_events();
-  /// The newest scene (for the renderer of a later issue).
+  /// The newest scene (the video stream renders it).
   [[nodiscard]] const sim::SceneMailbox& scene() const { return scene_; }
 
   // Final after stop().

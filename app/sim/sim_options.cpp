@@ -30,8 +30,17 @@ constexpr std::string_view kUsage =
     "                           (first refusal messages), hold episodes, measured samples\n"
     "                           published, servo_cp latency p50/p99/max (reception wall time -\n"
     "                           header stamp), wrist tracking error vs the last command, final\n"
-    "                           tip poses, theta1/theta2 ranges, loop timing\n"
+    "                           tip poses, theta1/theta2 ranges, loop timing; with video:\n"
+    "                           frames rendered/pushed/dropped by the sender, render time\n"
+    "                           p50/p99 (\"video\"; null without video)\n"
     "  --quiet                  no event lines on stderr (errors are still printed)\n"
+    "  --video-port N           stream the rendered stereo endoscope (both eyes side by side,\n"
+    "                           each frame's render time stamped in its top rows) as RTP/H.264\n"
+    "                           over UDP to this port, 0-65535 (default 0: no video)\n"
+    "  --video-host HOST        destination of the stream (default 127.0.0.1)\n"
+    "  --camera FILE            stereo camera: eye size, fps, intrinsics, baseline (default\n"
+    "                           1280x720 per eye, 60 fps, ~70 deg horizontal FOV, 5 mm)\n"
+    "  --video-fps HZ           frame rate, (0, 240] Hz (default: the camera's)\n"
     "  --version                print versions and exit\n"
     "  --help                   this text\n"
     "\n"
@@ -39,7 +48,8 @@ constexpr std::string_view kUsage =
     "(joints theta1, theta2 [rad], insertion [m], jaw [rad]: the instrument chain's coordinates)\n"
     "and jaw/measured_js at --rate; /lapsurgie/robot/operating_state at 10 Hz and on change.\n"
     "One line per event on stderr (start, hold, resume, refused command, impossible pose, stop).\n"
-    "SIGINT/SIGTERM: stop, publish operating_state DISABLED once, write the report, exit 0.\n";
+    "SIGINT/SIGTERM: stop, publish operating_state DISABLED once, write the report, exit 0\n"
+    "(1 when a requested video stream could not start or failed).\n";
 
 // The value of a numeric option within [low, high] (open ends where asked).
 Expected<double> number(std::string_view option, const char* text, double low, double high,
@@ -64,6 +74,7 @@ std::string_view sim_usage() { return kUsage; }
 Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
   SimCommand command;
   SimOptions& o = command.options;
+  bool video_host_given = false;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -89,7 +100,8 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
     const bool takes_value = arg == "--domain" || arg == "--trainer" || arg == "--profile" ||
                              arg == "--rate" || arg == "--tau" || arg == "--command-timeout" ||
                              arg == "--max-speed" || arg == "--max-angular-speed" ||
-                             arg == "--run-for" || arg == "--report";
+                             arg == "--run-for" || arg == "--report" || arg == "--video-port" ||
+                             arg == "--video-host" || arg == "--camera" || arg == "--video-fps";
     if (!takes_value) return Error{"unexpected argument '" + std::string(arg) + "'"};
     if (i + 1 >= argc) return Error{std::string(arg) + ": needs a value"};
     const char* value = argv[++i];
@@ -119,11 +131,36 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
     } else if (arg == "--max-angular-speed") {
       parsed = number(arg, value, 0.0, 20.0, true, false);
       if (parsed) o.follower.max_angular_speed = *parsed;
+    } else if (arg == "--video-host") {
+      if (std::string_view(value).empty()) return Error{"--video-host: must not be empty"};
+      o.video.host = value;
+      video_host_given = true;
+    } else if (arg == "--camera") {
+      o.video.camera_file = value;
+    } else if (arg == "--video-port") {
+      parsed = number(arg, value, 0.0, 65535.0, false, false);
+      if (parsed && std::floor(*parsed) != *parsed) {
+        parsed = Error{"--video-port: must be an integer"};
+      }
+      if (parsed) o.video.port = static_cast<int>(*parsed);
+    } else if (arg == "--video-fps") {
+      parsed = number(arg, value, 0.0, 240.0, true, false);
+      if (parsed) o.video.fps = *parsed;
     } else if (arg == "--run-for") {
       parsed = number(arg, value, 0.0, 1e7, true, false);
       if (parsed) o.run_for = *parsed;
     }
     if (!parsed) return parsed.error();
+  }
+  // A video option without a stream would be silently ignored: refuse it.
+  if (!o.video.enabled()) {
+    const char* orphan = video_host_given      ? "--video-host"
+                         : o.video.camera_file ? "--camera"
+                         : o.video.fps         ? "--video-fps"
+                                               : nullptr;
+    if (orphan != nullptr) {
+      return Error{std::string(orphan) + ": only with --video-port N (N > 0: there is no stream)"};
+    }
   }
   return command;
 }

@@ -10,6 +10,15 @@
 
 namespace lapsurgie::app {
 
+/// The rendered stereo endoscope stream (issue 6); port 0: none.
+struct SimVideoOptions {
+  int port = 0;                             ///< UDP port of the RTP/H.264 stream
+  std::string host = "127.0.0.1";
+  std::optional<std::string> camera_file;   ///< none: sim::kDefaultStereoCamera
+  std::optional<double> fps;                ///< Hz; overrides the camera's fps
+  [[nodiscard]] bool enabled() const { return port != 0; }
+};
+
 struct SimOptions {
   int domain = 0;
   std::optional<std::string> trainer_file;  ///< none: the shipped trainer box
@@ -21,6 +30,7 @@ struct SimOptions {
   std::optional<double> run_for;            ///< s; none: until SIGINT/SIGTERM
   std::optional<std::string> report_file;
   bool quiet = false;
+  SimVideoOptions video;
 };
 
 /// The --help text.

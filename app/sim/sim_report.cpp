@@ -60,6 +60,34 @@ ordered_json arm_json(const sim::SimulatedArm& arm) {
   };
 }
 
+ordered_json video_json(const VideoStream& video) {
+  const VideoStreamSettings& v = video.settings();
+  const VideoStreamStatistics& s = video.statistics();
+  const sim::StereoCamera& c = v.camera;
+  return {
+      {"host", v.host},
+      {"port", v.port},
+      {"camera",
+       {{"source", v.camera_source},
+        {"eye_size_px", {c.eye_width, c.eye_height}},
+        {"fps", c.fps},
+        {"focal_length_px", {c.fx, c.fy}},
+        {"principal_point_px", {c.cx, c.cy}},
+        {"baseline_mm", c.baseline * 1e3}}},
+      {"frames_rendered", s.frames_rendered},
+      {"frames_pushed", s.frames_pushed},
+      {"frames_dropped_by_sender", s.frames_dropped_by_sender},
+      {"push_failures", s.push_failures},
+      {"ticks_skipped", s.ticks_skipped},
+      {"ticks_without_scene", s.ticks_without_scene},
+      {"duration_s", s.duration},
+      {"sustained_fps", s.sustained_fps()},
+      {"render_s", latency_json(s.render)},
+      {"push_s", latency_json(s.push)},
+      {"error", s.error.empty() ? ordered_json(nullptr) : ordered_json(s.error)},
+  };
+}
+
 }  // namespace
 
 ordered_json make_sim_report(const sim::PatientSimulator& simulator, const RunSummary& run) {
@@ -96,6 +124,7 @@ ordered_json make_sim_report(const sim::PatientSimulator& simulator, const RunSu
     arms[std::string(teleop::to_string(arm))] = arm_json(simulator.arm(arm));
   }
   report["arms"] = std::move(arms);
+  report["video"] = run.video != nullptr ? video_json(*run.video) : ordered_json(nullptr);
   return report;
 }
 

@@ -9,6 +9,7 @@
 #include "lapsurgie/sim/patient_simulator.hpp"
 #include "lapsurgie/teleop/fixed_rate_loop.hpp"
 #include "sim_options.hpp"
+#include "video_stream.hpp"
 
 namespace lapsurgie::app {
 
@@ -28,6 +29,7 @@ struct RunSummary {
   int matched_command_writers = 0;
   int matched_measured_readers = 0;
   std::uint64_t link_rejected = 0;         ///< messages the link could not pass on
+  const VideoStream* video = nullptr;      ///< stopped; none: no stream ("video": null)
 };
 
 nlohmann::ordered_json make_sim_report(const sim::PatientSimulator& simulator,

@@ -24,6 +24,8 @@ add_executable(lapsurgie_core_tests
   sim_instrument_test.cpp
   sim_patient_simulator_test.cpp
 )
+include(video.cmake)
+include(sim_render.cmake)
 target_link_libraries(lapsurgie_core_tests PRIVATE lapsurgie::core GTest::gtest_main)
 target_compile_definitions(lapsurgie_core_tests PRIVATE
   LAPSURGIE_SHIPPED_PROFILE_FILE="${LAPSURGIE_DEFAULT_PROFILE}"

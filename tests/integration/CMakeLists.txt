@@ -43,6 +43,11 @@ add_test(NAME integration.interop_cyclone_drives_console
          COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interop_check.py
                  ${lapsurgie_dds_programs} --domain 66 --config ${LAPSURGIE_DEFAULT_CONFIG})
 list(APPEND lapsurgie_dds_tests integration.interop_cyclone_drives_console)
+# The endoscope stream across a simulator crash and restart (issue 6).
+add_test(NAME integration.video_sim_restart
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/video_check.py
+                 ${lapsurgie_dds_programs} --domain 67)
+list(APPEND lapsurgie_dds_tests integration.video_sim_restart)
 # Real-time processes: each takes a core's worth of loop while it runs, so
 # at most two of them at a time on a 2-core machine (RESOURCE_LOCK would
 # serialise them all; PROCESSORS lets CTest -j plan for it).

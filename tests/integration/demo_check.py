@@ -126,7 +126,29 @@ def run_checked(console, extra, seconds, env, label):
     return None
 
 
+def check_video(report, label):
+    """The simulator's rendered endoscope reached the console: frames
+    decoded (headless) or on screen (window), each carrying its render stamp,
+    so glass-to-glass latency was measured on every one."""
+    video = report.get("video")
+    if not video:
+        fail(NAME, f"{label}: the report has no video section")
+    if video["presented"] < 20:
+        fail(NAME, f"{label}: only {video['presented']} video frames presented: {video}")
+    if video["unstamped"] != 0:
+        fail(NAME, f"{label}: {video['unstamped']} frames without a readable stamp strip")
+    g2g = video["glass_to_glass"]
+    if g2g["count"] != video["presented"] or not g2g["p50_ms"] > 0.0:
+        fail(NAME, f"{label}: glass-to-glass not measured on every frame: {g2g}, presented {video['presented']}")
+    kinds = [e["kind"] for e in video["events"]]
+    if "streaming" not in kinds:
+        fail(NAME, f"{label}: the video source never reported streaming: {kinds}")
+    print(f"{NAME}: {label}: video {video['presented']} frames ({video['presented_at']}), dropped "
+          f"{video['dropped']}, glass-to-glass p50 {g2g['p50_ms']:.1f} ms p99 {g2g['p99_ms']:.1f} ms")
+
+
 def check(report, label):
+    check_video(report, label)
     print(f"{NAME}: {label}: states {report['arms']['left']['states_visited']}, "
           f"{report['arms']['left']['published_commands']} + {report['arms']['right']['published_commands']} "
           f"commands, max |theta| {max(report['arms'][a]['max_abs_theta_rad'] for a in ('left', 'right')):.3f} rad")

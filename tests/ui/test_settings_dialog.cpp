@@ -1,12 +1,18 @@
 // The settings dialog: the file loader's rules are its rules (a bad value
 // keeps it open, names the key and the rule, marks and focuses the field),
 // a valid edit is accepted and everything untouched survives digit for digit.
+// The station's preferences (pedal keys, head-mounted display) round-trip
+// through QSettings.
+#include <QComboBox>
 #include <QDialogButtonBox>
 #include <QFile>
+#include <QGuiApplication>
 #include <QKeySequenceEdit>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QScreen>
+#include <QSettings>
 #include <QSpinBox>
 #include <QTabWidget>
 #include <QTemporaryDir>
@@ -36,6 +42,10 @@ void set_field(SettingsDialog& dialog, const QString& key, const QString& value)
     spin->setValue(value.toInt());
   } else if (auto* keys = qobject_cast<QKeySequenceEdit*>(widget)) {
     keys->setKeySequence(QKeySequence(value));
+  } else if (auto* combo = qobject_cast<QComboBox*>(widget)) {
+    const int index = combo->findData(value);
+    QVERIFY2(index >= 0, qPrintable(QStringLiteral("%1 has no choice '%2'").arg(key, value)));
+    combo->setCurrentIndex(index);
   } else {
     QFAIL(qPrintable(QStringLiteral("no setter for %1").arg(key)));
   }
@@ -65,7 +75,11 @@ class SettingsDialogTest : public QObject {
     for (const char* key : {"loop_rate_hz", "scale", "absolute_orientation", "limits.master_staleness_ms",
                             "limits.gripper_max_deg", "grasper.slow_period_s", "arms.left.profile",
                             "arms.right.rcm.z", "dds.domain_id", "dds.master_names.right", "dds.console_namespace",
-                            "preferences.warning_band_deg", "preferences.camera_key"}) {
+                            "video.enabled", "video.source", "video.eye_width", "video.eye_height", "video.fps",
+                            "video.address", "video.port", "video.left_device", "video.right_device",
+                            "video.device", "video.pipeline", "video.stall_timeout_ms", "video.restart_interval_ms",
+                            "preferences.warning_band_deg", "preferences.camera_key", "preferences.hmd_screen",
+                            "preferences.hmd_sbs_mode", "preferences.hud_disparity_px"}) {
       QWidget* widget = dialog.field(QLatin1String(key));
       QVERIFY2(widget != nullptr, key);
       QCOMPARE(widget->objectName(), QLatin1String(key));
@@ -106,6 +120,20 @@ class SettingsDialogTest : public QObject {
                                                    << "must be reachable" << "arms.left.rcm.z";
     QTest::newRow("warning band 95") << "preferences.warning_band_deg" << "95" << "preferences.warning_band_deg"
                                      << "degrees (got 95)" << "preferences.warning_band_deg";
+    QTest::newRow("video port 0") << "video.port" << "0" << "video.port" << "must be an integer in [1, 65535] (got 0)"
+                                  << "video.port";
+    QTest::newRow("odd eye width") << "video.eye_width" << "1281" << "video.eye_width"
+                                   << "must be an even integer in [64, 4096] (got 1281)" << "video.eye_width";
+    QTest::newRow("fps 0") << "video.fps" << "0" << "video.fps" << "must be a number in (0, 240] frames/s (got 0)"
+                           << "video.fps";
+    QTest::newRow("pipeline without appsink") << "video.pipeline" << "videotestsrc ! fakesink" << "video.pipeline"
+                                              << "appsink name=sink" << "video.pipeline";
+    QTest::newRow("restart interval 50") << "video.restart_interval_ms" << "50" << "video.restart_interval_ms"
+                                         << "must be a number in [100, 60000] ms (got 50)"
+                                         << "video.restart_interval_ms";
+    QTest::newRow("hud disparity 300") << "preferences.hud_disparity_px" << "300" << "preferences.hud_disparity_px"
+                                       << "must be an integer in 0–200 px (got 300)"
+                                       << "preferences.hud_disparity_px";
     QTest::newRow("two pedals one key") << "preferences.camera_key" << "F6" << "preferences.camera_key"
                                         << "'F6' is already preferences.clutch_key" << "preferences.camera_key";
   }
@@ -226,6 +254,218 @@ class SettingsDialogTest : public QObject {
     QCOMPARE(dialog.config().scale, 0.2);
   }
 
+  void the_video_source_offers_the_five_kinds() {
+    SettingsDialog dialog(shipped(), QStringLiteral("console.json"), {}, Preferences{});
+    auto* source = qobject_cast<QComboBox*>(dialog.field(QStringLiteral("video.source")));
+    QVERIFY(source != nullptr);
+    QStringList words;
+    for (int i = 0; i < source->count(); ++i) words << source->itemData(i).toString();
+    words.sort();
+    QCOMPARE(words, (QStringList{"rtp_h264", "simulator", "test_pattern", "v4l2_pair", "v4l2_side_by_side"}));
+    QCOMPARE(source->currentData().toString(), QStringLiteral("simulator"));
+  }
+
+  void two_cameras_on_one_device_are_refused_at_the_right_camera() {
+    SettingsDialog dialog(shipped(), QStringLiteral("console.json"), {}, Preferences{});
+    show_and_activate(dialog);
+    set_field(dialog, QStringLiteral("video.source"), QStringLiteral("v4l2_pair"));
+    set_field(dialog, QStringLiteral("video.right_device"), QStringLiteral("/dev/video0"));
+    click_ok(dialog);
+    QVERIFY(dialog.result() != QDialog::Accepted);
+    QVERIFY2(dialog.errorText().contains(QStringLiteral("key 'video.right_device': must differ from left_device")),
+             qPrintable(dialog.errorText()));
+    QWidget* field = dialog.field(QStringLiteral("video.right_device"));
+    QVERIFY(field->property("invalid").toBool());
+    QVERIFY(!dialog.field(QStringLiteral("video.source"))->property("invalid").toBool());
+    QTRY_VERIFY(field->hasFocus());
+  }
+
+  void a_video_change_is_saved_and_the_rest_of_the_document_kept() {
+    SettingsDialog dialog(shipped(), QStringLiteral("console.json"), {}, Preferences{});
+    QCOMPARE(qobject_cast<QLineEdit*>(dialog.field(QStringLiteral("video.fps")))->text(), QStringLiteral("60"));
+    set_field(dialog, QStringLiteral("video.fps"), QStringLiteral("30"));
+    click_ok(dialog);
+    QCOMPARE(dialog.result(), int(QDialog::Accepted));
+    QCOMPARE(dialog.config().video.source.fps, 30.0);
+    json expected = json::parse(shipped());
+    QVERIFY(expected.contains("video"));
+    expected["video"]["fps"] = 30;
+    QVERIFY(json::parse(dialog.configJson()) == expected);
+  }
+
+  // The user's older file has no "video" section: the loader's defaults are
+  // shown, nothing is written untouched, and a change writes only its key.
+  void a_document_without_video_shows_the_defaults_and_writes_only_changes() {
+    json older = json::parse(shipped());
+    older.erase("video");
+    {
+      SettingsDialog dialog(older.dump(2), QStringLiteral("console.json"), {}, Preferences{});
+      QCOMPARE(qobject_cast<QComboBox*>(dialog.field(QStringLiteral("video.source")))->currentData().toString(),
+               QStringLiteral("simulator"));
+      QCOMPARE(qobject_cast<QSpinBox*>(dialog.field(QStringLiteral("video.port")))->value(), 5600);
+      QCOMPARE(qobject_cast<QSpinBox*>(dialog.field(QStringLiteral("video.eye_width")))->value(), 1280);
+      QCOMPARE(qobject_cast<QLineEdit*>(dialog.field(QStringLiteral("video.stall_timeout_ms")))->text(),
+               QStringLiteral("250"));
+      QCOMPARE(qobject_cast<QLineEdit*>(dialog.field(QStringLiteral("video.pipeline")))->text(), QString());
+      click_ok(dialog);
+      QCOMPARE(dialog.result(), int(QDialog::Accepted));
+      QVERIFY(json::parse(dialog.configJson()) == older);
+    }
+    SettingsDialog dialog(older.dump(2), QStringLiteral("console.json"), {}, Preferences{});
+    set_field(dialog, QStringLiteral("video.port"), QStringLiteral("5602"));
+    click_ok(dialog);
+    QCOMPARE(dialog.result(), int(QDialog::Accepted));
+    QCOMPARE(dialog.config().video.source.port, 5602);
+    json expected = older;
+    expected["video"] = json{{"port", 5602}};
+    QVERIFY(json::parse(dialog.configJson()) == expected);
+  }
+
+  void an_unknown_source_word_is_shown_and_refused_until_chosen() {
+    json document = json::parse(shipped());
+    document["video"]["source"] = "webcam";
+    SettingsDialog dialog(document.dump(2), QStringLiteral("console.json"), {}, Preferences{});
+    QVERIFY2(dialog.errorText().contains(QStringLiteral("key 'video.source': must be one of")),
+             qPrintable(dialog.errorText()));
+    auto* source = qobject_cast<QComboBox*>(dialog.field(QStringLiteral("video.source")));
+    QCOMPARE(source->currentData().toString(), QStringLiteral("webcam"));
+    QVERIFY(source->property("invalid").toBool());
+    click_ok(dialog);
+    QVERIFY(dialog.result() != QDialog::Accepted);
+    set_field(dialog, QStringLiteral("video.source"), QStringLiteral("test_pattern"));
+    click_ok(dialog);
+    QCOMPARE(dialog.result(), int(QDialog::Accepted));
+    QCOMPARE(dialog.config().video.source.kind, lapsurgie::video::SourceKind::test_pattern);
+  }
+
+  void hmd_preferences_round_trip_through_qsettings() {
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    QSettings settings(dir.filePath(QStringLiteral("console.ini")), QSettings::IniFormat);
+    Preferences written;
+    written.hmd_screen = QStringLiteral("HDMI-1");
+    written.hmd_sbs_mode = lapsurgie::video::SbsMode::half;
+    written.hud_disparity_px = 12;
+    written.clutch_key = QKeySequence(Qt::Key_F9);
+    written.save(settings);
+    settings.sync();
+    QCOMPARE(settings.value(QStringLiteral("hmd/screen")).toString(), QStringLiteral("HDMI-1"));
+    QCOMPARE(settings.value(QStringLiteral("hmd/sbs_mode")).toString(), QStringLiteral("half"));
+    QCOMPARE(settings.value(QStringLiteral("hmd/hud_disparity_px")).toInt(), 12);
+
+    QSettings reopened(dir.filePath(QStringLiteral("console.ini")), QSettings::IniFormat);
+    QString warning;
+    const Preferences read = Preferences::load(reopened, &warning);
+    QVERIFY2(warning.isEmpty(), qPrintable(warning));
+    QCOMPARE(read.hmd_screen, QStringLiteral("HDMI-1"));
+    QCOMPARE(read.hmd_sbs_mode, lapsurgie::video::SbsMode::half);
+    QCOMPARE(read.hud_disparity_px, 12);
+    QCOMPARE(read.clutch_key, QKeySequence(Qt::Key_F9));
+
+    // Nothing stored: the defaults (primary screen, full SBS, 8 px), no warning.
+    QSettings empty(dir.filePath(QStringLiteral("empty.ini")), QSettings::IniFormat);
+    const Preferences defaults = Preferences::load(empty, &warning);
+    QVERIFY(warning.isEmpty());
+    QVERIFY(defaults.hmd_screen.isEmpty());
+    QCOMPARE(defaults.hmd_sbs_mode, lapsurgie::video::SbsMode::full);
+    QCOMPARE(defaults.hud_disparity_px, 8);
+  }
+
+  void bad_stored_hmd_preferences_are_ignored_with_the_reason_data() {
+    QTest::addColumn<QString>("setting");
+    QTest::addColumn<QString>("value");
+    QTest::addColumn<QString>("reason");
+    QTest::newRow("disparity 300") << "hmd/hud_disparity_px" << "300"
+                                   << "hmd/hud_disparity_px: must be an integer in 0–200 px (got 300)";
+    QTest::newRow("negative disparity") << "hmd/hud_disparity_px" << "-1"
+                                        << "hmd/hud_disparity_px: must be an integer in 0–200 px (got -1)";
+    QTest::newRow("disparity not a number") << "hmd/hud_disparity_px" << "deep"
+                                            << "hmd/hud_disparity_px: must be an integer in 0–200 px (got 'deep')";
+    QTest::newRow("unknown mode") << "hmd/sbs_mode" << "quarter"
+                                  << "hmd/sbs_mode: must be \"full\" or \"half\" (got \"quarter\")";
+  }
+
+  void bad_stored_hmd_preferences_are_ignored_with_the_reason() {
+    QFETCH(QString, setting);
+    QFETCH(QString, value);
+    QFETCH(QString, reason);
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    QSettings settings(dir.filePath(QStringLiteral("console.ini")), QSettings::IniFormat);
+    settings.setValue(QStringLiteral("hmd/screen"), QStringLiteral("HDMI-1"));
+    settings.setValue(setting, value);
+    QString warning;
+    const Preferences read = Preferences::load(settings, &warning);
+    QVERIFY2(warning.contains(reason), qPrintable(warning));
+    QVERIFY(warning.contains(QStringLiteral("stored preferences ignored")));
+    QVERIFY(read.hmd_screen.isEmpty());  // all defaults, as for the other preferences
+    QCOMPARE(read.hud_disparity_px, 8);
+    QCOMPARE(read.hmd_sbs_mode, lapsurgie::video::SbsMode::full);
+
+    Preferences bad;
+    bad.hud_disparity_px = 201;
+    QCOMPARE(bad.validate().value_or(QString()),
+             QStringLiteral("hmd/hud_disparity_px: must be an integer in 0–200 px (got 201)"));
+  }
+
+  void the_hmd_group_lists_the_screens_and_its_choices_reach_the_preferences() {
+    Preferences saved;
+    saved.hmd_screen = QStringLiteral("HDMI-9");  // the HMD of another day, unplugged now
+    SettingsDialog dialog(shipped(), QStringLiteral("console.json"), {}, saved);
+    auto* screens = qobject_cast<QComboBox*>(dialog.field(QStringLiteral("preferences.hmd_screen")));
+    QVERIFY(screens != nullptr);
+    QCOMPARE(screens->itemData(0).toString(), QString());
+    QCOMPARE(screens->currentText(), QStringLiteral("HDMI-9 (not connected)"));
+    QCOMPARE(screens->currentData().toString(), QStringLiteral("HDMI-9"));
+
+    // Every connected screen is listed with its size: the offscreen platform's
+    // one is the primary and has no name (so it is the "Primary screen" entry).
+    for (QScreen* screen : QGuiApplication::screens()) {
+      const QSize pixels = screen->size() * screen->devicePixelRatio();
+      const QString size = QStringLiteral("%1×%2").arg(pixels.width()).arg(pixels.height());
+      const int index = screen->name().isEmpty() ? 0 : screens->findData(screen->name());
+      QVERIFY2(index >= 0, qPrintable(screen->name()));
+      QVERIFY2(screens->itemText(index).contains(size), qPrintable(screens->itemText(index)));
+      if (!screen->name().isEmpty()) {
+        QVERIFY(screens->itemText(index).startsWith(QStringLiteral("%1 — ").arg(screen->name())));
+      }
+    }
+    QScreen* offscreen = QGuiApplication::primaryScreen();
+    QVERIFY(offscreen != nullptr);
+    const int primary_index = offscreen->name().isEmpty() ? 0 : screens->findData(offscreen->name());
+    QVERIFY(screens->itemText(0).startsWith(QStringLiteral("Primary screen (")));
+
+    auto* mode = qobject_cast<QComboBox*>(dialog.field(QStringLiteral("preferences.hmd_sbs_mode")));
+    QVERIFY(mode != nullptr);
+    QCOMPARE(mode->count(), 2);
+    QCOMPARE(mode->currentText(), QStringLiteral("Full side-by-side"));
+    auto* explanation = dialog.findChild<QLabel*>(QStringLiteral("explanation.preferences.hmd_sbs_mode"));
+    QVERIFY(explanation != nullptr);
+    QVERIFY(explanation->text().contains(QStringLiteral("Half:")));
+    QCOMPARE(qobject_cast<QSpinBox*>(dialog.field(QStringLiteral("preferences.hud_disparity_px")))->value(), 8);
+
+    screens->setCurrentIndex(primary_index);
+    set_field(dialog, QStringLiteral("preferences.hmd_sbs_mode"), QStringLiteral("half"));
+    set_field(dialog, QStringLiteral("preferences.hud_disparity_px"), QStringLiteral("14"));
+    click_ok(dialog);
+    QCOMPARE(dialog.result(), int(QDialog::Accepted));
+    QCOMPARE(dialog.preferences().hmd_screen, offscreen->name());
+    QCOMPARE(dialog.preferences().hmd_sbs_mode, lapsurgie::video::SbsMode::half);
+    QCOMPARE(dialog.preferences().hud_disparity_px, 14);
+    QVERIFY(json::parse(dialog.configJson()) == json::parse(shipped()));  // preferences are not the file
+  }
+
+  void an_unplugged_hmd_stays_chosen_when_untouched() {
+    Preferences saved;
+    saved.hmd_screen = QStringLiteral("HDMI-9");
+    SettingsDialog dialog(shipped(), QStringLiteral("console.json"), {}, saved);
+    click_ok(dialog);
+    QCOMPARE(dialog.result(), int(QDialog::Accepted));
+    QCOMPARE(dialog.preferences().hmd_screen, QStringLiteral("HDMI-9"));
+    SettingsDialog primary(shipped(), QStringLiteral("console.json"), {}, Preferences{});
+    QCOMPARE(qobject_cast<QComboBox*>(primary.field(QStringLiteral("preferences.hmd_screen")))->currentIndex(), 0);
+  }
+
   void save_round_trips_and_refuses_an_unwritable_path() {
     QTemporaryDir dir;
     QVERIFY(dir.isValid());
@@ -260,6 +500,12 @@ class SettingsDialogTest : public QObject {
     show_and_activate(dialog);
     const QString dir = lapsurgie::gui_test::artifacts_dir();
     QVERIFY(dialog.grab().save(dir + QStringLiteral("/settings_dialog.png")));
+    auto* tabs = dialog.findChild<QTabWidget*>();
+    for (int i = 0; i < tabs->count(); ++i) {
+      if (tabs->tabText(i) != QLatin1String("Video") && tabs->tabText(i) != QLatin1String("Console")) continue;
+      tabs->setCurrentIndex(i);
+      QVERIFY(dialog.grab().save(dir + QStringLiteral("/settings_dialog_%1.png").arg(tabs->tabText(i).toLower())));
+    }
     set_field(dialog, QStringLiteral("limits.master_staleness_ms"), QStringLiteral("300"));
     click_ok(dialog);
     QVERIFY(dialog.grab().save(dir + QStringLiteral("/settings_dialog_refusal.png")));

@@ -75,19 +75,35 @@ QDockWidget* MainWindow::dock_panel(QWidget* panel, const QString& title,
   return dock;
 }
 
+QSplitter* MainWindow::centre_splitter() {
+  if (centre_splitter_) return centre_splitter_;
+  centre_splitter_ = new QSplitter(Qt::Vertical, centralWidget());
+  centre_splitter_->setObjectName(QStringLiteral("centreSplitter"));
+  auto* centre_layout = static_cast<QVBoxLayout*>(centralWidget()->layout());
+  centre_layout->insertWidget(1, centre_splitter_, 1);
+  centre_layout->removeItem(centre_layout->itemAt(2));  // the stretch: the splitter takes the room
+  return centre_splitter_;
+}
+
+void MainWindow::attach_video(QWidget* preview) {
+  if (video_preview_) return;
+  video_preview_ = preview;
+  // The surgeon's image first, over the arms and the plots.
+  constexpr int kPreviewMinimumHeight = 280;  // both eyes ~200 px high at the default width, plus its figures
+  preview->setMinimumHeight(kPreviewMinimumHeight);
+  centre_splitter()->insertWidget(0, preview);
+  centre_splitter()->setStretchFactor(0, 3);
+}
+
 void MainWindow::attach_console(ConsolePanels& panels) {
   if (console_panels_) return;
   console_panels_ = &panels;
   // The centre is what the operator looks at: the arms, large, over the plots.
-  auto* splitter = new QSplitter(Qt::Vertical, centralWidget());
-  splitter->setObjectName(QStringLiteral("centreSplitter"));
+  QSplitter* splitter = centre_splitter();
   splitter->addWidget(panels.arms());
   splitter->addWidget(panels.plots());
-  splitter->setStretchFactor(0, 2);
-  splitter->setStretchFactor(1, 3);
-  auto* centre_layout = static_cast<QVBoxLayout*>(centralWidget()->layout());
-  centre_layout->insertWidget(1, splitter, 1);
-  centre_layout->removeItem(centre_layout->itemAt(2));  // the stretch: the splitter takes the room
+  splitter->setStretchFactor(splitter->indexOf(panels.arms()), 2);
+  splitter->setStretchFactor(splitter->indexOf(panels.plots()), 3);
 
   QDockWidget* instrument = findChild<QDockWidget*>(QStringLiteral("instrumentDock"));
   QDockWidget* controls = dock_panel(scrollable(panels.controls()), tr("Controls"), QStringLiteral("controlsDock"),

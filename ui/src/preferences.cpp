@@ -5,7 +5,10 @@
 #include <QStandardPaths>
 #include <array>
 #include <cmath>
+#include <string_view>
 #include <utility>
+
+#include "lapsurgie/video/sbs_layout.hpp"
 
 namespace lapsurgie::ui {
 namespace {
@@ -46,6 +49,12 @@ std::optional<QString> Preferences::validate() const {
       }
     }
   }
+  if (hud_disparity_px < kMinHudDisparityPx || hud_disparity_px > kMaxHudDisparityPx) {
+    return QStringLiteral("hmd/hud_disparity_px: must be an integer in %1–%2 px (got %3)")
+        .arg(kMinHudDisparityPx)
+        .arg(kMaxHudDisparityPx)
+        .arg(hud_disparity_px);
+  }
   return std::nullopt;
 }
 
@@ -60,7 +69,35 @@ Preferences Preferences::load(QSettings& settings, QString* warning) {
   stored.clutch_key = key("pedals/clutch_key", defaults.clutch_key);
   stored.operator_present_key = key("pedals/operator_present_key", defaults.operator_present_key);
   stored.camera_key = key("pedals/camera_key", defaults.camera_key);
-  if (auto problem = stored.validate()) {
+  stored.hmd_screen = settings.value(QStringLiteral("hmd/screen"), defaults.hmd_screen).toString();
+
+  // A word or a number that does not read is refused like a value out of its
+  // range: never quietly replaced by a default that looks like a choice.
+  std::optional<QString> problem;
+  const QVariant mode = settings.value(QStringLiteral("hmd/sbs_mode"));
+  if (mode.isValid()) {
+    const auto parsed = video::sbs_mode_from_string(mode.toString().toStdString());
+    if (parsed) {
+      stored.hmd_sbs_mode = *parsed;
+    } else {
+      problem = QStringLiteral("hmd/sbs_mode: must be \"full\" or \"half\" (got \"%1\")").arg(mode.toString());
+    }
+  }
+  const QVariant disparity = settings.value(QStringLiteral("hmd/hud_disparity_px"));
+  if (disparity.isValid()) {
+    bool ok = false;
+    const int value = disparity.toInt(&ok);
+    if (ok) {
+      stored.hud_disparity_px = value;
+    } else if (!problem) {
+      problem = QStringLiteral("hmd/hud_disparity_px: must be an integer in %1–%2 px (got '%3')")
+                    .arg(kMinHudDisparityPx)
+                    .arg(kMaxHudDisparityPx)
+                    .arg(disparity.toString());
+    }
+  }
+  if (!problem) problem = stored.validate();
+  if (problem) {
     if (warning) *warning = QStringLiteral("%1: stored preferences ignored: %2").arg(settings.fileName(), *problem);
     return defaults;
   }
@@ -73,6 +110,11 @@ void Preferences::save(QSettings& settings) const {
   settings.setValue(QStringLiteral("pedals/operator_present_key"),
                     operator_present_key.toString(QKeySequence::PortableText));
   settings.setValue(QStringLiteral("pedals/camera_key"), camera_key.toString(QKeySequence::PortableText));
+  settings.setValue(QStringLiteral("hmd/screen"), hmd_screen);
+  const std::string_view mode = video::to_string(hmd_sbs_mode);
+  settings.setValue(QStringLiteral("hmd/sbs_mode"),
+                    QString::fromUtf8(mode.data(), static_cast<qsizetype>(mode.size())));
+  settings.setValue(QStringLiteral("hmd/hud_disparity_px"), hud_disparity_px);
 }
 
 QString user_config_path() {

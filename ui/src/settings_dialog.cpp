@@ -27,11 +27,14 @@ using detail::Document;
 
 // Preferences::validate() names QSettings keys; the dialog names its fields.
 QString with_field_names(QString message) {
-  const std::array<std::pair<QLatin1String, QLatin1String>, 4> names{{
+  const std::array<std::pair<QLatin1String, QLatin1String>, 7> names{{
       {QLatin1String("plots/warning_band_deg"), QLatin1String("preferences.warning_band_deg")},
       {QLatin1String("pedals/clutch_key"), QLatin1String("preferences.clutch_key")},
       {QLatin1String("pedals/operator_present_key"), QLatin1String("preferences.operator_present_key")},
       {QLatin1String("pedals/camera_key"), QLatin1String("preferences.camera_key")},
+      {QLatin1String("hmd/screen"), QLatin1String("preferences.hmd_screen")},
+      {QLatin1String("hmd/sbs_mode"), QLatin1String("preferences.hmd_sbs_mode")},
+      {QLatin1String("hmd/hud_disparity_px"), QLatin1String("preferences.hud_disparity_px")},
   }};
   for (const auto& [setting, field] : names) {
     const QString leading = setting + QLatin1String(": ");
@@ -86,8 +89,9 @@ SettingsDialog::SettingsDialog(std::string config_json, QString source, std::fil
     }
   }
 
-  auto* note = new QLabel(tr("Loop rate, limits, grasper, DDS and arm settings take effect when the session "
-                             "restarts. Scale and orientation mode can also be changed live in Controls."),
+  auto* note = new QLabel(tr("Loop rate, limits, grasper, DDS, arm and video source settings take effect when the "
+                             "console starts again. Scale and orientation mode can also be changed live in Controls; "
+                             "the console preferences (head-mounted display included) apply at once."),
                           this);
   note->setObjectName(QStringLiteral("settingsRestartNote"));
   note->setWordWrap(true);
@@ -147,7 +151,15 @@ QWidget* SettingsDialog::build_tab(const QString& title) {
       auto* label = new QLabel(form_label(spec), page);
       label->setBuddy(field->widget());
       label->setToolTip(field->widget()->toolTip());
-      form_for(spec.section)->addRow(label, field->widget());
+      QFormLayout* form = form_for(spec.section);
+      form->addRow(label, field->widget());
+      if (!spec.explanation.isEmpty()) {
+        auto* explanation = new QLabel(spec.explanation, page);
+        explanation->setObjectName(QStringLiteral("explanation.") + spec.key);
+        explanation->setWordWrap(true);
+        explanation->setTextFormat(Qt::PlainText);
+        form->addRow(QString(), explanation);
+      }
       fields_.push_back(std::move(field));
     }
   };

@@ -1,6 +1,10 @@
 // The settings dialog's field table: the keys of resources/config/README.md,
 // in the file's units, with the README's rules as hints (the parser decides).
 #include <array>
+#include <string_view>
+
+#include "lapsurgie/video/sbs_layout.hpp"
+#include "lapsurgie/video/video_config.hpp"
 
 #include "settings_fields.hpp"
 
@@ -12,6 +16,7 @@ const QString kLimits = QStringLiteral("Limits");
 const QString kGrasper = QStringLiteral("Grasper");
 const QString kArms = QStringLiteral("Arms");
 const QString kDds = QStringLiteral("DDS");
+const QString kVideo = QStringLiteral("Video");
 const QString kConsole = QStringLiteral("Console");
 
 // "limits.master_staleness_ms" → "/limits/master_staleness_ms".
@@ -21,12 +26,12 @@ std::string pointer_of(const QString& dotted_key) {
 
 FieldSpec file_field(const QString& key, const QString& tab, const QString& label, const QString& unit,
                      const QString& rule, FieldKind kind = FieldKind::number, const QString& section = {}) {
-  return FieldSpec{key, tab, section, label, unit, rule, kind, pointer_of(key), {}};
+  return FieldSpec{key, tab, section, label, unit, rule, kind, pointer_of(key), {}, {}, {}};
 }
 
 FieldSpec dds_field(const QString& key, const QString& label, const QString& rule, FieldKind kind,
                     const QString& fallback) {
-  return FieldSpec{key, kDds, {}, label, {}, rule, kind, pointer_of(key), fallback};
+  return FieldSpec{key, kDds, {}, label, {}, rule, kind, pointer_of(key), fallback, {}, {}};
 }
 
 void add_arm_fields(std::vector<FieldSpec>& specs, const QString& arm) {
@@ -44,6 +49,80 @@ void add_arm_fields(std::vector<FieldSpec>& specs, const QString& arm) {
     spec.pointer = "/arms/" + arm.toStdString() + "/rcm/" + std::to_string(i);
     specs.push_back(spec);
   }
+}
+
+QString word_of(std::string_view word) {
+  return QString::fromUtf8(word.data(), static_cast<qsizetype>(word.size()));
+}
+
+QString source_label(video::SourceKind kind) {
+  switch (kind) {
+    case video::SourceKind::test_pattern: return QStringLiteral("Test pattern");
+    case video::SourceKind::v4l2_pair: return QStringLiteral("Two V4L2 cameras");
+    case video::SourceKind::v4l2_side_by_side: return QStringLiteral("One V4L2 capture, both eyes side by side");
+    case video::SourceKind::rtp_h264: return QStringLiteral("RTP/H.264 over UDP (patient side)");
+    case video::SourceKind::simulator: return QStringLiteral("Simulator (lapsurgie-sim's stream)");
+  }
+  return word_of(video::to_string(kind));
+}
+
+// The optional "video" section. Its fallbacks are the loader's defaults, so
+// an older file without the section shows what the console will use; as for
+// dds.*, only a key the operator changes is written (the section is created
+// then, holding just that key): untouched keys stay absent or keep their
+// digits, and a later change of a default still reaches them.
+void add_video_fields(std::vector<FieldSpec>& specs) {
+  const video::VideoSourceConfig defaults;
+  auto add = [&specs](const QString& key, const QString& section, const QString& label, const QString& unit,
+                      const QString& rule, FieldKind kind, const QString& fallback) {
+    specs.push_back(FieldSpec{key, kVideo, section, label, unit, rule, kind, pointer_of(key), fallback, {}, {}});
+    return &specs.back();
+  };
+  const QString stream = QStringLiteral("Stream");
+  add(QStringLiteral("video.enabled"), stream, QStringLiteral("Show video (open the source)"), {},
+      QStringLiteral("false: no video, no source opened"), FieldKind::boolean,
+      video::VideoConfig{}.enabled ? QStringLiteral("true") : QStringLiteral("false"));
+  FieldSpec* source = add(QStringLiteral("video.source"), stream, QStringLiteral("Source"), {},
+                          QStringLiteral("one of the five kinds"), FieldKind::choice, word_of(to_string(defaults.kind)));
+  for (const auto kind : {video::SourceKind::simulator, video::SourceKind::rtp_h264, video::SourceKind::v4l2_pair,
+                          video::SourceKind::v4l2_side_by_side, video::SourceKind::test_pattern}) {
+    source->choices.push_back(Choice{word_of(to_string(kind)), source_label(kind)});
+  }
+  add(QStringLiteral("video.eye_width"), stream, QStringLiteral("Eye width"), QStringLiteral("px"),
+      QStringLiteral("even, [64, 4096]"), FieldKind::integer, QString::number(defaults.eye_width));
+  add(QStringLiteral("video.eye_height"), stream, QStringLiteral("Eye height"), QStringLiteral("px"),
+      QStringLiteral("even, [64, 4096]"), FieldKind::integer, QString::number(defaults.eye_height));
+  add(QStringLiteral("video.fps"), stream, QStringLiteral("Frame rate"), QStringLiteral("frames/s"),
+      QStringLiteral("(0, 240]"), FieldKind::number, QString::number(defaults.fps));
+
+  const QString network = QStringLiteral("Network (RTP/H.264, simulator)");
+  add(QStringLiteral("video.address"), network, QStringLiteral("Receive on address"), {},
+      QStringLiteral("non-empty: an address of this computer, or a multicast group"), FieldKind::text,
+      QString::fromStdString(defaults.address));
+  add(QStringLiteral("video.port"), network, QStringLiteral("UDP port"), {}, QStringLiteral("integer in [1, 65535]"),
+      FieldKind::integer, QString::number(defaults.port));
+
+  const QString cameras = QStringLiteral("Cameras (V4L2)");
+  add(QStringLiteral("video.left_device"), cameras, QStringLiteral("Left camera (two cameras)"), {},
+      QStringLiteral("non-empty; differs from the right camera"), FieldKind::text,
+      QString::fromStdString(defaults.left_device));
+  add(QStringLiteral("video.right_device"), cameras, QStringLiteral("Right camera (two cameras)"), {},
+      QStringLiteral("non-empty; differs from the left camera"), FieldKind::text,
+      QString::fromStdString(defaults.right_device));
+  add(QStringLiteral("video.device"), cameras, QStringLiteral("Side-by-side capture device"), {},
+      QStringLiteral("non-empty"), FieldKind::text, QString::fromStdString(defaults.device));
+
+  const QString advanced = QStringLiteral("Pipeline and recovery");
+  add(QStringLiteral("video.pipeline"), advanced, QStringLiteral("GStreamer pipeline"), {},
+      QStringLiteral("empty = the source's default; else ends in 'appsink name=sink' or has appsinks "
+                     "'left' and 'right'"),
+      FieldKind::text, QString::fromStdString(defaults.pipeline));
+  add(QStringLiteral("video.stall_timeout_ms"), advanced, QStringLiteral("Stalled after"), QStringLiteral("ms"),
+      QStringLiteral("[10, 10000], longer than one frame"), FieldKind::number,
+      QString::number(1e3 * defaults.stall_timeout));
+  add(QStringLiteral("video.restart_interval_ms"), advanced, QStringLiteral("Restart a lost source every"),
+      QStringLiteral("ms"), QStringLiteral("[100, 60000]"), FieldKind::number,
+      QString::number(1e3 * defaults.restart_interval));
 }
 
 std::vector<FieldSpec> make_config_specs() {
@@ -102,12 +181,42 @@ std::vector<FieldSpec> make_config_specs() {
                             ros_token, FieldKind::text, QStringLiteral("MTMR")));
   specs.push_back(dds_field(QStringLiteral("dds.console_namespace"), QStringLiteral("Pedal namespace (dVRK)"),
                             ros_namespace, FieldKind::text, QStringLiteral("/console")));
+  add_video_fields(specs);
   return specs;
 }
 
 FieldSpec preference(const QString& key, const QString& label, const QString& unit, const QString& rule,
-                     FieldKind kind) {
-  return FieldSpec{key, kConsole, {}, label, unit, rule, kind, {}, {}};
+                     FieldKind kind, const QString& section = {}) {
+  return FieldSpec{key, kConsole, section, label, unit, rule, kind, {}, {}, {}, {}};
+}
+
+std::vector<FieldSpec> make_preference_specs() {
+  std::vector<FieldSpec> specs{
+      preference(QStringLiteral("preferences.warning_band_deg"), QStringLiteral("Warning band |θ|"),
+                 QStringLiteral("deg"), QStringLiteral("1–89"), FieldKind::number),
+      preference(QStringLiteral("preferences.clutch_key"), QStringLiteral("Clutch pedal key"), {},
+                 QStringLiteral("one key, no modifiers, not shared"), FieldKind::key),
+      preference(QStringLiteral("preferences.operator_present_key"), QStringLiteral("Operator-present pedal key"), {},
+                 QStringLiteral("one key, no modifiers, not shared"), FieldKind::key),
+      preference(QStringLiteral("preferences.camera_key"), QStringLiteral("Camera pedal key"), {},
+                 QStringLiteral("one key, no modifiers, not shared"), FieldKind::key),
+  };
+  // The station's head-mounted display: applied at once, like the warning band.
+  const QString hmd = QStringLiteral("Head-mounted display");
+  specs.push_back(preference(QStringLiteral("preferences.hmd_screen"), QStringLiteral("Screen"), {},
+                             QStringLiteral("a screen by name; the primary screen when empty"), FieldKind::screen,
+                             hmd));
+  FieldSpec mode = preference(QStringLiteral("preferences.hmd_sbs_mode"), QStringLiteral("Side-by-side mode"), {},
+                              QStringLiteral("as the display takes it"), FieldKind::choice, hmd);
+  mode.choices = {Choice{word_of(to_string(video::SbsMode::full)), QStringLiteral("Full side-by-side")},
+                  Choice{word_of(to_string(video::SbsMode::half)), QStringLiteral("Half side-by-side")}};
+  mode.explanation = QStringLiteral("Full: both eyes at full width (3840×1080). Half: both squeezed into one "
+                                    "1920×1080 frame, which the display stretches back.");
+  specs.push_back(mode);
+  specs.push_back(preference(QStringLiteral("preferences.hud_disparity_px"), QStringLiteral("HUD disparity"),
+                             QStringLiteral("px"), QStringLiteral("0–200; 0 puts the HUD at the screen's depth"),
+                             FieldKind::integer, hmd));
+  return specs;
 }
 
 }  // namespace
@@ -118,16 +227,7 @@ const std::vector<FieldSpec>& config_field_specs() {
 }
 
 const std::vector<FieldSpec>& preference_field_specs() {
-  static const std::vector<FieldSpec> specs{
-      preference(QStringLiteral("preferences.warning_band_deg"), QStringLiteral("Warning band |θ|"),
-                 QStringLiteral("deg"), QStringLiteral("1–89"), FieldKind::number),
-      preference(QStringLiteral("preferences.clutch_key"), QStringLiteral("Clutch pedal key"), {},
-                 QStringLiteral("one key, no modifiers, not shared"), FieldKind::key),
-      preference(QStringLiteral("preferences.operator_present_key"), QStringLiteral("Operator-present pedal key"), {},
-                 QStringLiteral("one key, no modifiers, not shared"), FieldKind::key),
-      preference(QStringLiteral("preferences.camera_key"), QStringLiteral("Camera pedal key"), {},
-                 QStringLiteral("one key, no modifiers, not shared"), FieldKind::key),
-  };
+  static const std::vector<FieldSpec> specs = make_preference_specs();
   return specs;
 }
 
@@ -146,7 +246,7 @@ const std::vector<ReadOnlySpec>& read_only_specs() {
 }
 
 const std::vector<QString>& tab_titles() {
-  static const std::vector<QString> titles{kTeleoperation, kLimits, kGrasper, kArms, kDds, kConsole};
+  static const std::vector<QString> titles{kTeleoperation, kLimits, kGrasper, kArms, kDds, kVideo, kConsole};
   return titles;
 }
 

@@ -1,12 +1,18 @@
 #include "settings_fields.hpp"
 
 #include <QCheckBox>
+#include <QComboBox>
+#include <QGuiApplication>
 #include <QKeySequenceEdit>
 #include <QLineEdit>
 #include <QLocale>
+#include <QScreen>
 #include <QSpinBox>
 #include <cmath>
+#include <string_view>
 #include <utility>
+
+#include "lapsurgie/video/sbs_layout.hpp"
 
 namespace lapsurgie::ui::detail {
 namespace {
@@ -66,6 +72,9 @@ QWidget* make_widget(FieldKind kind, QWidget* parent) {
       return new QCheckBox(parent);
     case FieldKind::key:
       return new QKeySequenceEdit(parent);
+    case FieldKind::choice:
+    case FieldKind::screen:
+      return new QComboBox(parent);
     case FieldKind::number:
     case FieldKind::text:
       break;
@@ -73,7 +82,33 @@ QWidget* make_widget(FieldKind kind, QWidget* parent) {
   return new QLineEdit(parent);
 }
 
+// "HDMI-1 — 3840×1080" in physical pixels, what the display's own
+// specification states; "800×600" for a screen without a name (offscreen).
+QString describe_screen(const QScreen& screen) {
+  const QSize pixels = screen.size() * screen.devicePixelRatio();
+  const QString size = QStringLiteral("%1×%2").arg(pixels.width()).arg(pixels.height());
+  return screen.name().isEmpty() ? size : QStringLiteral("%1 — %2").arg(screen.name(), size);
+}
+
 }  // namespace
+
+void fill_screen_choices(QComboBox& combo, const QString& selected, const QScreen* leaving) {
+  const QSignalBlocker quiet(combo);
+  combo.clear();
+  const QScreen* primary = QGuiApplication::primaryScreen();
+  combo.addItem(primary != nullptr && primary != leaving
+                    ? QObject::tr("Primary screen (%1)").arg(describe_screen(*primary))
+                    : QObject::tr("Primary screen"),
+                QString());
+  bool connected = selected.isEmpty();
+  for (const QScreen* screen : QGuiApplication::screens()) {
+    if (screen == leaving || screen->name().isEmpty()) continue;  // only a name can be saved
+    combo.addItem(describe_screen(*screen), screen->name());
+    connected = connected || screen->name() == selected;
+  }
+  if (!connected) combo.addItem(QObject::tr("%1 (not connected)").arg(selected), selected);
+  combo.setCurrentIndex(combo.findData(selected));
+}
 
 QString compact_text(const Document& value) {
   return QString::fromStdString(value.dump()).replace(QLatin1Char(','), QStringLiteral(", "));
@@ -84,6 +119,20 @@ Field::Field(FieldSpec spec, QWidget* parent) : spec_(std::move(spec)), widget_(
   const QString unit = spec_.unit.isEmpty() ? QString() : QLatin1Char(' ') + spec_.unit;
   widget_->setToolTip(QStringLiteral("%1: %2%3").arg(spec_.key, spec_.rule, unit));
   if (auto* line = qobject_cast<QLineEdit*>(widget_)) line->setPlaceholderText(spec_.rule);
+  if (spec_.kind == FieldKind::choice) {
+    auto* combo = static_cast<QComboBox*>(widget_);
+    for (const Choice& choice : spec_.choices) combo->addItem(choice.label, choice.word);
+  }
+  if (spec_.kind == FieldKind::screen) {
+    // An HMD plugged in (or out) while the dialog is open appears at once;
+    // the choice stays the one shown.
+    auto* combo = static_cast<QComboBox*>(widget_);
+    auto refill = [combo](const QScreen* leaving) {
+      fill_screen_choices(*combo, combo->currentData().toString(), leaving);
+    };
+    QObject::connect(qGuiApp, &QGuiApplication::screenAdded, combo, [refill](QScreen*) { refill(nullptr); });
+    QObject::connect(qGuiApp, &QGuiApplication::screenRemoved, combo, refill);
+  }
 }
 
 QString Field::current_text() const {
@@ -94,6 +143,9 @@ QString Field::current_text() const {
       return static_cast<QCheckBox*>(widget_)->isChecked() ? QStringLiteral("true") : QStringLiteral("false");
     case FieldKind::key:
       return static_cast<QKeySequenceEdit*>(widget_)->keySequence().toString(QKeySequence::PortableText);
+    case FieldKind::choice:
+    case FieldKind::screen:
+      return static_cast<QComboBox*>(widget_)->currentData().toString();
     case FieldKind::number:
     case FieldKind::text:
       break;
@@ -111,6 +163,17 @@ void Field::set_text(const QString& text) {
       break;
     case FieldKind::key:
       static_cast<QKeySequenceEdit*>(widget_)->setKeySequence(QKeySequence(text, QKeySequence::PortableText));
+      break;
+    case FieldKind::choice: {
+      // A word the list does not know is shown as written; untouched, it
+      // stays and the parser refuses it.
+      auto* combo = static_cast<QComboBox*>(widget_);
+      if (combo->findData(text) < 0) combo->addItem(QObject::tr("%1 (not a known value)").arg(text), text);
+      combo->setCurrentIndex(combo->findData(text));
+      break;
+    }
+    case FieldKind::screen:
+      fill_screen_choices(*static_cast<QComboBox*>(widget_), text);
       break;
     case FieldKind::number:
     case FieldKind::text:
@@ -137,7 +200,7 @@ void Field::show_value(const Document& document) {
     set_text(format_number(number_locale(widget_), node->get<double>()));
   } else if (spec_.kind == FieldKind::integer && node->is_number()) {
     set_text(QString::number(std::lround(node->get<double>())));
-  } else if (spec_.kind == FieldKind::text && node->is_string()) {
+  } else if ((spec_.kind == FieldKind::text || spec_.kind == FieldKind::choice) && node->is_string()) {
     set_text(QString::fromStdString(node->get<std::string>()));
   } else {
     // A value of the wrong type is shown as written; untouched, it stays and the parser refuses it.
@@ -155,6 +218,13 @@ void Field::show_preference(const Preferences& preferences) {
     set_text(preferences.operator_present_key.toString(QKeySequence::PortableText));
   } else if (key == QLatin1String("preferences.camera_key")) {
     set_text(preferences.camera_key.toString(QKeySequence::PortableText));
+  } else if (key == QLatin1String("preferences.hmd_screen")) {
+    set_text(preferences.hmd_screen);
+  } else if (key == QLatin1String("preferences.hmd_sbs_mode")) {
+    const std::string_view mode = video::to_string(preferences.hmd_sbs_mode);
+    set_text(QString::fromUtf8(mode.data(), static_cast<qsizetype>(mode.size())));
+  } else if (key == QLatin1String("preferences.hud_disparity_px")) {
+    set_text(QString::number(preferences.hud_disparity_px));
   }
 }
 
@@ -182,7 +252,9 @@ std::optional<QString> Field::write_value(Document& document) const {
         document[where] = static_cast<QCheckBox*>(widget_)->isChecked();
         break;
       case FieldKind::text:
+      case FieldKind::choice:
       case FieldKind::key:
+      case FieldKind::screen:
         document[where] = text.toStdString();
         break;
     }
@@ -198,6 +270,20 @@ std::optional<QString> Field::write_preference(Preferences& preferences) const {
     const std::optional<double> value = parsed_number();
     if (!value) return QStringLiteral("key '%1': not a number (got '%2')").arg(key, current_text());
     preferences.warning_band_deg = *value;
+    return std::nullopt;
+  }
+  if (key == QLatin1String("preferences.hmd_screen")) {
+    preferences.hmd_screen = current_text();
+    return std::nullopt;
+  }
+  if (key == QLatin1String("preferences.hmd_sbs_mode")) {
+    const auto mode = video::sbs_mode_from_string(current_text().toStdString());
+    if (!mode) return QStringLiteral("key '%1': must be \"full\" or \"half\" (got '%2')").arg(key, current_text());
+    preferences.hmd_sbs_mode = *mode;
+    return std::nullopt;
+  }
+  if (key == QLatin1String("preferences.hud_disparity_px")) {
+    preferences.hud_disparity_px = static_cast<QSpinBox*>(widget_)->value();
     return std::nullopt;
   }
   const QKeySequence sequence = static_cast<QKeySequenceEdit*>(widget_)->keySequence();

@@ -13,6 +13,8 @@
 
 #include "lapsurgie/ui/preferences.hpp"
 
+class QComboBox;
+class QScreen;
 class QWidget;
 
 namespace lapsurgie::ui::detail {
@@ -26,6 +28,14 @@ enum class FieldKind {
   boolean,  ///< QCheckBox
   text,     ///< QLineEdit
   key,      ///< QKeySequenceEdit (preferences only)
+  choice,   ///< QComboBox of FieldSpec::choices; the value is the word, a JSON string
+  screen,   ///< QComboBox of the connected screens by QScreen::name() (preferences only)
+};
+
+/// One entry of a choice: the word written (file or QSettings) and what the operator reads.
+struct Choice {
+  QString word;
+  QString label;
 };
 
 struct FieldSpec {
@@ -37,7 +47,9 @@ struct FieldSpec {
   QString rule;         ///< the rule, as resources/config/README.md states it
   FieldKind kind;
   std::string pointer;  ///< JSON pointer into the document; empty for preferences
-  QString fallback;     ///< shown when an optional key is absent (dds.*)
+  QString fallback;     ///< shown when an optional key is absent (dds.*, video.*)
+  std::vector<Choice> choices;  ///< FieldKind::choice only
+  QString explanation;          ///< a line shown under the field, or empty
 };
 
 /// Values shown but not edited here (calibration results): passed through.
@@ -86,6 +98,15 @@ class Field {
   QWidget* widget_;
   QString shown_text_;
 };
+
+/// The screen combo's entries: "Primary screen (NAME — W×H)" (the word ""),
+/// each connected screen with a name as "NAME — W×H" (physical pixels; the
+/// word is its name; a screen without a name cannot be saved and is only
+/// described when primary), and `selected` marked "(not connected)" when no
+/// screen has that name.
+/// `selected` is current afterwards. `leaving` (a screen being removed) is
+/// left out.
+void fill_screen_choices(QComboBox& combo, const QString& selected, const QScreen* leaving = nullptr);
 
 /// A JSON value in one line, for the read-only rows.
 QString compact_text(const Document& value);

@@ -17,6 +17,7 @@
 #include "lapsurgie/math/rotations.hpp"
 #include "lapsurgie/math/validation.hpp"
 #include "lapsurgie/teleop/shipped_config.hpp"
+#include "lapsurgie/video/video_config.hpp"
 
 namespace lapsurgie::teleop {
 namespace {
@@ -228,7 +229,7 @@ TeleopConfig config_from_json(const json& document, const std::filesystem::path&
   check_object(document, "",
                {"loop_rate_hz", "scale", "absolute_orientation", "base_T_cam", "view_R_master",
                 "arms", "grasper", "limits"},
-               {"note", "dds"});
+               {"note", "dds", "video"});
   if (document.contains("note") && !document.at("note").is_string()) {
     refuse("note", "must be a string");
   }
@@ -243,6 +244,7 @@ TeleopConfig config_from_json(const json& document, const std::filesystem::path&
   out.limits = read_limits(document.at("limits"));
   out.grasper = read_grasper(document.at("grasper"), out.limits);
   if (document.contains("dds")) out.link = read_link(document.at("dds"));
+  if (document.contains("video")) out.video = video::read_video_config(document.at("video"), "video");
   return out;
 }
 

@@ -9,6 +9,7 @@
 
 #include "lapsurgie/kinematics/instrument_profile.hpp"
 #include "lapsurgie/teleop/types.hpp"
+#include "lapsurgie/video/video_config.hpp"
 
 namespace lapsurgie::teleop {
 
@@ -62,6 +63,7 @@ struct TeleopConfig {
   GrasperConfig grasper;
   LimitsConfig limits;
   LinkConfig link;
+  video::VideoConfig video;                   ///< the stereo endoscope source ("video", optional)
 
   [[nodiscard]] const ArmConfig& arm(Arm a) const { return arms[index_of(a)]; }
 };

@@ -1,6 +1,6 @@
 #pragma once
-// The console's main window. It only assembles: the operator's panels (arms
-// and plots in the centre, controls, link, events and the master pad in
+// The console's main window. It only assembles: the operator's panels (the
+// video preview, the arms and the plots in the centre, controls, link, events and the master pad in
 // docks), the technician's instrument panel, menus, a notice line and the
 // status bar. Panels and their controllers hold the logic; the layout is
 // kept in QSettings.
@@ -9,6 +9,7 @@
 
 class QDockWidget;
 class QLabel;
+class QSplitter;
 
 namespace lapsurgie::ui {
 
@@ -28,6 +29,8 @@ class MainWindow : public QMainWindow {
 
   /// Docks the panels of a running session (once).
   void attach_console(ConsolePanels& panels);
+  /// Puts the video preview at the top of the centre (once).
+  void attach_video(QWidget* preview);
   /// A line above the panels that says what the console runs with, or what
   /// is missing; `warning` shows it as such (text and colour).
   void show_notice(const QString& text, bool warning);
@@ -49,10 +52,13 @@ class MainWindow : public QMainWindow {
 
  private:
   void build_menus();
+  QSplitter* centre_splitter();
   void show_about();
 
   InstrumentPanel* instrument_panel_;
   ConsolePanels* console_panels_ = nullptr;
+  QSplitter* centre_splitter_ = nullptr;
+  QWidget* video_preview_ = nullptr;
   QLabel* notice_;
   QMenu* view_menu_ = nullptr;
 };

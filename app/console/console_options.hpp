@@ -1,0 +1,24 @@
+#pragma once
+// The options the headless and the window console share: which session to
+// run (demo, master, configuration, overrides), which video to show, and
+// where to write the report.
+
+#include <optional>
+#include <string>
+
+namespace lapsurgie::app {
+
+struct SessionArguments {
+  /// The embedded demo: lapsurgie-sim as a child on a private domain of this
+  /// machine (with its rendered endoscope stream), the shipped configuration
+  /// and the demo master.
+  bool demo = false;
+  std::optional<std::string> master;       ///< "dvrk", "script:FILE", "demo", "interactive"; default dvrk (demo with --demo)
+  std::optional<std::string> config_file;  ///< default: the user's (window) / the shipped one (headless, demo)
+  std::optional<int> domain_id;            ///< overrides the configuration's dds.domain_id
+  std::optional<double> loop_rate_hz;      ///< overrides loop_rate_hz
+  std::optional<std::string> video;        ///< --video SPEC (video_setup.hpp); default: the configuration's
+  std::optional<std::string> report_file;
+};
+
+}  // namespace lapsurgie::app

@@ -1,0 +1,73 @@
+#pragma once
+// The renderer's scene as flat polygons in the endoscope frame `cam`: what
+// is drawn, not how (private to core/sim/endoscope_renderer*.cpp).
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "lapsurgie/sim/endoscope_renderer.hpp"
+#include "lapsurgie/sim/scene_snapshot.hpp"
+
+namespace lapsurgie::sim::render {
+
+inline constexpr int kMaxFaceVertices = 16;
+
+/// Linear 0-255 colour of a surface under full light.
+struct Rgb {
+  double r = 0.0;
+  double g = 0.0;
+  double b = 0.0;
+};
+
+/// Drawn in this order: the box interior's surfaces (seen from inside they
+/// never overlap), then their pattern on top, then the objects far to near.
+enum class Layer : std::uint8_t { box = 0, box_pattern = 1, object = 2 };
+
+/// A planar convex polygon.
+struct Face {
+  std::array<Eigen::Vector3d, kMaxFaceVertices> cam_p{};
+  int count = 0;
+  Eigen::Vector3d cam_normal = Eigen::Vector3d::UnitZ();  ///< the side it is seen from
+  Rgb albedo;
+  Layer layer = Layer::object;
+  bool cull_back = true;  ///< part of a closed solid: invisible from behind
+};
+
+/// Builds faces in `cam` from base-frame geometry.
+class FaceBuilder {
+ public:
+  FaceBuilder(std::vector<Face>& faces, const Eigen::Isometry3d& cam_T_base)
+      : faces_(faces), cam_T_base_(cam_T_base) {}
+
+  void polygon(const Eigen::Vector3d* base_p, int count, const Eigen::Vector3d& base_normal,
+               const Rgb& albedo, Layer layer, bool cull_back = true);
+  void quad(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+            const Eigen::Vector3d& d, const Eigen::Vector3d& base_normal, const Rgb& albedo,
+            Layer layer, bool cull_back = true);
+  /// A closed-side cylinder from `a` to `b` with optional end caps.
+  void cylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, int sides,
+                const Rgb& albedo, bool cap_a, bool cap_b);
+  /// An annulus with a thickness (a ring).
+  void annulus(const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double inner_radius,
+               double outer_radius, double thickness, int segments, const Rgb& albedo);
+  /// A box of half extents `half` along the columns of `axes` (orthonormal).
+  void cuboid(const Eigen::Vector3d& center, const Eigen::Matrix3d& axes,
+              const Eigen::Vector3d& half, const Rgb& albedo);
+
+ private:
+  std::vector<Face>& faces_;
+  const Eigen::Isometry3d& cam_T_base_;
+};
+
+/// Floor (checkered) and walls of the trainer box, seen from inside.
+void add_box_interior(FaceBuilder& builder, const TrainerBox& box);
+void add_pegs_and_rings(FaceBuilder& builder, const TrainerBox& box);
+/// Shaft from handle 2 to the tip, wrist segment, two jaws.
+void add_instrument(FaceBuilder& builder, const ArmScene& arm, const InstrumentLook& look);
+
+/// Faces add_* produce at most for this box (to reserve once).
+std::size_t max_face_count(const TrainerBox& box);
+
+}  // namespace lapsurgie::sim::render

@@ -1,0 +1,93 @@
+#pragma once
+// The one StereoSource implementation: a gst-launch pipeline ending in one
+// appsink "sink" (both eyes side by side, split by views) or two appsinks
+// "left" and "right" (paired newest with newest). A supervisor thread per
+// source plays the pipeline, waits on its bus (with the stall deadline as
+// timeout: no polling), and rebuilds it every restart_interval after a loss.
+
+#include <gst/app/gstappsink.h>
+#include <gst/gst.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "lapsurgie/devices/video/stereo_source.hpp"
+#include "video/gst_handles.hpp"
+#include "video/mapped_sample.hpp"
+#include "video/source_health.hpp"
+#include "video/stream_probes.hpp"
+
+namespace lapsurgie::devices::video::detail {
+
+enum class SinkRole { side_by_side, left, right };
+
+class GstStereoSource final : public StereoSource {
+ public:
+  GstStereoSource(lapsurgie::video::VideoSourceConfig config, SourceOptions options, std::string description,
+                  bool side_by_side);
+  ~GstStereoSource() override;
+
+  Expected<bool> start(SourceCallbacks callbacks) override;
+  void stop() override;
+  [[nodiscard]] std::string description() const override { return description_; }
+  [[nodiscard]] SourceCounters counters() const override;
+
+ private:
+  struct SinkContext {
+    GstStereoSource* source = nullptr;
+    SinkRole role = SinkRole::side_by_side;
+  };
+  /// What lives as long as one pipeline.
+  struct Running {
+    ElementPtr pipeline;
+    BusPtr bus;
+    RtpArrivalProbe arrivals;
+    bool has_arrivals = false;
+    StampReaderProbe stamps;
+    bool has_stamp_reader = false;
+    TestPatternStamper stamper;
+  };
+
+  void supervise();
+  /// Builds and plays a new pipeline; false with `error` (empty when stopping).
+  bool build_and_play(std::string& error);
+  /// Waits on the bus until the pipeline fails or ends (its message) or stop() ("").
+  std::string watch_bus();
+  void teardown();
+  bool connect_sink(GstElement* pipeline, const char* name, SinkContext& context, std::string& error);
+
+  static GstFlowReturn on_new_sample(GstAppSink* sink, gpointer context);
+  GstFlowReturn take_sample(GstAppSink* sink, SinkRole role);
+  void deliver_side_by_side(std::unique_ptr<MappedSample> mapped);
+  void deliver_pair(std::unique_ptr<MappedSample> mapped, SinkRole role);
+  void finish_frame(StereoFrame& frame, const MappedSample& left, const StreamFormat& format);
+
+  const lapsurgie::video::VideoSourceConfig config_;
+  const SourceOptions options_;
+  const std::string description_;
+  const bool side_by_side_;
+
+  SourceCallbacks callbacks_;
+  SourceHealth health_;
+  SinkContext sink_contexts_[3];
+
+  mutable std::mutex control_mutex_;  ///< stopping_, bus_ (for stop's wake-up)
+  std::condition_variable control_changed_;
+  bool stopping_ = false;
+  GstBus* bus_ = nullptr;
+  std::atomic<bool> delivering_{false};  ///< frames of the current pipeline go out
+  std::thread supervisor_;
+  std::unique_ptr<Running> running_;  ///< supervisor thread only (and the streaming threads it owns)
+
+  std::mutex pair_mutex_;  ///< the eyes' slots, and one on_frame at a time
+  std::unique_ptr<MappedSample> pending_left_, pending_right_;
+  std::uint64_t sequence_ = 0;  ///< under pair_mutex_ (side by side: one streaming thread)
+  std::atomic<std::uint64_t> frames_replaced_{0};
+  std::atomic<std::uint64_t> rtp_packets_{0};
+};
+
+}  // namespace lapsurgie::devices::video::detail
