@@ -113,6 +113,12 @@ int run_headless(const HeadlessOptions& options) {
             << report.observations.arms[0].published + report.observations.arms[1].published
             << " commands published, " << report.loop.missed_deadlines << " missed deadlines, "
             << report.events.size() << " events\n";
+  if (video) {
+    const nlohmann::json figures = video->report();
+    std::cout << "lapsurgie-console: video: " << figures["presented"] << " frames decoded, " << figures["dropped"]
+              << " dropped, glass-to-glass p50 " << figures["glass_to_glass"]["p50_ms"] << " ms p99 "
+              << figures["glass_to_glass"]["p99_ms"] << " ms\n";
+  }
   if (arguments.report_file) {
     nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
     if (video) document["video"] = video->report();

@@ -2,3 +2,6 @@
 # loopback, a patient side in the test process).
 target_sources(lapsurgie_gui_tests PRIVATE console_rig.hpp console_rig.cpp test_console_window.cpp)
 lapsurgie_gui_test(NAME gui.console_window CLASS ConsoleWindowTest LABELS integration)
+# The window's video (preview, HMD window, HUD) with a real test-pattern source.
+target_sources(lapsurgie_gui_tests PRIVATE test_console_video.cpp)
+lapsurgie_gui_test(NAME gui.console_video CLASS ConsoleVideoTest)

@@ -7,9 +7,31 @@
 #include <QVBoxLayout>
 #include <QWindow>
 
+#include "../display_format.hpp"
 #include "lapsurgie/ui/video/video_feed.hpp"
 
 namespace lapsurgie::ui::video {
+
+namespace {
+
+/// Whether the HUD would show `a` and `b` alike (θ only as drawn, when
+/// warned): the telemetry comes at 30 Hz, the HUD is painted again only when
+/// what it shows changed.
+bool same_on_screen(const HudState& a, const HudState& b) {
+  for (std::size_t i = 0; i < a.arms.size(); ++i) {
+    const HudArm& x = a.arms[i];
+    const HudArm& y = b.arms[i];
+    if (x.state != y.state || x.theta_level != y.theta_level) return false;
+    if (x.theta_level == ThetaLevel::normal) continue;
+    if (x.theta_index != y.theta_index ||
+        ui::detail::fixed(QLocale(), x.theta_deg, 1) != ui::detail::fixed(QLocale(), y.theta_deg, 1)) {
+      return false;
+    }
+  }
+  return a.faults == b.faults;
+}
+
+}  // namespace
 
 ScreenChoice choose_screen(const QString& name) {
   ScreenChoice choice;
@@ -83,8 +105,9 @@ HudVideo HmdWindow::hudVideo() const { return hud_video(feed_); }
 std::optional<VideoWarning> HmdWindow::warning() const { return video_warning(hudVideo(), locale()); }
 
 void HmdWindow::setHudState(const HudState& state) {
+  const bool changed = !same_on_screen(hud_, state);
   hud_ = state;
-  view_->refresh();
+  if (changed) view_->refresh();
 }
 
 void HmdWindow::keyPressEvent(QKeyEvent* event) {

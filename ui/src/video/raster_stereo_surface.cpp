@@ -26,11 +26,15 @@ void paint_problem(QPainter& painter, const QRect& area, const QString& problem)
   painter.drawText(area.adjusted(20, 20, -20, -20), Qt::AlignCenter | Qt::TextWordWrap, problem);
 }
 
-class RasterStereoSurface : public QWidget {
+class RasterStereoSurface : public QWidget, public StereoSurface {
  public:
   explicit RasterStereoSurface(StereoView& view) : QWidget(&view), view_(view) {
     setAttribute(Qt::WA_OpaquePaintEvent);
   }
+
+  QWidget* widget() override { return this; }
+  void frameChanged() override { update(); }
+  void overlayChanged() override { update(); }
 
  protected:
   void paintEvent(QPaintEvent* /*event*/) override {
@@ -61,6 +65,6 @@ class RasterStereoSurface : public QWidget {
 
 }  // namespace
 
-QWidget* make_raster_surface(StereoView& view) { return new RasterStereoSurface(view); }
+StereoSurface* make_raster_surface(StereoView& view) { return new RasterStereoSurface(view); }
 
 }  // namespace lapsurgie::ui::video::detail

@@ -1,6 +1,6 @@
 #pragma once
-// The backend widgets of a StereoView; each fills its view and reads the
-// view's frame, layout and overlay when it paints.
+// The backend surfaces of a StereoView; each is a child widget of its view
+// and reads the view's frame, layout and overlay when it draws.
 
 #include <QRect>
 #include <QWidget>
@@ -9,10 +9,25 @@
 
 namespace lapsurgie::ui::video::detail {
 
-QWidget* make_raster_surface(StereoView& view);
-QWidget* make_gl_surface(StereoView& view);
+class StereoSurface {
+ public:
+  virtual ~StereoSurface() = default;
+  [[nodiscard]] virtual QWidget* widget() = 0;
+  /// The view's frame (or its problem) changed: draw again soon.
+  virtual void frameChanged() = 0;
+  /// What the overlay paints changed: paint it again, then draw.
+  virtual void overlayChanged() = 0;
+};
+
+StereoSurface* make_raster_surface(StereoView& view);
+StereoSurface* make_gl_surface(StereoView& view);
 
 inline QRect to_qrect(const lapsurgie::video::PixelRect& rect) { return {rect.x, rect.y, rect.width, rect.height}; }
+
+inline bool same_layout(const lapsurgie::video::SbsLayout& a, const lapsurgie::video::SbsLayout& b) {
+  return a.left == b.left && a.right == b.right && a.output_width == b.output_width &&
+         a.output_height == b.output_height;
+}
 
 /// Identity of a frame (the same pixels delivered once), to report each once.
 inline bool same_frame(const devices::video::StereoFrame& frame, const void* storage, std::uint64_t sequence) {

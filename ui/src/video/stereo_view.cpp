@@ -1,6 +1,7 @@
 #include "lapsurgie/ui/video/stereo_view.hpp"
 
 #include <QVBoxLayout>
+#include <algorithm>
 
 #include "stereo_surfaces.hpp"
 
@@ -18,7 +19,7 @@ StereoView::StereoView(ViewBackend backend, QWidget* parent) : QWidget(parent), 
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   surface_ = backend == ViewBackend::opengl ? detail::make_gl_surface(*this) : detail::make_raster_surface(*this);
-  layout->addWidget(surface_);
+  layout->addWidget(surface_->widget());
   setMinimumSize(160, 90);
 }
 
@@ -34,11 +35,17 @@ void StereoView::setOverlay(StereoOverlay overlay) {
   refresh();
 }
 
+void StereoView::setFrameDivisor(int divisor) {
+  frame_divisor_ = std::max(divisor, 1);
+  frames_skipped_ = 0;
+}
+
 lapsurgie::video::SbsLayout StereoView::currentLayout() const {
   const int eye_width = frame_ ? frame_->eye_width() : kDefaultEyeWidth;
   const int eye_height = frame_ ? frame_->eye_height() : kDefaultEyeHeight;
   // sbs_layout wants an even output width: the odd last column stays black.
-  return lapsurgie::video::sbs_layout(mode_, eye_width, eye_height, surface_->width() & ~1, surface_->height());
+  return lapsurgie::video::sbs_layout(mode_, eye_width, eye_height, surface_->widget()->width() & ~1,
+                                      surface_->widget()->height());
 }
 
 void StereoView::showFrame(const dv::StereoFrame& frame) {
@@ -51,16 +58,18 @@ void StereoView::showFrame(const dv::StereoFrame& frame) {
   } else {
     set_problem({});
   }
-  refresh();
+  if (++frames_skipped_ < frame_divisor_ && problem_.isEmpty()) return;
+  frames_skipped_ = 0;
+  surface_->frameChanged();
 }
 
 void StereoView::clearFrame() {
   frame_.reset();
   set_problem({});
-  refresh();
+  surface_->frameChanged();
 }
 
-void StereoView::refresh() { surface_->update(); }
+void StereoView::refresh() { surface_->overlayChanged(); }
 
 void StereoView::notePresented(const dv::StereoFrame& frame) {
   if (!problem_.isEmpty()) return;

@@ -62,6 +62,7 @@ void VideoPanels::set_hmd_open(bool open) {
   if (!open) {
     if (hmd_) hmd_->close();
     preview_->setHmdWindowOpen(false);
+    preview_->view()->setFrameDivisor(1);
     return;
   }
   if (!hmd_) {
@@ -71,10 +72,15 @@ void VideoPanels::set_hmd_open(bool open) {
     hmd_->setSbsMode(preferences_.hmd_sbs_mode);
     hmd_->setHudDisparity(preferences_.hud_disparity_px);
     hmd_->setHudState(hud_);
-    connect(hmd_, &HmdWindow::closed, preview_, [this] { preview_->setHmdWindowOpen(false); });
+    connect(hmd_, &HmdWindow::closed, preview_, [this] {
+      preview_->setHmdWindowOpen(false);
+      preview_->view()->setFrameDivisor(1);
+    });
   }
   const QString note = hmd_->showOn(preferences_.hmd_screen);
   preview_->setHmdWindowOpen(true);
+  // The surgeon's view gets every frame; the assistant's preview every other one (≤ 30 Hz).
+  preview_->view()->setFrameDivisor(2);
   if (!note.isEmpty()) emit notice(note);
 }
 

@@ -4,7 +4,10 @@
 // overlay (the HUD) painted on top. Two backends behind one widget:
 //  - opengl: uploads I420 planes as three single-channel textures and converts
 //    BT.709 limited-range YUV to RGB in a fragment shader (no CPU colour
-//    conversion in the GUI thread); also takes BGRx frames.
+//    conversion in the GUI thread); also takes BGRx frames. It draws in a
+//    native child window of its own (QWindow + QOpenGLContext in a window
+//    container), so the rest of the top-level window stays raster; the
+//    overlay is painted into an image only when refresh() says it changed.
 //  - raster: for displays without OpenGL; draws BGRx frames (the source
 //    converts them in its streaming thread, SourceOptions.output = bgrx)
 //    wrapped as QImage without copying. An I420 frame is refused with a
@@ -21,6 +24,10 @@
 class QPainter;
 
 namespace lapsurgie::ui::video {
+
+namespace detail {
+class StereoSurface;
+}
 
 enum class ViewBackend { opengl, raster };
 
@@ -54,6 +61,11 @@ class StereoView : public QWidget {
   void setSbsMode(lapsurgie::video::SbsMode mode);
   [[nodiscard]] lapsurgie::video::SbsMode sbsMode() const { return mode_; }
   void setOverlay(StereoOverlay overlay);
+  /// Draws only every `divisor`-th frame shown (1: each one). The preview
+  /// uses 2 while the HMD window shows every frame to the surgeon: the GUI
+  /// thread's time goes to the HMD. Overlay changes still draw the newest frame.
+  void setFrameDivisor(int divisor);
+  [[nodiscard]] int frameDivisor() const { return frame_divisor_; }
   /// Where the eyes go now, for the widget's current size and frame.
   [[nodiscard]] lapsurgie::video::SbsLayout currentLayout() const;
   [[nodiscard]] const std::optional<devices::video::StereoFrame>& frame() const { return frame_; }
@@ -69,7 +81,7 @@ class StereoView : public QWidget {
   /// Shows this frame (kept alive by its storage until the next one).
   void showFrame(const lapsurgie::devices::video::StereoFrame& frame);
   void clearFrame();
-  /// Repaints (the overlay's content changed).
+  /// Repaints the overlay (its content changed) and draws again.
   void refresh();
 
  signals:
@@ -90,7 +102,9 @@ class StereoView : public QWidget {
   const void* presented_storage_ = nullptr;
   std::uint64_t presented_sequence_ = 0;
   bool presented_any_ = false;
-  QWidget* surface_ = nullptr;
+  int frame_divisor_ = 1;
+  int frames_skipped_ = 0;  ///< shown since the last one drawn
+  detail::StereoSurface* surface_ = nullptr;  ///< a child widget of this view
 };
 
 }  // namespace lapsurgie::ui::video
