@@ -1,6 +1,8 @@
 #include "gui_console.hpp"
 
 #include <QApplication>
+#include <QGuiApplication>
+#include <QScreen>
 #include <QFile>
 #include <QFileInfo>
 #include <QMessageBox>
@@ -178,7 +180,8 @@ int run_gui(const GuiOptions& options) {
             ? QObject::tr("Demo: the simulated patient side (lapsurgie-sim) runs on DDS domain %1, on this machine "
                           "only; a scripted master repeats a peg transfer with clutching and engages the arms whenever they are "
                           "ready (a fault waits for Acknowledge faults). Pedal keys: operator "
-                          "present %2, clutch %3, camera %4. Esc disengages both arms.")
+                          "present %2, clutch %3, camera %4. Esc disengages both arms. The video is the simulator's "
+                          "rendered endoscope; the HMD window button opens the surgeon's side-by-side view with its HUD.")
                   .arg(status.domain_id)
                   .arg(preferences.operator_present_key.toString(), preferences.clutch_key.toString(),
                        preferences.camera_key.toString())
@@ -209,7 +212,17 @@ int run_gui(const GuiOptions& options) {
   }
   window.restore_layout();  // after the docks exist: the saved state names them
   window.show();
-  if (options.open_hmd) video.open_hmd();
+  // The demo shows the HMD window on its own where there is a second screen
+  // (on a single screen it would cover the console: the preview's button opens it).
+  const QList<QScreen*> screens = QGuiApplication::screens();
+  if (options.session.demo && screens.size() > 1 && preferences.hmd_screen.isEmpty()) {
+    ui::Preferences demo_preferences = preferences;
+    for (QScreen* screen : screens) {
+      if (screen != QGuiApplication::primaryScreen()) demo_preferences.hmd_screen = screen->name();
+    }
+    video.apply_preferences(demo_preferences);
+  }
+  if (options.open_hmd || (options.session.demo && screens.size() > 1)) video.open_hmd();
 
   if (options.quit_after_s) {
     const auto delay = std::chrono::milliseconds(std::llround(*options.quit_after_s * 1000.0));

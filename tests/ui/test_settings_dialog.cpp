@@ -90,7 +90,7 @@ class SettingsDialogTest : public QObject {
     QVERIFY(dialog.errorText().isEmpty());
     auto* note = dialog.findChild<QLabel*>(QStringLiteral("settingsRestartNote"));
     QVERIFY(note != nullptr);
-    QVERIFY(note->text().contains(QStringLiteral("restarts")));
+    QVERIFY(note->text().contains(QStringLiteral("console starts again")));
   }
 
   void refuses_a_bad_value_with_the_key_and_the_rule_data() {

@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QEvent>
 #include <QLabel>
 #include <QMenuBar>
 #include <QScrollArea>
@@ -33,6 +34,51 @@ QScrollArea* scrollable(QWidget* panel) {
   area->setFrameShape(QFrame::NoFrame);
   return area;
 }
+
+// Holds one panel and stops the relayout of the whole window that Qt starts
+// whenever a label in it changes its text (the figures change at 4–30 Hz):
+// the panel lays itself out again inside, and the window only when the
+// panel's minimum size or size policy changed. Without a layout of its own,
+// the panel's layout requests reach this widget as events.
+class RelayoutBarrier : public QWidget {
+ public:
+  explicit RelayoutBarrier(QWidget* panel) : panel_(panel) {
+    setObjectName(panel->objectName() + QStringLiteral("Barrier"));
+    const bool hidden = panel->isHidden() && panel->testAttribute(Qt::WA_WState_ExplicitShowHide);
+    panel->setParent(this);
+    panel->setVisible(!hidden);  // reparenting hides
+    note_constraints();
+  }
+
+  [[nodiscard]] QSize sizeHint() const override { return QWidgetItem(panel_).sizeHint(); }
+  [[nodiscard]] QSize minimumSizeHint() const override { return minimum_; }
+
+ protected:
+  bool event(QEvent* event) override {
+    if (event->type() == QEvent::LayoutRequest && note_constraints()) updateGeometry();
+    return QWidget::event(event);
+  }
+  void resizeEvent(QResizeEvent* /*event*/) override { panel_->setGeometry(rect()); }
+
+ private:
+  /// True when what the window's layout uses changed.
+  bool note_constraints() {
+    const QWidgetItem item(panel_);
+    const QSize minimum = item.minimumSize();
+    const QSize maximum = item.maximumSize();
+    const QSizePolicy policy = panel_->sizePolicy();
+    if (minimum == minimum_ && maximum == maximum_ && policy == sizePolicy()) return false;
+    minimum_ = minimum;
+    maximum_ = maximum;
+    setSizePolicy(policy);
+    setMaximumSize(maximum);
+    return true;
+  }
+
+  QWidget* panel_;
+  QSize minimum_;
+  QSize maximum_;
+};
 
 }  // namespace
 
@@ -91,7 +137,7 @@ void MainWindow::attach_video(QWidget* preview) {
   // The surgeon's image first, over the arms and the plots.
   constexpr int kPreviewMinimumHeight = 280;  // both eyes ~200 px high at the default width, plus its figures
   preview->setMinimumHeight(kPreviewMinimumHeight);
-  centre_splitter()->insertWidget(0, preview);
+  centre_splitter()->insertWidget(0, new RelayoutBarrier(preview));
   centre_splitter()->setStretchFactor(0, 3);
 }
 
@@ -100,10 +146,12 @@ void MainWindow::attach_console(ConsolePanels& panels) {
   console_panels_ = &panels;
   // The centre is what the operator looks at: the arms, large, over the plots.
   QSplitter* splitter = centre_splitter();
-  splitter->addWidget(panels.arms());
-  splitter->addWidget(panels.plots());
-  splitter->setStretchFactor(splitter->indexOf(panels.arms()), 2);
-  splitter->setStretchFactor(splitter->indexOf(panels.plots()), 3);
+  auto* arms = new RelayoutBarrier(panels.arms());
+  auto* plots = new RelayoutBarrier(panels.plots());
+  splitter->addWidget(arms);
+  splitter->addWidget(plots);
+  splitter->setStretchFactor(splitter->indexOf(arms), 2);
+  splitter->setStretchFactor(splitter->indexOf(plots), 3);
 
   QDockWidget* instrument = findChild<QDockWidget*>(QStringLiteral("instrumentDock"));
   QDockWidget* controls = dock_panel(scrollable(panels.controls()), tr("Controls"), QStringLiteral("controlsDock"),
@@ -115,7 +163,7 @@ void MainWindow::attach_console(ConsolePanels& panels) {
   controls->raise();
   QDockWidget* link = dock_panel(scrollable(panels.link()), tr("Link"), QStringLiteral("linkDock"),
                                  Qt::RightDockWidgetArea);
-  QDockWidget* events = dock_panel(panels.events(), tr("Events"), QStringLiteral("eventsDock"),
+  QDockWidget* events = dock_panel(new RelayoutBarrier(panels.events()), tr("Events"), QStringLiteral("eventsDock"),
                                    Qt::BottomDockWidgetArea);
   // A first layout that shows every figure; restore_layout() replaces it with the user's.
   constexpr int kLinkWidth = 420;  // both arms' columns of figures

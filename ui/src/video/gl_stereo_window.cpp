@@ -97,32 +97,39 @@ QRect GlStereoWindow::to_framebuffer(const lapsurgie::video::PixelRect& rect) co
   return {x, pixel_size().height() - qRound(rect.y * ratio) - height, width, height};
 }
 
-bool GlStereoWindow::begin() {
+bool GlStereoWindow::begin(const QRect* left, const QRect* right) {
   if (!renderer_) renderer_ = GlVideoRenderer::shared();
   if (!context_ && !context_failed_) {
     context_ = renderer_->new_window_context();
     context_failed_ = !context_;
   }
-  return context_ && renderer_->begin(*context_, this, pixel_size(), vertex_array_);
+  if (!context_) return false;
+  if (left && right && renderer_->can_draw()) {
+    return renderer_->begin_around(*context_, this, pixel_size(), vertex_array_, *left, *right);
+  }
+  return renderer_->begin(*context_, this, pixel_size(), vertex_array_);
 }
 
 void GlStereoWindow::render() {
   render_posted_ = false;
-  if (!isExposed() || !begin()) return;
+  if (!isExposed()) return;
+  const lapsurgie::video::SbsLayout layout = view_.currentLayout();
+  const auto& frame = view_.frame();
+  const QString message = frame ? view_.problem() : QString();
+  const bool drawable = frame && message.isEmpty();
+  const QRect left = to_framebuffer(layout.left);
+  const QRect right = to_framebuffer(layout.right);
+  if (!begin(drawable ? &left : nullptr, drawable ? &right : nullptr)) return;
   if (!renderer_->can_draw()) {
     paint_failure();
     renderer_->end(*context_, this);
     return;
   }
-  const lapsurgie::video::SbsLayout layout = view_.currentLayout();
-  const auto& frame = view_.frame();
-  const QString message = frame ? view_.problem() : QString();
-  const bool drawable = frame && message.isEmpty();
   if (drawable) {
     renderer_->upload(*frame);
     const bool packed = frame->format == devices::video::PixelFormat::bgrx;
-    renderer_->draw_eye(to_framebuffer(layout.left), 0, packed);
-    renderer_->draw_eye(to_framebuffer(layout.right), 1, packed);
+    renderer_->draw_eye(left, 0, packed);
+    renderer_->draw_eye(right, 1, packed);
   }
   update_overlay(layout, message);
   renderer_->draw_overlay(overlay_texture_, overlay_runs_);

@@ -43,7 +43,7 @@ class GlStereoWindow : public QWindow {
   void resizeEvent(QResizeEvent* event) override;
 
  private:
-  bool begin();
+  bool begin(const QRect* left, const QRect* right);
   void render();
   void update_overlay(const lapsurgie::video::SbsLayout& layout, const QString& message);
   void paint_failure();

@@ -145,11 +145,42 @@ std::unique_ptr<QOpenGLContext> GlVideoRenderer::new_window_context() {
 }
 
 bool GlVideoRenderer::begin(QOpenGLContext& context, QSurface* surface, QSize pixels, GLuint& vertex_array) {
+  if (!make_current(context, surface, pixels, vertex_array)) return false;
+  glClear(GL_COLOR_BUFFER_BIT);
+  return true;
+}
+
+bool GlVideoRenderer::begin_around(QOpenGLContext& context, QSurface* surface, QSize pixels, GLuint& vertex_array,
+                                   const QRect& left, const QRect& right) {
+  if (!make_current(context, surface, pixels, vertex_array)) return false;
+  if (left.y() != right.y() || left.height() != right.height() || left.right() >= right.left()) {
+    glClear(GL_COLOR_BUFFER_BIT);  // not side by side in one band: everything
+    return true;
+  }
+  const QRect frame(QPoint(0, 0), pixels);
+  const QRect bars[] = {
+      QRect(0, 0, pixels.width(), left.y()),                                // below the eyes (GL origin)
+      QRect(0, left.bottom() + 1, pixels.width(), pixels.height()),         // above
+      QRect(0, left.y(), left.x(), left.height()),                          // left of the left eye
+      QRect(left.right() + 1, left.y(), right.x() - left.right() - 1, left.height()),  // between
+      QRect(right.right() + 1, left.y(), pixels.width(), left.height()),    // right of the right eye
+  };
+  glEnable(GL_SCISSOR_TEST);
+  for (const QRect& bar : bars) {
+    const QRect clipped = bar.intersected(frame);
+    if (clipped.isEmpty()) continue;
+    glScissor(clipped.x(), clipped.y(), clipped.width(), clipped.height());
+    glClear(GL_COLOR_BUFFER_BIT);
+  }
+  glDisable(GL_SCISSOR_TEST);
+  return true;
+}
+
+bool GlVideoRenderer::make_current(QOpenGLContext& context, QSurface* surface, QSize pixels, GLuint& vertex_array) {
   if (!context.makeCurrent(surface)) return false;
   glBindFramebuffer(GL_FRAMEBUFFER, context.defaultFramebufferObject());
   glViewport(0, 0, pixels.width(), pixels.height());
   glClearColor(0.0F, 0.0F, 0.0F, 1.0F);
-  glClear(GL_COLOR_BUFFER_BIT);
   if (can_draw()) {
     if (vertex_array == 0) glGenVertexArrays(1, &vertex_array);  // not shared: one per context
     program_->bind();

@@ -55,6 +55,11 @@ class GlVideoRenderer : protected QOpenGLExtraFunctions {
   /// (pixels: its size in device pixels); `vertex_array` is the context's
   /// (created here at first). False when that fails.
   bool begin(QOpenGLContext& context, QSurface* surface, QSize pixels, GLuint& vertex_array);
+  /// As begin, but clears only around the eyes (framebuffer pixels): they
+  /// are drawn opaque, and clearing under them costs a software rasteriser
+  /// a full-screen memset per frame.
+  bool begin_around(QOpenGLContext& context, QSurface* surface, QSize pixels, GLuint& vertex_array,
+                    const QRect& left, const QRect& right);
   /// Shows what was drawn on `surface`.
   void end(QOpenGLContext& context, QSurface* surface);
   /// Deletes a window's texture and vertex array (current on its own surface).
@@ -77,6 +82,7 @@ class GlVideoRenderer : protected QOpenGLExtraFunctions {
   enum Plane { y_plane, u_plane, v_plane, packed_plane, plane_count };
   bool create();
   GLuint new_texture(GLint filter);
+  bool make_current(QOpenGLContext& context, QSurface* surface, QSize pixels, GLuint& vertex_array);
   void upload_plane(Texture& texture, GLint internal_format, GLenum format, int bytes_per_pixel, const void* pixels,
                     int width, int height, int stride);
 

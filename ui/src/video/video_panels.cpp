@@ -72,6 +72,10 @@ void VideoPanels::set_hmd_open(bool open) {
     hmd_->setSbsMode(preferences_.hmd_sbs_mode);
     hmd_->setHudDisparity(preferences_.hud_disparity_px);
     hmd_->setHudState(hud_);
+    // The surgeon's window draws a new frame before the preview does: the
+    // views draw in the order they were told of the frame.
+    disconnect(feed_, &VideoFeed::frameArrived, preview_->view(), &StereoView::showFrame);
+    connect(feed_, &VideoFeed::frameArrived, preview_->view(), &StereoView::showFrame);
     connect(hmd_, &HmdWindow::closed, preview_, [this] {
       preview_->setHmdWindowOpen(false);
       preview_->view()->setFrameDivisor(1);
