@@ -88,7 +88,10 @@ void VideoFeed::deliver(const dv::StereoFrame& frame) {
   {
     const std::lock_guard lock(mutex_);
     pending_frame_ = frame;  // the previous one, if the GUI did not take it, is never presented
-    pending_arrivals_.push_back(Arrival{frame.stamp, arrival_ns});
+    // Bounded for a GUI thread that stops taking them (100 s at 60 fps): the
+    // arrivals left out show up as gaps in the frame numbers, i.e. dropped.
+    constexpr std::size_t kMaxPendingArrivals = 6000;
+    if (pending_arrivals_.size() < kMaxPendingArrivals) pending_arrivals_.push_back(Arrival{frame.stamp, arrival_ns});
     post = !std::exchange(take_posted_, true);
   }
   if (post) QMetaObject::invokeMethod(this, &VideoFeed::take_pending, Qt::QueuedConnection);
