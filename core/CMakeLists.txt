@@ -27,7 +27,6 @@ add_library(lapsurgie_core STATIC
   src/teleop/supervisor_validation.cpp
   src/teleop/supervisor_reports.cpp
   src/teleop/loop_clock.cpp
-  src/teleop/latency_histogram.cpp
   src/teleop/fixed_rate_loop.cpp
   src/teleop/teleop_cycle.cpp
   src/teleop/teleop_loop_thread.cpp

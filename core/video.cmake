@@ -3,7 +3,6 @@
 target_sources(lapsurgie_core PRIVATE
   src/video/timestamp_strip.cpp
   src/video/sbs_layout.cpp
-  src/video/frame_latency_histogram.cpp
   src/video/video_stats.cpp
   src/video/video_config.cpp
 )

@@ -2,6 +2,7 @@
 # pattern, side-by-side split, absent cameras, RTP/H.264 on loopback with the
 # real x264 encoder and libav decoder; UDP ports 56000 + n).
 target_sources(lapsurgie_devices_tests PRIVATE
+  video_recorder.hpp
   video_source_test.cpp
   video_rtp_test.cpp
   video_source_health_test.cpp

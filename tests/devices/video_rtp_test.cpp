@@ -19,6 +19,7 @@
 
 #include "lapsurgie/devices/video/h264_sender.hpp"
 #include "lapsurgie/devices/video/stereo_source.hpp"
+#include "video_recorder.hpp"
 
 namespace lapsurgie::devices::video {
 namespace {
@@ -38,57 +39,9 @@ std::int64_t capture_ns_of(std::uint32_t index) {
   return 1'750'000'000'123'456'789LL + static_cast<std::int64_t>(index) * 16'666'667LL + index % 7;
 }
 
-struct Received {
-  FrameStamp stamp;
-  int eye_width = 0;
-  int eye_height = 0;
-  std::int64_t first_packet_steady_ns = 0;
-  std::int64_t delivered_steady_ns = 0;
-};
-
-struct Recorder {
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::vector<SourceEvent> events;
-  std::vector<Received> stamped;  ///< frames with a readable stamp
-  std::uint64_t frames = 0;
-
-  SourceCallbacks callbacks() {
-    SourceCallbacks callbacks;
-    callbacks.on_frame = [this](const StereoFrame& frame) {
-      const std::lock_guard lock(mutex);
-      ++frames;
-      if (frame.stamp) {
-        stamped.push_back({*frame.stamp, frame.eye_width(), frame.eye_height(), frame.first_packet_steady_ns,
-                           frame.delivered_steady_ns});
-      }
-      changed.notify_all();
-    };
-    callbacks.on_event = [this](const SourceEvent& event) {
-      const std::lock_guard lock(mutex);
-      events.push_back(event);
-      changed.notify_all();
-    };
-    return callbacks;
-  }
-  // Predicates on counters change without an event: look again every 20 ms.
-  bool wait(const std::function<bool()>& done, std::chrono::milliseconds timeout = 15s) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    std::unique_lock lock(mutex);
-    while (!done()) {
-      if (std::chrono::steady_clock::now() > deadline) return false;
-      changed.wait_for(lock, 20ms);
-    }
-    return true;
-  }
-  [[nodiscard]] std::size_t count(SourceEventKind kind) const {
-    return static_cast<std::size_t>(
-        std::count_if(events.begin(), events.end(), [kind](const SourceEvent& e) { return e.kind == kind; }));
-  }
-  [[nodiscard]] std::optional<std::uint32_t> last_index() const {
-    if (stamped.empty()) return std::nullopt;
-    return stamped.back().stamp.frame_index;
-  }
+// Long streams: count the frames, keep none (the decoder's buffers stay free).
+struct Recorder : SourceRecorder {
+  Recorder() { keep = 0; }
 };
 
 // A side-by-side I420 image with moving content (so the encoder has work)
@@ -185,7 +138,7 @@ TEST(VideoRtp, StampsSurviveRealH264At720pPerEyeExactly) {
   const std::lock_guard lock(recorder.mutex);
   std::printf("sent %zu frames (%llu dropped at the encoder), received %zu stamped of %llu, %llu RTP packets\n",
               sent.pushed_steady_ns.size(), static_cast<unsigned long long>(sent.counters.frames_dropped),
-              recorder.stamped.size(), static_cast<unsigned long long>(recorder.frames),
+              recorder.stamped.size(), static_cast<unsigned long long>(recorder.frame_count),
               static_cast<unsigned long long>(source->counters().rtp_packets));
   ASSERT_FALSE(recorder.stamped.empty());
   // Every frame sent is received (loopback), in order, with its exact stamp.
@@ -193,7 +146,7 @@ TEST(VideoRtp, StampsSurviveRealH264At720pPerEyeExactly) {
   std::vector<double> push_to_first_packet_ms;
   std::vector<double> first_packet_to_delivery_ms;
   for (std::size_t i = 0; i < recorder.stamped.size(); ++i) {
-    const Received& frame = recorder.stamped[i];
+    const ReceivedStamp& frame = recorder.stamped[i];
     SCOPED_TRACE("frame index " + std::to_string(frame.stamp.frame_index));
     ASSERT_TRUE(sent.pushed_steady_ns.count(frame.stamp.frame_index)) << "a frame that was never sent";
     EXPECT_EQ(frame.stamp.capture_ns, capture_ns_of(frame.stamp.frame_index));
@@ -261,7 +214,7 @@ TEST(VideoRtp, LostSenderStallsAndANewSenderResumesTheStream) {
   EXPECT_GE(source->counters().stalls, 1U);
   // Stamps continue with the new sender's frames.
   bool resumed_seen = false;
-  for (const Received& frame : recorder.stamped) {
+  for (const ReceivedStamp& frame : recorder.stamped) {
     if (frame.stamp.frame_index > before_loss) {
       resumed_seen = true;
       EXPECT_GE(frame.stamp.frame_index, 100U);
@@ -280,7 +233,7 @@ TEST(VideoRtp, ANewSizeIsReportedAsAFormatChange) {
     const auto sender = make_sender(port, 640, 240);
     ASSERT_TRUE(sender);
     send_frames(*sender, 640, 240, 30.0, 0, 10);
-    EXPECT_TRUE(recorder.wait([&] { return recorder.frames >= 3; }));
+    EXPECT_TRUE(recorder.wait([&] { return recorder.frame_count >= 3; }));
   }
   const auto sender = make_sender(port, 960, 368);
   ASSERT_TRUE(sender);
@@ -338,12 +291,12 @@ TEST(VideoRtp, AFileWrittenByTheSenderReplaysFrameForFrame) {
   const auto sent = replay_h264_over_rtp(replay);
   ASSERT_TRUE(sent) << sent.error().message;
   EXPECT_EQ(sent.value(), 2U * frames_in_file);
-  EXPECT_TRUE(recorder.wait([&] { return recorder.frames >= sent.value(); }));
+  EXPECT_TRUE(recorder.wait([&] { return recorder.frame_count >= sent.value(); }));
   source->stop();
   std::filesystem::remove(file);
 
   const std::lock_guard lock(recorder.mutex);
-  EXPECT_EQ(recorder.frames, sent.value());
+  EXPECT_EQ(recorder.frame_count, sent.value());
   ASSERT_EQ(recorder.stamped.size(), 2U * frames_in_file);
   for (std::size_t i = 0; i < recorder.stamped.size(); ++i) {
     const auto index = static_cast<std::uint32_t>(i % frames_in_file);

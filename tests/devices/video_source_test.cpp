@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "lapsurgie/devices/video/stereo_source.hpp"
+#include "video_recorder.hpp"
 
 namespace lapsurgie::devices::video {
 namespace {
@@ -27,46 +28,7 @@ VideoSourceConfig config_of(SourceKind kind) {
   return config;
 }
 
-// Collects a source's events and a summary of its frames; tests wait on it.
-struct Recorder {
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::vector<SourceEvent> events;
-  std::vector<StereoFrame> frames;  ///< the first `keep` frames (their storage keeps the pixels)
-  std::size_t keep = 16;
-  std::uint64_t frame_count = 0;
-
-  SourceCallbacks callbacks() {
-    SourceCallbacks callbacks;
-    callbacks.on_frame = [this](const StereoFrame& frame) {
-      const std::lock_guard lock(mutex);
-      ++frame_count;
-      if (frames.size() < keep) frames.push_back(frame);
-      changed.notify_all();
-    };
-    callbacks.on_event = [this](const SourceEvent& event) {
-      const std::lock_guard lock(mutex);
-      events.push_back(event);
-      changed.notify_all();
-    };
-    return callbacks;
-  }
-  // Predicates on counters change without an event: look again every 20 ms.
-  bool wait(const std::function<bool()>& done, std::chrono::milliseconds timeout = 15s) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    std::unique_lock lock(mutex);
-    while (!done()) {
-      if (std::chrono::steady_clock::now() > deadline) return false;
-      changed.wait_for(lock, 20ms);
-    }
-    return true;
-  }
-  [[nodiscard]] std::size_t count(SourceEventKind kind) const {
-    std::size_t n = 0;
-    for (const SourceEvent& event : events) n += event.kind == kind ? 1 : 0;
-    return n;
-  }
-};
+using Recorder = SourceRecorder;
 
 TEST(VideoPipeline, DescribesAndBuildsEveryKind) {
   const std::vector<std::pair<SourceKind, std::vector<std::string>>> expected = {
