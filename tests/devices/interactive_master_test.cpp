@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "dds_test_support.hpp"
 #include "lapsurgie/devices/interactive_master.hpp"
 
 namespace lapsurgie::devices {
@@ -39,13 +40,9 @@ MasterSink recording_sink(Recorded& recorded) {
   return sink;
 }
 
+// The DDS tests' polling wait, with the masters' 10 s.
 bool wait_for(const std::function<bool()>& condition) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (std::chrono::steady_clock::now() < end) {
-    if (condition()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return condition();
+  return dds::testing::wait_until(condition, std::chrono::seconds(10));
 }
 
 InteractiveMasterOptions at_rate(double stream_rate_hz) {
