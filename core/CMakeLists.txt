@@ -35,6 +35,7 @@ add_library(lapsurgie_core STATIC
   src/teleop/realtime.cpp
   src/teleop/phase_aligner.cpp
   src/tools/replay_session.cpp
+  src/calibration/calibration_config.cpp
   src/io/json_rules.cpp
   src/sim/trainer_box.cpp
   src/sim/commands.cpp
@@ -53,6 +54,8 @@ add_library(lapsurgie::core ALIAS lapsurgie_core)
 # Each area lists its own files (one owner per fragment).
 include(video.cmake)
 include(sim_render.cmake)
+include(calibration.cmake)
+include(calibration_files.cmake)
 target_include_directories(lapsurgie_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(lapsurgie_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -28,3 +28,4 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${LAPSURGIE_TRAIN
 configure_file(shipped_trainer_box.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_trainer_box.cpp @ONLY)
 set(LAPSURGIE_SHIPPED_TRAINER_BOX_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_trainer_box.cpp
     CACHE INTERNAL "")
+include(calibration.cmake)

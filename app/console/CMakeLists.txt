@@ -2,7 +2,8 @@
 # with --headless, the teleoperation session alone. --demo starts
 # lapsurgie-sim as a child, so it is built with the console.
 add_executable(lapsurgie-console main.cpp headless.cpp gui_console.cpp session_setup.cpp simulator_process.cpp
-                                 video_setup.cpp video_monitor.cpp video_report.cpp gui_video.cpp)
+                                 video_setup.cpp video_monitor.cpp video_report.cpp gui_video.cpp
+                                 calibration_setup.cpp demo_calibration.cpp gui_calibration.cpp calibration_cameras.cpp)
 target_link_libraries(lapsurgie-console PRIVATE lapsurgie::ui lapsurgie::devices)
 add_dependencies(lapsurgie-console lapsurgie-sim)
 lapsurgie_strict_warnings(lapsurgie-console)

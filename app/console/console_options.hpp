@@ -19,6 +19,7 @@ struct SessionArguments {
   std::optional<double> loop_rate_hz;      ///< overrides loop_rate_hz
   std::optional<std::string> video;        ///< --video SPEC (video_setup.hpp); default: the configuration's
   std::optional<std::string> report_file;
+  std::optional<std::string> calibration_dir;  ///< --calibration-dir (calibration_setup.hpp)
 };
 
 }  // namespace lapsurgie::app

@@ -26,6 +26,7 @@
 #include "lapsurgie/ui/main_window.hpp"
 #include "lapsurgie/ui/preferences.hpp"
 #include "lapsurgie/ui/settings_dialog.hpp"
+#include "gui_calibration.hpp"
 #include "gui_video.hpp"
 #include "session_setup.hpp"
 #include "simulator_process.hpp"
@@ -81,9 +82,10 @@ ConfigurationSource load_configuration(const GuiOptions& options) {
 }
 
 void write_report(const std::string& file, const devices::SessionReport& report, double gui_cpu_s, double wall_s,
-                  nlohmann::json video) {
+                  nlohmann::json video, nlohmann::json calibration) {
   nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
   if (!video.is_null()) document["video"] = std::move(video);
+  if (!calibration.is_null()) document["calibration"] = std::move(calibration);
   document["gui"] = {{"thread_cpu_s", gui_cpu_s},
                      {"wall_s", wall_s},
                      {"thread_cpu_share_of_core", wall_s > 0.0 ? gui_cpu_s / wall_s : 0.0}};
@@ -126,6 +128,7 @@ int run_gui(const GuiOptions& options) {
   // Declared before the window: the window and its panels (which hold the
   // session's ConsoleControl) go first, the session next, the simulator last.
   SimulatorProcess simulator;
+  std::unique_ptr<GuiCalibration> calibration;  // its demo directory outlives the session
   std::unique_ptr<devices::TeleopSession> session;
   ui::InstrumentPanelController instrument(options.profile);
   ui::MainWindow window(instrument);
@@ -146,6 +149,13 @@ int run_gui(const GuiOptions& options) {
     // stale master on a busy machine) is asked to engage again once ready,
     // as the headless console does. Faults still wait for Acknowledge.
     session_options.auto_engage = options.session.demo;
+    auto prepared = GuiCalibration::prepare(options.session, *source.config);
+    if (!prepared) {
+      std::cerr << "lapsurgie-console: " << prepared.error().message << "\n";
+      return 1;
+    }
+    calibration = std::move(prepared).value();
+    calibration->apply_to(session_options);
     const std::string master_spec = options.session.master.value_or(options.session.demo ? "demo" : "dvrk");
     auto master = make_master(master_spec, session_options.config, session_options.dds, true);
     if (!master) {
@@ -153,8 +163,10 @@ int run_gui(const GuiOptions& options) {
       return 1;
     }
     if (options.session.demo) {
-      if (auto started = simulator.start(session_options.dds.domain_id, video_plan->simulator_arguments());
-          !started) {
+      std::vector<std::string> simulator_arguments = video_plan->simulator_arguments();
+      simulator_arguments.insert(simulator_arguments.end(), calibration->simulator_arguments().begin(),
+                                 calibration->simulator_arguments().end());
+      if (auto started = simulator.start(session_options.dds.domain_id, simulator_arguments); !started) {
         std::cerr << "lapsurgie-console: " << started.error().message << "\n";
         return 1;
       }
@@ -178,7 +190,9 @@ int run_gui(const GuiOptions& options) {
     window.show_notice(
         options.session.demo
             ? QObject::tr("Demo: the simulated patient side (lapsurgie-sim) runs on DDS domain %1, on this machine "
-                          "only; a scripted master repeats a peg transfer with clutching and engages the arms whenever they are "
+                          "only. The arms stay disabled until their ports are calibrated: the demo calibrates them "
+                          "itself from the simulator's calibration camera in a few seconds (Calibration ▸ RCM… does "
+                          "it by hand). A scripted master repeats a peg transfer with clutching and engages the arms whenever they are "
                           "ready (a fault waits for Acknowledge faults). Pedal keys: operator "
                           "present %2, clutch %3, camera %4. Esc disengages both arms. The video is the simulator's "
                           "rendered endoscope; the HMD window button opens the surgeon's side-by-side view with its HUD.")
@@ -195,6 +209,7 @@ int run_gui(const GuiOptions& options) {
   }
   GuiVideo video(*video_plan, preferences, window);
   if (panels && source.config) video.follow_session(*panels, *source.config);
+  if (calibration && session) calibration->attach(window, *session, video);
   ui::Preferences& live_preferences = preferences;
   QObject::connect(&window, &ui::MainWindow::settingsRequested, &window,
                    [&] { open_settings(window, source, live_preferences, video); });
@@ -242,7 +257,8 @@ int run_gui(const GuiOptions& options) {
               << " commands published, " << report.events.size() << " events; GUI thread "
               << 100.0 * gui_cpu_s / std::max(wall_s, 1e-9) << " % of a core over " << wall_s << " s\n";
     if (options.session.report_file) {
-      write_report(*options.session.report_file, report, gui_cpu_s, wall_s, video.report());
+      write_report(*options.session.report_file, report, gui_cpu_s, wall_s, video.report(),
+                   calibration ? calibration->report() : nlohmann::json());
     }
   }
   simulator.stop();

@@ -79,4 +79,6 @@ nlohmann::json GuiVideo::report() {
   return video_report_json(inputs);
 }
 
+ui::video::VideoFeed* GuiVideo::endoscope_feed() const { return plan_.enabled && panels_ ? &panels_->feed() : nullptr; }
+
 }  // namespace lapsurgie::app

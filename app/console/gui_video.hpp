@@ -18,6 +18,7 @@ namespace lapsurgie::ui {
 class ConsolePanels;
 class MainWindow;
 namespace video {
+class VideoFeed;
 class VideoPanels;
 }
 }  // namespace lapsurgie::ui
@@ -37,6 +38,8 @@ class GuiVideo {
   void follow_session(ui::ConsolePanels& panels, const teleop::TeleopConfig& config);
   void apply_preferences(const ui::Preferences& preferences);
   void open_hmd();
+  /// The endoscope's feed (the calibration wizards watch it); null without video.
+  [[nodiscard]] ui::video::VideoFeed* endoscope_feed() const;
   /// Refreshes the figures first.
   [[nodiscard]] nlohmann::json report();
 

@@ -11,6 +11,8 @@
 
 #include "lapsurgie/devices/teleop_session.hpp"
 #include "lapsurgie/teleop/config_file.hpp"
+#include "calibration_setup.hpp"
+#include "demo_calibration.hpp"
 #include "session_setup.hpp"
 #include "simulator_process.hpp"
 #include "video_monitor.hpp"
@@ -51,6 +53,22 @@ int run_headless(const HeadlessOptions& options) {
   session_options.auto_engage = options.auto_engage;
   session_options.align_to_master = options.align_to_master;
 
+  DemoCalibrationDirectory demo_directory;
+  auto directory = arguments.demo && !arguments.calibration_dir ? demo_directory.create()
+                                                                : calibration_directory(arguments, config.value());
+  if (!directory) {
+    std::cerr << "lapsurgie-console: " << directory.error().message << "\n";
+    return 1;
+  }
+  const double max_age_s = config.value().calibration.max_age;
+  const CalibrationOutcome calibration =
+      judge_calibration(directory.value(), max_age_s, calibration::unix_millis_now());
+  apply_to_options(calibration, session_options);
+  std::cerr << "lapsurgie-console: calibration directory " << directory.value().string() << "\n";
+  for (teleop::Arm arm : teleop::kArms) {
+    std::cerr << "lapsurgie-console: calibration " << describe(calibration, arm) << "\n";
+  }
+
   auto master = make_master(arguments.master.value_or(arguments.demo ? "demo" : "dvrk"), session_options.config,
                             session_options.dds, false);
   if (!master) {
@@ -63,12 +81,29 @@ int run_headless(const HeadlessOptions& options) {
     return 1;
   }
   SimulatorProcess simulator;  // before the session: it outlives it
+  std::unique_ptr<DemoRcmCalibration> demo_rcm;
   if (arguments.demo) {
-    if (auto started = simulator.start(session_options.dds.domain_id, video_plan->simulator_arguments()); !started) {
+    auto calibration_camera = plan_demo_calibration_camera();
+    if (!calibration_camera) {
+      std::cerr << "lapsurgie-console: " << calibration_camera.error().message << "\n";
+      return 1;
+    }
+    std::vector<std::string> simulator_arguments = video_plan->simulator_arguments();
+    simulator_arguments.insert(simulator_arguments.end(), calibration_camera->simulator_arguments.begin(),
+                               calibration_camera->simulator_arguments.end());
+    if (auto started = simulator.start(session_options.dds.domain_id, simulator_arguments); !started) {
       std::cerr << "lapsurgie-console: " << started.error().message << "\n";
       return 1;
     }
     std::cerr << "lapsurgie-console: demo: " << simulator.describe() << "\n";
+    auto rcm = DemoRcmCalibration::start(config.value().calibration, calibration_camera->port, directory.value());
+    if (!rcm) {
+      std::cerr << "lapsurgie-console: demo RCM calibration: " << rcm.error().message << "\n";
+      return 1;
+    }
+    demo_rcm = std::move(rcm).value();
+    std::cerr << "lapsurgie-console: demo: calibrating the RCMs from the simulator's calibration camera (UDP "
+              << calibration_camera->port << ")\n";
   }
   std::unique_ptr<VideoMonitor> video;
   if (video_plan->enabled) {
@@ -100,8 +135,21 @@ int run_headless(const HeadlessOptions& options) {
   auto on_event = [&](const teleop::Event& event) {
     if (!options.quiet) print_event(event, t0);
   };
+  CalibrationWatcher watcher(directory.value(), max_age_s, calibration, config.value().base_T_cam,
+                             [](const std::string& line) { std::cerr << "lapsurgie-console: calibration " << line << "\n"; });
+  std::string demo_rcm_outcome;
   while (!g_stop_requested) {
     session.poll(on_event);
+    bool calibration_changed = false;
+    if (demo_rcm) {
+      if (auto outcome = demo_rcm->poll()) {
+        demo_rcm_outcome = *outcome ? outcome->value() : "failed: " + outcome->error().message;
+        std::cerr << "lapsurgie-console: demo: " << demo_rcm_outcome << "\n";
+        calibration_changed = true;
+        demo_rcm.reset();
+      }
+    }
+    watcher.poll(session, calibration_changed);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (options.run_for_s && elapsed >= *options.run_for_s) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -122,6 +170,7 @@ int run_headless(const HeadlessOptions& options) {
   if (arguments.report_file) {
     nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
     if (video) document["video"] = video->report();
+    document["calibration"] = calibration_report(watcher, demo_rcm_outcome);
     std::ofstream out(*arguments.report_file);
     out << document.dump(2) << "\n";
     if (!out) {

@@ -79,6 +79,12 @@ const QCommandLineOption kVideoOption(
                    "'v4l2-sbs:DEVICE' (one side-by-side capture). Default: config, or the simulator's rendered "
                    "endoscope with --demo."),
     QStringLiteral("SPEC"));
+const QCommandLineOption kCalibrationDirOption(
+    QStringLiteral("calibration-dir"),
+    QStringLiteral("Where the calibration files are (rcm.json, registration.json, intrinsics-*.json) and the "
+                   "wizards save. Default: the configuration's calibration.directory, else "
+                   "$XDG_DATA_HOME/lapsurgie-console/calibration; with --demo a new directory for this run."),
+    QStringLiteral("DIR"));
 const QCommandLineOption kHmdOption(
     QStringLiteral("hmd"),
     QStringLiteral("Open the head-mounted display's window at start, on the screen and in the side-by-side mode "
@@ -101,7 +107,7 @@ void add_options(QCommandLineParser& parser) {
   for (const QCommandLineOption* option :
        {&kHeadlessOption, &kDemoOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
         &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kFreeRunningOption, &kQuietOption, &kVideoOption,
-        &kHmdOption}) {
+        &kHmdOption, &kCalibrationDirOption}) {
     parser.addOption(*option);
   }
 }
@@ -131,6 +137,7 @@ bool session_arguments(const QCommandLineParser& parser, SessionArguments& out) 
   if (parser.isSet(kVideoOption)) out.video = parser.value(kVideoOption).toStdString();
   out.config_file = file_option(parser, kConfigOption);
   out.report_file = file_option(parser, kReportOption);
+  out.calibration_dir = file_option(parser, kCalibrationDirOption);
   bool bad = false;
   if (const auto domain = number_option(parser, kDomainOption, 0, 232, bad)) {
     if (*domain != std::floor(*domain)) {

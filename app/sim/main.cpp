@@ -1,7 +1,9 @@
 // lapsurgie-sim: the patient side without a robot (architecture.md). The
 // composition root: options, trainer box and profile, the simulator, the DDS
 // patient-side link, the measured loop thread, the rendered endoscope stream
-// (--video-port), and an orderly stop on SIGINT/SIGTERM or --run-for.
+// (--video-port), the calibration camera's stream (--calib-camera-port), the
+// offline calibration views (--write-calibration-views), and an orderly stop
+// on SIGINT/SIGTERM or --run-for.
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -11,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "calibration_views_writer.hpp"
 #include "command_mailbox.hpp"
 #include "lapsurgie/build_info.hpp"
 #include "lapsurgie/devices/dds/patient_side_link.hpp"
@@ -130,9 +133,37 @@ std::optional<Loaded> load_inputs(const app::SimOptions& options) {
   return loaded;
 }
 
+// The calibration camera's stream, when asked for; an error when it cannot exist.
+lapsurgie::Expected<std::unique_ptr<app::VideoStream>> calib_camera_stream(
+    const app::SimOptions& options, const sim::TrainerBox& box, const sim::SceneMailbox& scenes) {
+  if (!options.calib_camera.enabled()) return std::unique_ptr<app::VideoStream>();
+  app::VideoStreamSettings stream;
+  stream.name = "calibration camera";
+  stream.host = options.video.host;
+  stream.port = options.calib_camera.port;
+  stream.camera = box.calibration_camera.camera;
+  if (options.calib_camera.fps) stream.camera.fps = *options.calib_camera.fps;
+  stream.camera_source = "trainer box " + box.source + ", calibration_camera";
+  stream.content = {sim::Viewpoint::calibration_camera, false};
+  return app::VideoStream::create(stream, scenes);
+}
+
 int run(const app::SimOptions& options) {
   const auto inputs = load_inputs(options);
   if (!inputs) return 1;
+  if (options.write_calibration_views) {
+    const auto written = app::write_calibration_views(*options.write_calibration_views, inputs->box,
+                                                      inputs->profile, inputs->camera);
+    if (!written) {
+      std::cerr << kName << ": --write-calibration-views: " << written.error().message << "\n";
+      return 1;
+    }
+    if (!options.quiet) {
+      std::cerr << kName << ": wrote " << *options.write_calibration_views << ": " << *written
+                << "\n";
+    }
+    return 0;
+  }
   if (!app::install_shutdown_handlers()) {
     std::perror("lapsurgie-sim: sigaction");
     return 1;
@@ -176,6 +207,7 @@ int run(const app::SimOptions& options) {
     stream.port = options.video.port;
     stream.camera = inputs->camera;
     stream.camera_source = inputs->camera_source;
+    stream.content.tip_target = options.calibration_targets;
     auto created_video = app::VideoStream::create(stream, loop.scene());
     if (!created_video) {
       std::cerr << kName << ": video: " << created_video.error().message << "\n";
@@ -183,6 +215,12 @@ int run(const app::SimOptions& options) {
     }
     video = std::move(created_video).value();
   }
+  auto created_calib = calib_camera_stream(options, inputs->box, loop.scene());
+  if (!created_calib) {
+    std::cerr << kName << ": calibration camera: " << created_calib.error().message << "\n";
+    return 1;
+  }
+  std::unique_ptr<app::VideoStream> calib = std::move(created_calib).value();
   if (!options.quiet) {
     std::ostringstream what;
     what << "domain " << options.domain << ", trainer box " << inputs->box.source << ", profile "
@@ -195,11 +233,19 @@ int run(const app::SimOptions& options) {
       what << ", video RTP/H.264 to " << options.video.host << ":" << options.video.port << ", "
            << 2 * c.eye_width << "x" << c.eye_height << " side by side at " << c.fps
            << " fps, camera " << inputs->camera_source;
+      if (options.calibration_targets) what << ", tip target drawn";
+    }
+    if (calib) {
+      const sim::StereoCamera& c = calib->settings().camera;
+      what << ", calibration camera RTP/H.264 to " << options.video.host << ":"
+           << options.calib_camera.port << ", " << 2 * c.eye_width << "x" << c.eye_height
+           << " side by side at " << c.fps << " fps";
     }
     print_event(0.0, "start", what.str());
   }
   loop.start();
   if (video) video->start();
+  if (calib) calib->start();
   bool video_failed = false;
 
   std::string stop_reason = "run-for";
@@ -210,10 +256,12 @@ int run(const app::SimOptions& options) {
     for (const auto& text : mailbox.take_rejected()) {
       if (!options.quiet) print_event(clock.now() - t0, "message_rejected", text);
     }
-    if (video) {
-      if (auto failure = video->take_failure()) {
+    for (app::VideoStream* stream : {video.get(), calib.get()}) {
+      if (stream == nullptr) continue;
+      if (auto failure = stream->take_failure()) {
         video_failed = true;  // printed even when quiet: the stream the user asked for is gone
-        print_event(clock.now() - t0, "video_failed", *failure + " (the stream has stopped)");
+        print_event(clock.now() - t0, "video_failed",
+                    stream->settings().name + ": " + *failure + " (the stream has stopped)");
       }
     }
   };
@@ -228,6 +276,7 @@ int run(const app::SimOptions& options) {
   }
 
   if (video) video->stop();
+  if (calib) calib->stop();
   loop.stop();
   print_events();
   const double t_stop = clock.now();
@@ -251,6 +300,12 @@ int run(const app::SimOptions& options) {
     if (!video->statistics().error.empty()) video_failed = true;
     if (!options.quiet) print_event(t_stop - t0, "video", describe(video->statistics()));
   }
+  if (calib) {
+    if (!calib->statistics().error.empty()) video_failed = true;
+    if (!options.quiet) {
+      print_event(t_stop - t0, "calibration_camera_video", describe(calib->statistics()));
+    }
+  }
   if (options.report_file) {
     app::RunSummary summary;
     summary.options = &options;
@@ -268,6 +323,7 @@ int run(const app::SimOptions& options) {
     summary.matched_measured_readers = link_statistics.matched_measured_readers;
     summary.link_rejected = link_statistics.rejected;
     summary.video = video.get();
+    summary.calib_camera = calib.get();
     const auto written =
         app::write_sim_report(app::make_sim_report(simulator, summary), *options.report_file);
     if (!written) {

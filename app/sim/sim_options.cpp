@@ -32,7 +32,8 @@ constexpr std::string_view kUsage =
     "                           header stamp), wrist tracking error vs the last command, final\n"
     "                           tip poses, theta1/theta2 ranges, loop timing; with video:\n"
     "                           frames rendered/pushed/dropped by the sender, render time\n"
-    "                           p50/p99 (\"video\"; null without video)\n"
+    "                           p50/p99 (\"video\"; null without video), the same for the\n"
+    "                           calibration camera (\"calibration_camera_video\")\n"
     "  --quiet                  no event lines on stderr (errors are still printed)\n"
     "  --video-port N           stream the rendered stereo endoscope (both eyes side by side,\n"
     "                           each frame's render time stamped in its top rows) as RTP/H.264\n"
@@ -41,6 +42,19 @@ constexpr std::string_view kUsage =
     "  --camera FILE            stereo camera: eye size, fps, intrinsics, baseline (default\n"
     "                           1280x720 per eye, 60 fps, ~70 deg horizontal FOV, 5 mm)\n"
     "  --video-fps HZ           frame rate, (0, 240] Hz (default: the camera's)\n"
+    "  --calibration-targets    draw the ChArUco target rigid with the right instrument's tip\n"
+    "                           (DICT_4X4_50, 5x4 squares of 6 mm) in the endoscope stream\n"
+    "  --calib-camera-port N    also stream the calibration camera (the trainer box's head\n"
+    "                           stereo camera looking at the lid's ArUco markers, both eyes side\n"
+    "                           by side) as RTP/H.264 to --video-host:N, 1-65535\n"
+    "  --calib-camera-fps HZ    its frame rate, (0, 240] Hz (default: the trainer box's, 10)\n"
+    "  --write-calibration-views DIR  offline, no DDS: write left-eye PNG images and the files\n"
+    "                           lapsurgie-calib reads into DIR/rcm (12 calibration-camera views,\n"
+    "                           camera-pose.json, camera.json, truth.json), DIR/registration\n"
+    "                           (endoscope views of the tip target through 14 right-arm poses,\n"
+    "                           poses.jsonl, camera.json, truth.json) and DIR/intrinsics (27\n"
+    "                           views across the image, camera.json), then exit; sensor noise\n"
+    "                           sigma 2 grey levels, fixed seeds (in truth.json)\n"
     "  --version                print versions and exit\n"
     "  --help                   this text\n"
     "\n"
@@ -97,11 +111,17 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
       o.quiet = true;
       continue;
     }
+    if (arg == "--calibration-targets") {
+      o.calibration_targets = true;
+      continue;
+    }
     const bool takes_value = arg == "--domain" || arg == "--trainer" || arg == "--profile" ||
                              arg == "--rate" || arg == "--tau" || arg == "--command-timeout" ||
                              arg == "--max-speed" || arg == "--max-angular-speed" ||
                              arg == "--run-for" || arg == "--report" || arg == "--video-port" ||
-                             arg == "--video-host" || arg == "--camera" || arg == "--video-fps";
+                             arg == "--video-host" || arg == "--camera" || arg == "--video-fps" ||
+                             arg == "--calib-camera-port" || arg == "--calib-camera-fps" ||
+                             arg == "--write-calibration-views";
     if (!takes_value) return Error{"unexpected argument '" + std::string(arg) + "'"};
     if (i + 1 >= argc) return Error{std::string(arg) + ": needs a value"};
     const char* value = argv[++i];
@@ -143,6 +163,20 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
         parsed = Error{"--video-port: must be an integer"};
       }
       if (parsed) o.video.port = static_cast<int>(*parsed);
+    } else if (arg == "--calib-camera-port") {
+      parsed = number(arg, value, 1.0, 65535.0, false, false);
+      if (parsed && std::floor(*parsed) != *parsed) {
+        parsed = Error{"--calib-camera-port: must be an integer"};
+      }
+      if (parsed) o.calib_camera.port = static_cast<int>(*parsed);
+    } else if (arg == "--calib-camera-fps") {
+      parsed = number(arg, value, 0.0, 240.0, true, false);
+      if (parsed) o.calib_camera.fps = *parsed;
+    } else if (arg == "--write-calibration-views") {
+      if (std::string_view(value).empty()) {
+        return Error{"--write-calibration-views: must name a directory"};
+      }
+      o.write_calibration_views = value;
     } else if (arg == "--video-fps") {
       parsed = number(arg, value, 0.0, 240.0, true, false);
       if (parsed) o.video.fps = *parsed;
@@ -152,12 +186,36 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
     }
     if (!parsed) return parsed.error();
   }
+  if (o.write_calibration_views) {
+    // Offline: nothing is streamed or published, so stream options would be ignored.
+    const char* streaming = o.video.enabled()         ? "--video-port"
+                            : o.calib_camera.enabled() ? "--calib-camera-port"
+                            : o.calib_camera.fps       ? "--calib-camera-fps"
+                            : video_host_given         ? "--video-host"
+                            : o.video.fps              ? "--video-fps"
+                                                       : nullptr;
+    if (streaming != nullptr) {
+      return Error{std::string(streaming) +
+                   ": not with --write-calibration-views (it writes images and exits)"};
+    }
+    return command;
+  }
+  if (o.calib_camera.fps && !o.calib_camera.enabled()) {
+    return Error{"--calib-camera-fps: only with --calib-camera-port N (there is no stream)"};
+  }
+  if (o.calibration_targets && !o.video.enabled()) {
+    return Error{"--calibration-targets: only with --video-port N (the target is drawn in the "
+                 "endoscope stream)"};
+  }
   // A video option without a stream would be silently ignored: refuse it.
+  if (video_host_given && !o.video.enabled() && !o.calib_camera.enabled()) {
+    return Error{"--video-host: only with --video-port N or --calib-camera-port N (there is no "
+                 "stream)"};
+  }
   if (!o.video.enabled()) {
-    const char* orphan = video_host_given      ? "--video-host"
-                         : o.video.camera_file ? "--camera"
-                         : o.video.fps         ? "--video-fps"
-                                               : nullptr;
+    const char* orphan = o.video.camera_file ? "--camera"
+                         : o.video.fps       ? "--video-fps"
+                                             : nullptr;
     if (orphan != nullptr) {
       return Error{std::string(orphan) + ": only with --video-port N (N > 0: there is no stream)"};
     }

@@ -19,6 +19,14 @@ struct SimVideoOptions {
   [[nodiscard]] bool enabled() const { return port != 0; }
 };
 
+/// The calibration camera's stream (issue 7): the trainer box's head stereo
+/// camera looking at the lid; port 0: none.
+struct SimCalibCameraOptions {
+  int port = 0;               ///< UDP port of its RTP/H.264 stream (to --video-host)
+  std::optional<double> fps;  ///< Hz; none: the trainer box's calibration camera fps (10)
+  [[nodiscard]] bool enabled() const { return port != 0; }
+};
+
 struct SimOptions {
   int domain = 0;
   std::optional<std::string> trainer_file;  ///< none: the shipped trainer box
@@ -31,6 +39,10 @@ struct SimOptions {
   std::optional<std::string> report_file;
   bool quiet = false;
   SimVideoOptions video;
+  bool calibration_targets = false;  ///< the ChArUco target on the right tip, in the endoscope view
+  SimCalibCameraOptions calib_camera;
+  /// Offline: write the calibration images and files here, then exit (no DDS).
+  std::optional<std::string> write_calibration_views;
 };
 
 /// The --help text.

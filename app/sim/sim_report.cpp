@@ -102,6 +102,7 @@ ordered_json make_sim_report(const sim::PatientSimulator& simulator, const RunSu
                         {"max_speed_m_s", o.follower.max_linear_speed},
                         {"max_angular_speed_rad_s", o.follower.max_angular_speed},
                         {"start_disabled", o.start_disabled},
+                        {"calibration_targets", o.calibration_targets},
                         {"joint_names", {"theta1", "theta2", "insertion", "jaw"}}};
   report["duration_s"] = run.duration;
   report["stop_reason"] = run.stop_reason;
@@ -125,6 +126,8 @@ ordered_json make_sim_report(const sim::PatientSimulator& simulator, const RunSu
   }
   report["arms"] = std::move(arms);
   report["video"] = run.video != nullptr ? video_json(*run.video) : ordered_json(nullptr);
+  report["calibration_camera_video"] =
+      run.calib_camera != nullptr ? video_json(*run.calib_camera) : ordered_json(nullptr);
   return report;
 }
 

@@ -30,6 +30,7 @@ struct RunSummary {
   int matched_measured_readers = 0;
   std::uint64_t link_rejected = 0;         ///< messages the link could not pass on
   const VideoStream* video = nullptr;      ///< stopped; none: no stream ("video": null)
+  const VideoStream* calib_camera = nullptr;  ///< stopped; none: "calibration_camera_video": null
 };
 
 nlohmann::ordered_json make_sim_report(const sim::PatientSimulator& simulator,

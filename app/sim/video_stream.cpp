@@ -73,7 +73,7 @@ VideoStream::VideoStream(const VideoStreamSettings& settings, const sim::SceneMa
     : settings_(settings),
       scenes_(scenes),
       sender_(std::move(sender)),
-      renderer_(settings.camera),
+      renderer_(settings.camera, {}, settings.content),
       image_(renderer_.image_width(), renderer_.image_height()) {}
 
 VideoStream::~VideoStream() { stop(); }

@@ -1,5 +1,5 @@
 #pragma once
-// The simulator's endoscope stream in its own thread: at the camera's frame
+// The simulator's endoscope stream (or the calibration camera's) in its own thread: at the camera's frame
 // rate (absolute deadlines on steady_clock; ordinary scheduling, so the
 // real-time measured loop always goes first), it takes the newest scene from
 // the loop's mailbox, renders both eyes side by side, stamps the frame
@@ -25,10 +25,12 @@
 namespace lapsurgie::app {
 
 struct VideoStreamSettings {
+  std::string name = "video";   ///< which stream, in messages ("calibration camera")
   std::string host = "127.0.0.1";
   int port = 0;
   sim::StereoCamera camera;     ///< its fps is the stream's
   std::string camera_source;    ///< file or "default", for the report
+  sim::RenderContent content;   ///< the endoscope's view (with the tip target) or the calibration camera's
 };
 
 /// Final after stop().

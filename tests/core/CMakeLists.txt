@@ -17,6 +17,8 @@ add_executable(lapsurgie_core_tests
   teleop_loop_test.cpp
   teleop_replay_test.cpp
   teleop_cycle_test.cpp
+  teleop_calibration_test.cpp
+  calibration_config_test.cpp
   teleop_measured_state_test.cpp
   teleop_demo_script_test.cpp
   sim_trainer_box_test.cpp
@@ -26,6 +28,8 @@ add_executable(lapsurgie_core_tests
 )
 include(video.cmake)
 include(sim_render.cmake)
+include(calibration.cmake)
+include(calibration_files.cmake)
 target_link_libraries(lapsurgie_core_tests PRIVATE lapsurgie::core GTest::gtest_main)
 target_compile_definitions(lapsurgie_core_tests PRIVATE
   LAPSURGIE_SHIPPED_PROFILE_FILE="${LAPSURGIE_DEFAULT_PROFILE}"

@@ -101,7 +101,8 @@ TEST(TrainerBox, NeutralTipsAreReachableThroughTheirPortsWithTheShippedProfile) 
 }
 
 TEST(TrainerBox, RefusesAMissingKeyNamingIt) {
-  for (const char* key : {"box", "ports", "pegs", "rings", "base_T_cam", "neutral_tips"}) {
+  for (const char* key : {"box", "ports", "pegs", "rings", "base_T_cam", "neutral_tips", "board",
+                          "calibration_camera"}) {
     json document = reference_document();
     document.erase(key);
     EXPECT_EQ(refusal(document), std::string("bad.json: key '") + key +
@@ -179,6 +180,62 @@ TEST(TrainerBox, RefusesUnknownKeysInvalidJsonAndMissingFiles) {
   const auto absent = load_trainer_box(missing);
   ASSERT_FALSE(absent);
   EXPECT_EQ(absent.error().message, missing.string() + ": cannot be opened for reading");
+}
+
+TEST(TrainerBox, ShippedBoardAndCalibrationCameraLookAtTheLid) {
+  const TrainerBox& box = shipped_trainer_box();
+  EXPECT_EQ(box.base_T_board.translation(), box.base_p_top_center) << "board origin: lid centre";
+  EXPECT_TRUE(box.base_T_board.linear().isIdentity(0.0)) << "board axes: base axes";
+  const CalibrationCamera& calibration = box.calibration_camera;
+  EXPECT_TRUE(calibration.base_T_cam.translation().isApprox(Eigen::Vector3d(0.10, 0.0, 0.40)));
+  const Eigen::Vector3d to_lid =
+      (box.base_p_top_center - calibration.base_T_cam.translation()).normalized();
+  EXPECT_GT(calibration.base_T_cam.linear().col(2).dot(to_lid), 1.0 - 1e-12) << "optical axis";
+  EXPECT_TRUE(calibration.base_T_cam.linear().col(0).isApprox(-Eigen::Vector3d::UnitY(), 1e-12))
+      << "image x towards the robot's right";
+  EXPECT_EQ(calibration.camera.eye_width, 1280);
+  EXPECT_EQ(calibration.camera.eye_height, 720);
+  EXPECT_DOUBLE_EQ(calibration.camera.fx, 914.0);
+  EXPECT_DOUBLE_EQ(calibration.camera.fps, 10.0);
+  EXPECT_TRUE(find_stereo_camera_violation(calibration.camera).empty());
+}
+
+TEST(TrainerBox, RefusesBadBoardAndCalibrationCamera) {
+  json document = reference_document();
+  document["board"]["origin"] = {0, 0, 0};
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'board.origin': unknown key (allowed: base_T_board)");
+  document = reference_document();
+  document["board"].erase("base_T_board");
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'board.base_T_board': missing (every key is required)");
+  document = reference_document();
+  document["calibration_camera"]["base_T_cam"]["q"] = {0.0, 0.0, 0.0, 2.0};
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'calibration_camera.base_T_cam.q': must be a unit quaternion [x, y, z, "
+            "w], |q| within 1e-06 of 1 (got |q| = 2)");
+  document = reference_document();
+  document["calibration_camera"]["lens"] = "wide";
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'calibration_camera.lens': unknown key (allowed: base_T_cam, camera)");
+  document = reference_document();
+  document["calibration_camera"]["camera"].erase("fps");
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'calibration_camera.camera.fps': missing (every key is required)");
+  document = reference_document();
+  document["calibration_camera"]["camera"]["zoom"] = 2;
+  EXPECT_EQ(refusal(document).rfind("bad.json: key 'calibration_camera.camera.zoom': unknown key", 0),
+            0u);
+  document = reference_document();
+  document["calibration_camera"]["camera"]["fps"] = -1;
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'calibration_camera.camera.fps': must be a number in (0, 240] Hz (got "
+            "-1)");
+  document = reference_document();
+  document["calibration_camera"]["camera"]["eye_size_px"] = {1281, 720};
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'calibration_camera.camera.eye_size_px': must be even integers, width "
+            "and height in [64, 4096] px (got 1281)");
 }
 
 TEST(TrainerBox, RingAxisIsNormalised) {

@@ -51,11 +51,14 @@ bool has(const std::string& text, const std::string& part) {
 }
 
 // Every key path of the document (objects and leaves), dotted, except the
-// optional "note", "dds" and "video" (tested on their own).
+// optional "note", "dds", "video" and "calibration" (tested on their own).
 void key_paths(const json& value, const std::string& prefix, std::vector<std::string>& out) {
   if (!value.is_object()) return;
   for (const auto& item : value.items()) {
-    if (prefix.empty() && (item.key() == "note" || item.key() == "dds" || item.key() == "video")) continue;
+    if (prefix.empty() && (item.key() == "note" || item.key() == "dds" || item.key() == "video" ||
+                           item.key() == "calibration")) {
+      continue;
+    }
     const std::string path = prefix.empty() ? item.key() : prefix + "." + item.key();
     out.push_back(path);
     key_paths(item.value(), path, out);

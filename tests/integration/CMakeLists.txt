@@ -19,8 +19,18 @@ set_tests_properties(integration.replay_cli PROPERTIES LABELS integration TIMEOU
 # headless console, lapsurgie-sim as the patient side and, for the master
 # side, scripts or the independent CycloneDDS peer. Each test has its own
 # DDS domain so that CTest may run them in parallel.
+# The console engages only with a valid RCM calibration: the fixture makes
+# one from the simulator's calibration camera with lapsurgie-calib (issue 7).
+set(LAPSURGIE_TEST_CALIBRATION_DIR ${CMAKE_BINARY_DIR}/test-artifacts/calibration)
+add_test(NAME integration.calibration_fixture
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/calibration_fixture.py
+                 --sim $<TARGET_FILE:lapsurgie-sim> --calib $<TARGET_FILE:lapsurgie-calib>
+                 --out ${LAPSURGIE_TEST_CALIBRATION_DIR})
+set_tests_properties(integration.calibration_fixture PROPERTIES LABELS integration TIMEOUT 300
+                     FIXTURES_SETUP calibration)
 set(lapsurgie_dds_programs --sim $<TARGET_FILE:lapsurgie-sim> --console $<TARGET_FILE:lapsurgie-console>
-                           --peer $<TARGET_FILE:lapsurgie-cyclone-peer>)
+                           --peer $<TARGET_FILE:lapsurgie-cyclone-peer>
+                           --calibration-dir ${LAPSURGIE_TEST_CALIBRATION_DIR})
 add_test(NAME integration.console_sim
          COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/console_sim_check.py
                  ${lapsurgie_dds_programs} --domain 61
@@ -51,7 +61,8 @@ list(APPEND lapsurgie_dds_tests integration.video_sim_restart)
 # Real-time processes: each takes a core's worth of loop while it runs, so
 # at most two of them at a time on a 2-core machine (RESOURCE_LOCK would
 # serialise them all; PROCESSORS lets CTest -j plan for it).
-set_tests_properties(${lapsurgie_dds_tests} PROPERTIES LABELS integration TIMEOUT 180 PROCESSORS 2)
+set_tests_properties(${lapsurgie_dds_tests} PROPERTIES LABELS integration TIMEOUT 180 PROCESSORS 2
+                     FIXTURES_REQUIRED calibration)
 
 # lapsurgie-console --demo, headless and with an offscreen window: the
 # console starts and stops lapsurgie-sim itself on a private domain.
@@ -59,3 +70,4 @@ add_test(NAME integration.console_demo
          COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/demo_check.py
                  --console $<TARGET_FILE:lapsurgie-console>)
 set_tests_properties(integration.console_demo PROPERTIES LABELS "integration;gui" TIMEOUT 240 PROCESSORS 2)
+include(calib_cli.cmake)

@@ -75,6 +75,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--sim", required=True)
     parser.add_argument("--console", required=True)
+    parser.add_argument("--calibration-dir", required=True, help="a valid rcm.json (integration.calibration_fixture)")
     parser.add_argument("--peer", default="")
     parser.add_argument("--script", required=True, help="tests/fixtures/master/drive.jsonl")
     parser.add_argument("--config", required=True, help="the shipped console configuration")

@@ -78,7 +78,8 @@ class Harness:
         return self._start(label, [self.args.sim, "--domain", str(self.args.domain), "--quiet", *extra])
 
     def console(self, master, label="console", run_for=None, extra=()):
-        command = [self.args.console, "--headless", "--domain", str(self.args.domain), "--master", master]
+        command = [self.args.console, "--headless", "--domain", str(self.args.domain), "--master", master,
+                   "--calibration-dir", self.args.calibration_dir]
         if run_for is not None:
             command += ["--run-for", str(run_for)]
         return self._start(label, command + list(extra))

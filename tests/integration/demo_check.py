@@ -96,7 +96,10 @@ def problems(report, label):
         observed = report["arms"][arm]
         visited = observed["states_visited"]
         for state in ("ready", "engaged", "clutched"):
-            if state not in visited:
+            # An arm whose calibration arrives while its engage request waits goes
+            # disabled → ready → engaged in one cycle: ready is seen as its event.
+            passed_through = state == "ready" and events(report, "arm_ready", arm)
+            if state not in visited and not passed_through:
                 found.append(f"{label}: {arm} never {state}: visited {visited}")
         if observed["published_commands"] < 500:
             found.append(f"{label}: {arm} published only {observed['published_commands']} commands")
@@ -147,7 +150,30 @@ def check_video(report, label):
           f"{video['dropped']}, glass-to-glass p50 {g2g['p50_ms']:.1f} ms p99 {g2g['p99_ms']:.1f} ms")
 
 
+def check_calibration(report, label):
+    """The demo calibrated both RCMs itself from the simulator's calibration
+    camera (the RCM wizard's session) before anything engaged, and the ports
+    it found are the trainer box's within 1 mm."""
+    calibration = report.get("calibration")
+    if not calibration:
+        fail(NAME, f"{label}: the report has no calibration section")
+    outcome = calibration.get("demo_rcm", "")
+    if not outcome.startswith("RCM calibrated from "):
+        fail(NAME, f"{label}: the demo did not calibrate its RCMs: {outcome!r}")
+    nominal = {"left": (0.35, 0.06, -0.10), "right": (0.35, -0.06, -0.10)}  # resources/trainer/trainer-box.json
+    for arm, port in nominal.items():
+        entry = calibration[arm]
+        if not entry["valid"]:
+            fail(NAME, f"{label}: {arm} has no valid RCM calibration at exit: {entry}")
+        error_mm = 1000.0 * sum((a - b) ** 2 for a, b in zip(entry["rcm_m"], port)) ** 0.5
+        if error_mm > 1.0:
+            fail(NAME, f"{label}: {arm} RCM {entry['rcm_m']} is {error_mm:.2f} mm from the trainer box's port")
+        print(f"{NAME}: {label}: {arm} RCM calibrated {error_mm:.2f} mm from the simulator's port")
+    print(f"{NAME}: {label}: {outcome}")
+
+
 def check(report, label):
+    check_calibration(report, label)
     check_video(report, label)
     print(f"{NAME}: {label}: states {report['arms']['left']['states_visited']}, "
           f"{report['arms']['left']['published_commands']} + {report['arms']['right']['published_commands']} "
@@ -157,7 +183,8 @@ def check(report, label):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--console", required=True)
-    parser.add_argument("--seconds", type=float, default=13.0)  # the script's first clutch ends at 11.2 s
+    # The script's first clutch ends at 11.2 s; the arms engage once the demo has calibrated its RCMs (a few s).
+    parser.add_argument("--seconds", type=float, default=16.0)
     args = parser.parse_args()
     env = dict(os.environ, QT_QPA_PLATFORM="offscreen", XDG_CONFIG_HOME=tempfile.mkdtemp(prefix="lapsurgie-xdg-"))
 

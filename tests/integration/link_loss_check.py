@@ -47,6 +47,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--sim", required=True)
     parser.add_argument("--console", required=True)
+    parser.add_argument("--calibration-dir", required=True, help="a valid rcm.json (integration.calibration_fixture)")
     parser.add_argument("--peer", default="")
     parser.add_argument("--script", required=True, help="tests/fixtures/master/move_then_acknowledge.jsonl")
     parser.add_argument("--domain", type=int, required=True)

@@ -27,6 +27,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--sim", required=True)
     parser.add_argument("--console", required=True)
+    parser.add_argument("--calibration-dir", required=True, help="a valid rcm.json (integration.calibration_fixture)")
     parser.add_argument("--peer", required=True)
     parser.add_argument("--scenario", required=True, choices=sorted(EXPECTED))
     parser.add_argument("--domain", type=int, required=True)

@@ -24,6 +24,7 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--sim", required=True)
     parser.add_argument("--console", required=True)
+    parser.add_argument("--calibration-dir", required=True, help="a valid rcm.json (integration.calibration_fixture)")
     parser.add_argument("--peer")
     parser.add_argument("--domain", type=int, required=True)
     args = parser.parse_args()

@@ -27,6 +27,9 @@ ConsoleRig::ConsoleRig(int domain_id) {
   options.config.link.domain_id = domain_id;
   options.dds = devices::dds::settings_from(options.config);
   options.dds.loopback_only = true;
+  for (Arm arm : teleop::kArms) {  // the rig's robot is where the configuration says
+    options.rcm_calibration[teleop::index_of(arm)] = {true, config.arm(arm).base_p_rcm, {}};
+  }
   auto master = devices::make_interactive_master(hands_);
   if (!master) {
     problem_ = master.error().message;

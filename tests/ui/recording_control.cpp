@@ -32,6 +32,13 @@ void RecordingControl::set_keyboard_pedals(const teleop::Pedals& pedals) {
   actions.push_back(text.str());
 }
 
+void RecordingControl::set_rcm_calibration(teleop::Arm arm, const teleop::RcmCalibration& calibration) {
+  actions.push_back("rcm " + std::string(teleop::to_string(arm)) +
+                    (calibration.valid ? std::string(" valid") : " invalid: " + calibration.reason));
+}
+
+void RecordingControl::set_base_T_cam(const Eigen::Isometry3d&) { actions.emplace_back("base_T_cam"); }
+
 void RecordingControl::poll(const std::function<void(const teleop::Event&)>& on_event) {
   std::vector<teleop::Event> events;
   events.swap(pending_);

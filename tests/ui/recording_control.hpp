@@ -16,7 +16,8 @@ class RecordingControl final : public devices::ConsoleControl {
   explicit RecordingControl(teleop::TeleopConfig config = {});
 
   // What the panels forwarded, in order: "engage left", "disengage right",
-  // "acknowledge", "scale 0.3", "absolute on", "pedals clutch=1 operator=0 camera=0".
+  // "acknowledge", "scale 0.3", "absolute on", "pedals clutch=1 operator=0 camera=0",
+  // "rcm left valid" / "rcm right invalid: <reason>", "base_T_cam".
   std::vector<std::string> actions;
 
   /// Test side: a record as the loop would write it; an event for the next poll.
@@ -29,6 +30,8 @@ class RecordingControl final : public devices::ConsoleControl {
   Expected<bool> set_scale(double scale) override;
   void set_absolute_orientation(bool requested) override;
   void set_keyboard_pedals(const teleop::Pedals& pedals) override;
+  void set_rcm_calibration(teleop::Arm arm, const teleop::RcmCalibration& calibration) override;
+  void set_base_T_cam(const Eigen::Isometry3d& base_T_cam) override;
   void poll(const std::function<void(const teleop::Event&)>& on_event) override;
   [[nodiscard]] const teleop::TeleopLoopThread::Telemetry& telemetry() const override { return *ring_; }
   [[nodiscard]] devices::LinkStatus link_status() const override { return status; }

@@ -222,6 +222,23 @@ void MainWindow::build_menus() {
   view_menu_ = menuBar()->addMenu(tr("&View"));
   view_menu_->setObjectName(QStringLiteral("viewMenu"));
 
+  QMenu* calibration = menuBar()->addMenu(tr("&Calibration"));
+  calibration->setObjectName(QStringLiteral("calibrationMenu"));
+  const struct {
+    QString text;
+    const char* name;
+    void (MainWindow::*signal)();
+  } wizards[] = {
+      {tr("Camera &intrinsics (ChArUco)…"), "intrinsicsWizardAction", &MainWindow::intrinsicsCalibrationRequested},
+      {tr("&RCM from the trainer board…"), "rcmWizardAction", &MainWindow::rcmCalibrationRequested},
+      {tr("&Endoscope registration…"), "registrationWizardAction", &MainWindow::registrationRequested},
+  };
+  for (const auto& wizard : wizards) {
+    QAction* action = calibration->addAction(wizard.text);
+    action->setObjectName(QString::fromLatin1(wizard.name));
+    connect(action, &QAction::triggered, this, wizard.signal);
+  }
+
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->setObjectName(QStringLiteral("helpMenu"));
   QAction* about = help->addAction(tr("&About LapSurgie Console"));

@@ -154,4 +154,49 @@ void optional_string(const json& object, const std::string& path, const char* ke
   }
 }
 
+std::string got(const json& value) {
+  return value.is_number() ? describe(value.get<double>()) : std::string(value.type_name());
+}
+
+int integer(const json& object, const std::string& path, const char* key, int low, int high,
+            bool even) {
+  const json& value = object.at(key);
+  const std::string rule = std::string("must be ") + (even ? "an even integer" : "an integer") +
+                           " in [" + std::to_string(low) + ", " + std::to_string(high) + "]";
+  if (!value.is_number()) refuse(join(path, key), rule + " (got " + got(value) + ")");
+  const double number = value.get<double>();
+  if (!(std::isfinite(number) && number == std::floor(number) && number >= low && number <= high)) {
+    refuse(join(path, key), rule + " (got " + describe(number) + ")");
+  }
+  const int out = static_cast<int>(number);
+  if (even && out % 2 != 0) refuse(join(path, key), rule + " (got " + std::to_string(out) + ")");
+  return out;
+}
+
+// A number in (low, high] (low_open) or [low, high], in `unit`.
+double number_in(const json& object, const std::string& path, const char* key, double low,
+                 double high, bool low_open, const char* unit) {
+  const json& value = object.at(key);
+  const std::string rule = std::string("must be a number in ") + (low_open ? "(" : "[") +
+                           describe(low) + ", " + describe(high) + "] " + unit;
+  if (!value.is_number()) refuse(join(path, key), rule + " (got " + got(value) + ")");
+  const double number = value.get<double>();
+  if (!(std::isfinite(number) && (low_open ? number > low : number >= low) && number <= high)) {
+    refuse(join(path, key), rule + " (got " + describe(number) + ")");
+  }
+  return number;
+}
+
+std::string text(const json& object, const std::string& path, const char* key, bool allow_empty,
+                 const char* what) {
+  const json& value = object.at(key);
+  const std::string rule = std::string("must be ") + (allow_empty ? "a string: " : "a non-empty string: ") + what;
+  if (!value.is_string()) refuse(join(path, key), rule + " (got " + got(value) + ")");
+  std::string out = value.get<std::string>();
+  if (!allow_empty && out.find_first_not_of(" \t") == std::string::npos) {
+    refuse(join(path, key), rule + " (got \"" + out + "\")");
+  }
+  return out;
+}
+
 }  // namespace lapsurgie::io::rules

@@ -62,4 +62,19 @@ const nlohmann::json& array(const nlohmann::json& object, const std::string& pat
 /// An optional free-text string.
 void optional_string(const nlohmann::json& object, const std::string& path, const char* key);
 
+/// A value as messages show it: the number, or the JSON type's name.
+std::string got(const nlohmann::json& value);
+
+/// An integer in [low, high] (even when asked).
+int integer(const nlohmann::json& object, const std::string& path, const char* key, int low,
+            int high, bool even = false);
+
+/// A number in (low, high] (low_open) or [low, high], in `unit`.
+double number_in(const nlohmann::json& object, const std::string& path, const char* key,
+                 double low, double high, bool low_open, const char* unit);
+
+/// A string (non-empty unless allowed); `what` says what it names.
+std::string text(const nlohmann::json& object, const std::string& path, const char* key,
+                 bool allow_empty, const char* what);
+
 }  // namespace lapsurgie::io::rules

@@ -59,9 +59,9 @@ void patterned(FaceBuilder& builder, const Eigen::Vector3d& origin, const Eigen:
 
 }  // namespace
 
-void FaceBuilder::polygon(const Eigen::Vector3d* base_p, int count,
-                          const Eigen::Vector3d& base_normal, const Rgb& albedo, Layer layer,
-                          bool cull_back) {
+int FaceBuilder::polygon(const Eigen::Vector3d* base_p, int count,
+                         const Eigen::Vector3d& base_normal, const Rgb& albedo, Layer layer,
+                         bool cull_back) {
   Face& face = faces_.emplace_back();
   face.count = std::min(count, kMaxFaceVertices);
   for (int i = 0; i < face.count; ++i) {
@@ -71,14 +71,26 @@ void FaceBuilder::polygon(const Eigen::Vector3d* base_p, int count,
   face.albedo = albedo;
   face.layer = layer;
   face.cull_back = cull_back;
+  return static_cast<int>(faces_.size()) - 1;
 }
 
-void FaceBuilder::quad(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                       const Eigen::Vector3d& c, const Eigen::Vector3d& d,
-                       const Eigen::Vector3d& base_normal, const Rgb& albedo, Layer layer,
-                       bool cull_back) {
+void FaceBuilder::decal(const Eigen::Vector3d* base_p, int count, int anchor,
+                        std::uint8_t decal, const Rgb& albedo) {
+  const Face& sheet = faces_[static_cast<std::size_t>(anchor)];
+  const Layer layer = sheet.layer;
+  const bool cull_back = sheet.cull_back;
+  const Eigen::Vector3d base_normal = cam_T_base_.linear().transpose() * sheet.cam_normal;
+  Face& face = faces_[static_cast<std::size_t>(polygon(base_p, count, base_normal, albedo, layer,
+                                                       cull_back))];
+  face.anchor = anchor;
+  face.decal = decal;
+}
+
+int FaceBuilder::quad(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                      const Eigen::Vector3d& d, const Eigen::Vector3d& base_normal,
+                      const Rgb& albedo, Layer layer, bool cull_back) {
   const std::array<Eigen::Vector3d, 4> corners{a, b, c, d};
-  polygon(corners.data(), 4, base_normal, albedo, layer, cull_back);
+  return polygon(corners.data(), 4, base_normal, albedo, layer, cull_back);
 }
 
 void FaceBuilder::cylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,

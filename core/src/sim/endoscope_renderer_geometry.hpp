@@ -21,9 +21,13 @@ struct Rgb {
   double b = 0.0;
 };
 
-/// Drawn in this order: the box interior's surfaces (seen from inside they
-/// never overlap), then their pattern on top, then the objects far to near.
+/// Drawn in this order: the box's surfaces (seen from inside, or the lid and
+/// outer walls from outside: they never overlap), then their pattern on top,
+/// then the objects far to near.
 enum class Layer : std::uint8_t { box = 0, box_pattern = 1, object = 2 };
+
+/// No anchor: the face is sorted on its own.
+inline constexpr int kNoAnchor = -1;
 
 /// A planar convex polygon.
 struct Face {
@@ -33,6 +37,12 @@ struct Face {
   Rgb albedo;
   Layer layer = Layer::object;
   bool cull_back = true;  ///< part of a closed solid: invisible from behind
+  /// Print on a sheet face (markers on the lid, on the target plate): the
+  /// sheet's index (its own for the sheet). Printed faces take the sheet's
+  /// depth and light, and are drawn right after it in `decal` order, so
+  /// coplanar cells never mis-sort.
+  int anchor = kNoAnchor;
+  std::uint8_t decal = 0;
 };
 
 /// Builds faces in `cam` from base-frame geometry.
@@ -41,11 +51,17 @@ class FaceBuilder {
   FaceBuilder(std::vector<Face>& faces, const Eigen::Isometry3d& cam_T_base)
       : faces_(faces), cam_T_base_(cam_T_base) {}
 
-  void polygon(const Eigen::Vector3d* base_p, int count, const Eigen::Vector3d& base_normal,
-               const Rgb& albedo, Layer layer, bool cull_back = true);
-  void quad(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-            const Eigen::Vector3d& d, const Eigen::Vector3d& base_normal, const Rgb& albedo,
-            Layer layer, bool cull_back = true);
+  /// Returns the new face's index.
+  int polygon(const Eigen::Vector3d* base_p, int count, const Eigen::Vector3d& base_normal,
+              const Rgb& albedo, Layer layer, bool cull_back = true);
+  /// Printed on face `anchor` at level `decal` (> 0).
+  void decal(const Eigen::Vector3d* base_p, int count, int anchor, std::uint8_t decal,
+             const Rgb& albedo);
+  [[nodiscard]] int size() const { return static_cast<int>(faces_.size()); }
+  [[nodiscard]] Face& face(int index) { return faces_[static_cast<std::size_t>(index)]; }
+  int quad(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+           const Eigen::Vector3d& d, const Eigen::Vector3d& base_normal, const Rgb& albedo,
+           Layer layer, bool cull_back = true);
   /// A closed-side cylinder from `a` to `b` with optional end caps.
   void cylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, int sides,
                 const Rgb& albedo, bool cap_a, bool cap_b);

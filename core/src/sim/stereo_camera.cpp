@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "../io/json_rules.hpp"
+#include "stereo_camera_json.hpp"
 #include "lapsurgie/io/json_document.hpp"
 #include "lapsurgie/io/text_file.hpp"
 
@@ -21,11 +22,13 @@ constexpr double kMaxBaseline = 0.100;  // m
 constexpr double kMinFov = 1.0 * kPi / 180.0;
 constexpr double kMaxFov = 170.0 * kPi / 180.0;
 
-std::string violation(const char* key, const std::string& rule, const std::string& got) {
-  return std::string("key '") + key + "': " + rule + " (got " + got + ")";
+using io::rules::join;
+
+std::string violation(const std::string& key, const std::string& rule, const std::string& got) {
+  return "key '" + key + "': " + rule + " (got " + got + ")";
 }
 
-std::string side_violation(const char* key, int side, int max) {
+std::string side_violation(const std::string& key, int side, int max) {
   if (side >= kMinEyeSide && side <= max && side % 2 == 0) return {};
   return violation(key,
                    "must be even integers, width and height in [" + std::to_string(kMinEyeSide) +
@@ -34,44 +37,46 @@ std::string side_violation(const char* key, int side, int max) {
 }
 
 // Two numbers; integers when asked (a JSON 1280.0 is an integer, 1280.5 is not).
-Eigen::Vector2d pair(const json& document, const char* key, const std::string& rule,
-                     bool integers) {
+Eigen::Vector2d pair(const json& document, const std::string& path, const char* key,
+                     const std::string& rule, bool integers) {
   const json& value = document.at(key);
   if (!value.is_array() || value.size() != 2) {
-    io::rules::refuse(key, rule + " (got " + value.dump() + ")");
+    io::rules::refuse(join(path, key), rule + " (got " + value.dump() + ")");
   }
   Eigen::Vector2d out;
   for (int i = 0; i < 2; ++i) {
     const json& item = value[static_cast<std::size_t>(i)];
     const bool ok = item.is_number() && std::isfinite(item.get<double>()) &&
                     (!integers || std::floor(item.get<double>()) == item.get<double>());
-    if (!ok) io::rules::refuse(key, rule + " (got " + value.dump() + ")");
+    if (!ok) io::rules::refuse(join(path, key), rule + " (got " + value.dump() + ")");
     out[i] = item.get<double>();
   }
   return out;
 }
 
-double number(const json& document, const char* key, const char* unit) {
+double number(const json& document, const std::string& path, const char* key, const char* unit) {
   const json& value = document.at(key);
   if (!value.is_number() || !std::isfinite(value.get<double>())) {
-    io::rules::refuse(key, std::string("must be a number in ") + unit + " (got " + value.dump() +
-                               ")");
+    io::rules::refuse(join(path, key), std::string("must be a number in ") + unit + " (got " +
+                                           value.dump() + ")");
   }
   return value.get<double>();
 }
 
-StereoCamera camera_from_json(const json& document) {
+}  // namespace
+
+StereoCamera stereo_camera_from_json(const json& document, const std::string& path) {
   io::rules::check_object(
-      document, "", {"eye_size_px", "fps", "focal_length_px", "principal_point_px", "baseline_mm"},
-      {"note"});
-  io::rules::optional_string(document, "", "note");
+      document, path,
+      {"eye_size_px", "fps", "focal_length_px", "principal_point_px", "baseline_mm"}, {"note"});
+  io::rules::optional_string(document, path, "note");
   StereoCamera camera;
   const Eigen::Vector2d size =
-      pair(document, "eye_size_px", "must be [width, height], two integers in px", true);
+      pair(document, path, "eye_size_px", "must be [width, height], two integers in px", true);
   // Range-checked here already: casting an out-of-range double to int is undefined.
   for (int i = 0; i < 2; ++i) {
     if (!(size[i] >= kMinEyeSide && size[i] <= kMaxEyeSide)) {
-      io::rules::refuse("eye_size_px", "must be even integers, width and height in [" +
+      io::rules::refuse(join(path, "eye_size_px"), "must be even integers, width and height in [" +
                                            std::to_string(kMinEyeSide) + ", " +
                                            std::to_string(kMaxEyeSide) + "] px (got " +
                                            describe(size[i]) + ")");
@@ -79,20 +84,21 @@ StereoCamera camera_from_json(const json& document) {
   }
   camera.eye_width = static_cast<int>(size[0]);
   camera.eye_height = static_cast<int>(size[1]);
-  camera.fps = number(document, "fps", "Hz");
+  camera.fps = number(document, path, "fps", "Hz");
   const Eigen::Vector2d focal =
-      pair(document, "focal_length_px", "must be [fx, fy], two numbers in px", false);
+      pair(document, path, "focal_length_px", "must be [fx, fy], two numbers in px", false);
   camera.fx = focal[0];
   camera.fy = focal[1];
   const Eigen::Vector2d centre =
-      pair(document, "principal_point_px", "must be [cx, cy], two numbers in px", false);
+      pair(document, path, "principal_point_px", "must be [cx, cy], two numbers in px", false);
   camera.cx = centre[0];
   camera.cy = centre[1];
-  camera.baseline = number(document, "baseline_mm", "mm") * 1e-3;
+  camera.baseline = number(document, path, "baseline_mm", "mm") * 1e-3;
+  if (auto why = find_stereo_camera_violation(camera, path); !why.empty()) {
+    throw io::rules::Refusal(why);
+  }
   return camera;
 }
-
-}  // namespace
 
 Eigen::Isometry3d StereoCamera::cam_T_eye(Eye eye) const {
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
@@ -117,32 +123,38 @@ double StereoCamera::horizontal_fov() const {
 }
 
 std::string find_stereo_camera_violation(const StereoCamera& camera) {
-  if (auto v = side_violation("eye_size_px", camera.eye_width, kMaxEyeSide); !v.empty()) return v;
-  if (auto v = side_violation("eye_size_px", camera.eye_height, kMaxEyeSide); !v.empty()) return v;
+  return find_stereo_camera_violation(camera, "");
+}
+
+std::string find_stereo_camera_violation(const StereoCamera& camera, const std::string& path) {
+  const std::string eye_size = join(path, "eye_size_px");
+  const std::string focal = join(path, "focal_length_px");
+  if (auto v = side_violation(eye_size, camera.eye_width, kMaxEyeSide); !v.empty()) return v;
+  if (auto v = side_violation(eye_size, camera.eye_height, kMaxEyeSide); !v.empty()) return v;
   if (!(camera.fps > 0.0 && camera.fps <= kMaxFps)) {
-    return violation("fps", "must be a number in (0, " + describe(kMaxFps) + "] Hz",
+    return violation(join(path, "fps"), "must be a number in (0, " + describe(kMaxFps) + "] Hz",
                      describe(camera.fps));
   }
   if (!(std::isfinite(camera.fx) && camera.fx > 0.0 && std::isfinite(camera.fy) &&
         camera.fy > 0.0)) {
-    return violation("focal_length_px", "must be two positive numbers in px",
+    return violation(focal, "must be two positive numbers in px",
                      "[" + describe(camera.fx) + ", " + describe(camera.fy) + "]");
   }
   if (!(camera.cx >= 0.0 && camera.cx <= camera.eye_width - 1 && camera.cy >= 0.0 &&
         camera.cy <= camera.eye_height - 1)) {
-    return violation("principal_point_px",
+    return violation(join(path, "principal_point_px"),
                      "must lie inside the eye image, [0, " + std::to_string(camera.eye_width - 1) +
                          "] × [0, " + std::to_string(camera.eye_height - 1) + "] px",
                      "[" + describe(camera.cx) + ", " + describe(camera.cy) + "]");
   }
   const double fov = camera.horizontal_fov();
   if (!(fov >= kMinFov && fov <= kMaxFov)) {
-    return violation("focal_length_px",
+    return violation(focal,
                      "must give a horizontal field of view in [1, 170] deg with this eye width",
                      describe(fov * 180.0 / kPi) + " deg");
   }
   if (!(camera.baseline > 0.0 && camera.baseline <= kMaxBaseline)) {
-    return violation("baseline_mm", "must be a number in (0, " + describe(kMaxBaseline * 1e3) +
+    return violation(join(path, "baseline_mm"), "must be a number in (0, " + describe(kMaxBaseline * 1e3) +
                                         "] mm",
                      describe(camera.baseline * 1e3));
   }
@@ -153,11 +165,7 @@ Expected<StereoCamera> parse_stereo_camera(std::string_view json_text, std::stri
   const auto parsed = io::parse_json_document(json_text, source);
   if (!parsed) return parsed.error();
   try {
-    const StereoCamera camera = camera_from_json(parsed.value());
-    if (auto why = find_stereo_camera_violation(camera); !why.empty()) {
-      return Error{std::string(source) + ": " + why};
-    }
-    return camera;
+    return stereo_camera_from_json(parsed.value(), "");
   } catch (const std::exception& error) {
     return Error{std::string(source) + ": " + error.what()};
   }
@@ -167,6 +175,18 @@ Expected<StereoCamera> load_stereo_camera(const std::filesystem::path& file) {
   const auto text = io::read_text_file(file);
   if (!text) return text.error();
   return parse_stereo_camera(*text, file.string());
+}
+
+
+std::string stereo_camera_to_json(const StereoCamera& camera, const std::string& note) {
+  nlohmann::ordered_json document;
+  if (!note.empty()) document["note"] = note;
+  document["eye_size_px"] = {camera.eye_width, camera.eye_height};
+  document["fps"] = camera.fps;
+  document["focal_length_px"] = {camera.fx, camera.fy};
+  document["principal_point_px"] = {camera.cx, camera.cy};
+  document["baseline_mm"] = camera.baseline * 1e3;
+  return document.dump(2) + "\n";
 }
 
 }  // namespace lapsurgie::sim

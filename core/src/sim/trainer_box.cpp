@@ -6,6 +6,7 @@
 #include "lapsurgie/io/json_document.hpp"
 #include "lapsurgie/io/text_file.hpp"
 #include "lapsurgie/sim/shipped_trainer_box.hpp"
+#include "stereo_camera_json.hpp"
 
 namespace lapsurgie::sim {
 namespace {
@@ -55,7 +56,9 @@ std::vector<Ring> read_rings(const json& document) {
 }
 
 TrainerBox box_from_json(const json& document) {
-  check_object(document, "", {"box", "ports", "pegs", "rings", "base_T_cam", "neutral_tips"},
+  check_object(document, "",
+               {"box", "ports", "pegs", "rings", "base_T_cam", "neutral_tips", "board",
+                "calibration_camera"},
                {"note"});
   TrainerBox out;
   io::rules::optional_string(document, "", "note");
@@ -79,6 +82,15 @@ TrainerBox box_from_json(const json& document) {
   out.pegs = read_pegs(document);
   out.rings = read_rings(document);
   out.base_T_cam = io::rules::pose(document, "", "base_T_cam");
+
+  check_object(document.at("board"), "board", {"base_T_board"});
+  out.base_T_board = io::rules::pose(document.at("board"), "board", "base_T_board");
+  const json& calibration = document.at("calibration_camera");
+  check_object(calibration, "calibration_camera", {"base_T_cam", "camera"});
+  out.calibration_camera.base_T_cam =
+      io::rules::pose(calibration, "calibration_camera", "base_T_cam");
+  out.calibration_camera.camera =
+      stereo_camera_from_json(calibration.at("camera"), "calibration_camera.camera");
   return out;
 }
 

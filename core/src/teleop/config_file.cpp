@@ -229,7 +229,7 @@ TeleopConfig config_from_json(const json& document, const std::filesystem::path&
   check_object(document, "",
                {"loop_rate_hz", "scale", "absolute_orientation", "base_T_cam", "view_R_master",
                 "arms", "grasper", "limits"},
-               {"note", "dds", "video"});
+               {"note", "dds", "video", "calibration"});
   if (document.contains("note") && !document.at("note").is_string()) {
     refuse("note", "must be a string");
   }
@@ -245,6 +245,10 @@ TeleopConfig config_from_json(const json& document, const std::filesystem::path&
   out.grasper = read_grasper(document.at("grasper"), out.limits);
   if (document.contains("dds")) out.link = read_link(document.at("dds"));
   if (document.contains("video")) out.video = video::read_video_config(document.at("video"), "video");
+  out.calibration = document.contains("calibration")
+                        ? calibration::read_calibration_config(document.at("calibration"),
+                                                               "calibration", base_dir)
+                        : calibration::default_calibration_config();
   return out;
 }
 

@@ -49,7 +49,13 @@ void Supervisor::note_link_lost(Arm arm, double t) {
 void Supervisor::set_robot_operating_state(RobotOperatingState state) { robot_ = state; }
 
 void Supervisor::set_calibration_valid(Arm arm, bool valid) {
-  arm_data(arm).calibration_valid = valid;
+  set_calibration(arm, valid, valid ? std::string() : std::string("calibration invalid"));
+}
+
+void Supervisor::set_calibration(Arm arm, bool valid, std::string reason) {
+  ArmSupervision& a = arm_data(arm);
+  a.calibration_valid = valid;
+  a.calibration_reason = valid ? std::string() : std::move(reason);
 }
 
 void Supervisor::request_engage(Arm arm, bool engage) {
@@ -181,7 +187,7 @@ void Supervisor::update_arm(Arm arm, double t) {
   } else if (active_state && !a.calibration_valid) {
     leave_engagement(arm, ArmState::disabled);
     emit_transition(transition_events::calibration_invalid, arm,
-                    arm_name + " calibration invalid; disengaged, disabled", t);
+                    arm_name + " " + a.calibration_reason + "; disengaged, disabled", t);
   }
 
   if (a.last_accepted && !a.stale_reported && t - a.last_accepted->t > limits_.master_staleness) {

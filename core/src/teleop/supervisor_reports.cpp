@@ -106,7 +106,8 @@ std::string Supervisor::why_not_engaging(Arm arm, double t) const {
   if (robot_ != RobotOperatingState::enabled) {
     append_reason(reasons, std::string("robot ") + std::string(to_string(robot_)));
   }
-  if (!arms_[index_of(arm)].calibration_valid) append_reason(reasons, "calibration invalid");
+  const ArmSupervision& a = arms_[index_of(arm)];
+  if (!a.calibration_valid) append_reason(reasons, a.calibration_reason);
   if (!pedals_.operator_present) append_reason(reasons, "operator not present");
   if (!master_fresh(arm, t)) append_reason(reasons, "master not fresh");
   return reasons;

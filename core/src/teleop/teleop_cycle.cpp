@@ -4,10 +4,15 @@
 
 #include "lapsurgie/kinematics/forward_map.hpp"
 #include "lapsurgie/math/rotations.hpp"
+#include "lapsurgie/math/validation.hpp"
 
 namespace lapsurgie::teleop {
 namespace {
 
+
+bool engaged_or_clutched(ArmState state) {
+  return state == ArmState::engaged || state == ArmState::clutched;
+}
 
 kinematics::InverseResult not_solved() {
   kinematics::InverseResult result;
@@ -71,6 +76,33 @@ bool TeleopCycle::set_scale(double scale) {
     } else {
       arm.mapping = MasterMapping(config_);  // not anchored yet: the next anchor uses it
     }
+  }
+  return true;
+}
+
+void TeleopCycle::set_rcm_calibration(Arm arm, const RcmCalibration& calibration) {
+  ArmConfig& arm_config = config_.arms[index_of(arm)];
+  if (!calibration.valid || !calibration.base_p_rcm.allFinite()) {
+    supervisor_.set_calibration(arm, false,
+                                calibration.reason.empty() ? std::string("no valid RCM calibration")
+                                                           : calibration.reason);
+    return;
+  }
+  if (calibration.base_p_rcm != arm_config.base_p_rcm) {
+    if (engaged_or_clutched(supervisor_.state(arm))) supervisor_.request_engage(arm, false);
+    arm_config.base_p_rcm = calibration.base_p_rcm;
+    arms_[index_of(arm)].base_T_h1.reset();  // a seed from the old RCM would mislead the solver
+  }
+  supervisor_.set_calibration(arm, true, {});
+}
+
+bool TeleopCycle::set_base_T_cam(const Eigen::Isometry3d& base_T_cam) {
+  if (!math::is_valid_transform(base_T_cam, 1e-6)) return false;
+  config_.base_T_cam = base_T_cam;
+  for (Arm arm : kArms) {
+    ArmPipeline& pipeline = arms_[index_of(arm)];
+    if (engaged_or_clutched(supervisor_.state(arm))) supervisor_.request_engage(arm, false);
+    pipeline.mapping = MasterMapping(config_);
   }
   return true;
 }

@@ -78,6 +78,16 @@ void TeleopLoopThread::post_robot_link_lost(Arm arm) {
   inputs_.link_lost[index_of(arm)] = t;
 }
 
+void TeleopLoopThread::post_rcm_calibration(Arm arm, const RcmCalibration& calibration) {
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.rcm_calibration[index_of(arm)] = calibration;
+}
+
+void TeleopLoopThread::post_base_T_cam(const Eigen::Isometry3d& base_T_cam) {
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.base_T_cam = base_T_cam;
+}
+
 std::vector<Event> TeleopLoopThread::take_events() {
   const std::lock_guard lock(events_mutex_);
   std::vector<Event> taken(std::make_move_iterator(events_.begin()),
@@ -103,6 +113,13 @@ void TeleopLoopThread::take_inputs() {
     inputs_ = PendingInputs{};
   }
   if (taken.robot) cycle_.set_robot_operating_state(*taken.robot);
+  // Calibration before engage requests of the same take: an engage never uses the old values.
+  for (Arm arm : kArms) {
+    if (taken.rcm_calibration[index_of(arm)]) {
+      cycle_.set_rcm_calibration(arm, *taken.rcm_calibration[index_of(arm)]);
+    }
+  }
+  if (taken.base_T_cam) cycle_.set_base_T_cam(*taken.base_T_cam);
   if (taken.pedals) cycle_.set_pedals(*taken.pedals);
   if (taken.scale) cycle_.set_scale(*taken.scale);
   if (taken.absolute_orientation) cycle_.set_absolute_orientation(*taken.absolute_orientation);

@@ -48,7 +48,12 @@ Expected<std::unique_ptr<TeleopSession>> TeleopSession::create(SessionOptions op
   TeleopSession* self = session.get();
   dds::RobotLinkCallbacks callbacks;
   callbacks.on_measured = [self](Arm arm, const dds::MeasuredArm& measured) {
-    self->loop_->post_measured_state(arm, self->loop_->now(), measured.base_T_ee);
+    const double now = self->loop_->now();
+    self->loop_->post_measured_state(arm, now, measured.base_T_ee);
+    {
+      const std::lock_guard lock(self->measured_mutex_);
+      self->measured_wrist_[teleop::index_of(arm)] = MeasuredWrist{now, measured.base_T_ee};
+    }
   };
   callbacks.on_operating_state = [self](const dds::RobotOperatingReport& report) {
     self->loop_->post_robot_operating_state(report.state);
@@ -80,6 +85,11 @@ TeleopSession::TeleopSession(SessionOptions options, std::unique_ptr<MasterInput
   loop_ = std::make_unique<teleop::TeleopLoopThread>(
       options_.config, clock_, [this](const teleop::CycleResult& result) { on_cycle(result); },
       options_.align_to_master);
+  // Taken in the first cycle, before anything can engage.
+  for (teleop::Arm arm : teleop::kArms) {
+    loop_->post_rcm_calibration(arm, options_.rcm_calibration[teleop::index_of(arm)]);
+  }
+  if (options_.registered_base_T_cam) loop_->post_base_T_cam(*options_.registered_base_T_cam);
 }
 
 TeleopSession::~TeleopSession() {
@@ -146,6 +156,19 @@ Expected<bool> TeleopSession::set_scale(double scale) {
 }
 
 void TeleopSession::set_absolute_orientation(bool requested) { loop_->post_absolute_orientation(requested); }
+
+std::optional<MeasuredWrist> TeleopSession::measured_wrist(teleop::Arm arm) const {
+  const std::lock_guard lock(measured_mutex_);
+  return measured_wrist_[teleop::index_of(arm)];
+}
+
+void TeleopSession::set_rcm_calibration(teleop::Arm arm, const teleop::RcmCalibration& calibration) {
+  loop_->post_rcm_calibration(arm, calibration);
+}
+
+void TeleopSession::set_base_T_cam(const Eigen::Isometry3d& base_T_cam) {
+  loop_->post_base_T_cam(base_T_cam);
+}
 
 void TeleopSession::set_keyboard_pedals(const teleop::Pedals& pedals) {
   {

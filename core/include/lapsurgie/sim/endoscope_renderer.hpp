@@ -1,7 +1,8 @@
 #pragma once
 // The simulated endoscope image: both eyes of a SceneSnapshot, side by side
 // (left eye in columns [0, eye_width), right eye after it), seen from the
-// trainer box's base_T_cam through a StereoCamera. Flat-shaded polygons
+// trainer box's base_T_cam through a StereoCamera — or, for the calibration,
+// from its calibration camera (RenderContent). Flat-shaded polygons
 // under a headlight (the endoscope carries its own light), drawn far to
 // near (painter's algorithm) after the box's floor and walls, clipped at a
 // near plane so that the shafts, which pass right by the lens, stay correct.
@@ -11,6 +12,16 @@
 // shaft from handle 2 through the port to the tool tip, then, beyond the
 // tip frame along its x axis, the wrist segment and two jaws opened by
 // `jaw` (the full opening angle) in the tip's x-z plane.
+//
+// The calibration camera's view (outside the box, room light from above):
+// the box's outer walls and its opaque lid with the trainer board printed on
+// it (white quiet zones, black ArUco markers, the ports as dark discs; the
+// lid and its print are a background layer drawn first, the print in a
+// fixed order on the lid, so coplanar cells never mis-sort), then the
+// instruments and hands above the lid (anything below it is cut off). With
+// tip_target, the ChArUco plate rigid with the right tip frame
+// (calibration_targets.hpp) is drawn in either view, sorted as one object
+// with its print.
 //
 // Colours are chosen so that a test (or a person) can tell the parts
 // apart: floor green, walls grey-green, pegs ivory, rings orange/cyan,
@@ -38,11 +49,26 @@ struct InstrumentLook {
   double jaw_thickness = 0.0025;
 };
 
+/// Where the image is seen from.
+enum class Viewpoint {
+  endoscope,           ///< the box's base_T_cam, inside the box
+  calibration_camera,  ///< the box's calibration_camera.base_T_cam, outside, at the lid
+};
+
+/// What a renderer draws.
+struct RenderContent {
+  Viewpoint viewpoint = Viewpoint::endoscope;
+  bool tip_target = false;  ///< the ChArUco target on the right tip
+};
+
 class EndoscopeRenderer {
  public:
   static constexpr double kNearPlane = 0.005;  ///< m in front of each eye
 
-  explicit EndoscopeRenderer(const StereoCamera& camera, const InstrumentLook& look = {});
+  /// `camera` is the viewpoint's: the endoscope's, or the box's
+  /// calibration_camera.camera.
+  explicit EndoscopeRenderer(const StereoCamera& camera, const InstrumentLook& look = {},
+                             const RenderContent& content = {});
   ~EndoscopeRenderer();
   EndoscopeRenderer(const EndoscopeRenderer&) = delete;
   EndoscopeRenderer& operator=(const EndoscopeRenderer&) = delete;
@@ -55,6 +81,7 @@ class EndoscopeRenderer {
   bool render(const SceneSnapshot& scene, const video::I420View& image);
 
   [[nodiscard]] const StereoCamera& camera() const;
+  [[nodiscard]] const RenderContent& content() const;
   [[nodiscard]] int image_width() const;   ///< 2·eye_width
   [[nodiscard]] int image_height() const;  ///< eye_height
   /// Polygons drawn in the last render (both eyes), for diagnostics.

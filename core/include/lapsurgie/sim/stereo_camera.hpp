@@ -68,4 +68,7 @@ Expected<StereoCamera> parse_stereo_camera(std::string_view json_text, std::stri
 /// Reads and parses a stereo camera file.
 Expected<StereoCamera> load_stereo_camera(const std::filesystem::path& file);
 
+/// The file form (parse_stereo_camera reads it back exactly), with a note when given.
+std::string stereo_camera_to_json(const StereoCamera& camera, const std::string& note = {});
+
 }  // namespace lapsurgie::sim

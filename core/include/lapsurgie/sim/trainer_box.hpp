@@ -1,7 +1,10 @@
 #pragma once
 // The simulator's scene: a laparoscopy trainer box with its ports, pegs and
 // rings, the endoscope pose and each arm's neutral tool-tip pose, in the
-// humanoid's base frame, metres (schema: resources/trainer/README.md). The
+// humanoid's base frame, metres (schema: resources/trainer/README.md); for
+// the calibration, the trainer board's frame on the lid (where its ArUco
+// markers are printed) and the calibration camera (the humanoid's head
+// stereo camera, outside the box, looking at the lid). The
 // shipped box (resources/trainer/trainer-box.json) is compiled in and
 // matches the default console configuration.
 
@@ -13,6 +16,7 @@
 #include <vector>
 
 #include "lapsurgie/common/expected.hpp"
+#include "lapsurgie/sim/stereo_camera.hpp"
 #include "lapsurgie/teleop/types.hpp"
 
 namespace lapsurgie::sim {
@@ -33,6 +37,12 @@ struct Ring {
   double thickness = 0.0;                                    ///< m, along the axis
 };
 
+/// The static stereo camera the RCM calibration looks at the lid with.
+struct CalibrationCamera {
+  Eigen::Isometry3d base_T_cam = Eigen::Isometry3d::Identity();  ///< left eye's optical frame (OpenCV)
+  StereoCamera camera;
+};
+
 struct TrainerBox {
   std::string source;  ///< file it came from (or the shipped name), for messages
   std::string note;
@@ -45,6 +55,10 @@ struct TrainerBox {
   Eigen::Isometry3d base_T_cam = Eigen::Isometry3d::Identity();  ///< endoscope optical frame (OpenCV)
   std::array<Eigen::Isometry3d, 2> base_T_tt_neutral{Eigen::Isometry3d::Identity(),
                                                      Eigen::Isometry3d::Identity()};
+  /// The trainer board's frame (calibration/boards.hpp): markers and ports
+  /// are defined in it; z out of the lid.
+  Eigen::Isometry3d base_T_board = Eigen::Isometry3d::Identity();
+  CalibrationCamera calibration_camera;
 
   [[nodiscard]] const Eigen::Vector3d& port(teleop::Arm arm) const {
     return base_p_port[teleop::index_of(arm)];

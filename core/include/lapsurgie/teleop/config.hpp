@@ -7,6 +7,7 @@
 #include <array>
 #include <string>
 
+#include "lapsurgie/calibration/calibration_config.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
 #include "lapsurgie/teleop/types.hpp"
 #include "lapsurgie/video/video_config.hpp"
@@ -64,6 +65,11 @@ struct TeleopConfig {
   LimitsConfig limits;
   LinkConfig link;
   video::VideoConfig video;                   ///< the stereo endoscope source ("video", optional)
+  /// Where the calibration files are and what the wizards use ("calibration",
+  /// optional: without it the defaults, present = false). The arms' RCMs
+  /// above are the nominal ports; the console engages an arm only with a
+  /// valid RCM calibration from the directory.
+  calibration::CalibrationConfig calibration;
 
   [[nodiscard]] const ArmConfig& arm(Arm a) const { return arms[index_of(a)]; }
 };

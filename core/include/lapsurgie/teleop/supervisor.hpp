@@ -132,6 +132,10 @@ class Supervisor {
   void note_link_lost(Arm arm, double t);
   void set_robot_operating_state(RobotOperatingState state);
   void set_calibration_valid(Arm arm, bool valid);
+  /// The arm's RCM calibration and, when it is not valid, why (for people:
+  /// "no RCM calibration: …/rcm.json is missing"). An invalid calibration
+  /// disables the arm; "why not engaging" and the refusal events say why.
+  void set_calibration(Arm arm, bool valid, std::string reason);
 
   // ---- operator actions (events; take effect in the next update) ------------
   /// Call when the operator asks, not every cycle: true requests engage (kept
@@ -190,6 +194,7 @@ class Supervisor {
     std::optional<double> link_lost_at;  ///< reported by the transport
     bool link_was_up = false;
     bool calibration_valid = false;
+    std::string calibration_reason = "calibration invalid";  ///< when not valid
     bool engage_requested = false;
     bool engage_request_new = false;
     std::bitset<kFaultCauseCount> latched;  ///< awaiting acknowledge

@@ -15,6 +15,7 @@
 #include "lapsurgie/teleop/config.hpp"
 #include "lapsurgie/teleop/grasper.hpp"
 #include "lapsurgie/teleop/master_mapping.hpp"
+#include "lapsurgie/teleop/rcm_calibration.hpp"
 #include "lapsurgie/teleop/sample_queue.hpp"
 #include "lapsurgie/teleop/speed_limiter.hpp"
 #include "lapsurgie/teleop/supervisor.hpp"
@@ -66,7 +67,9 @@ class TeleopCycle {
  public:
   /// The configuration must be valid (parse_config checks it); each arm
   /// starts from its neutral tip pose. The RCM of the configuration counts
-  /// as a valid calibration.
+  /// as a valid calibration until set_rcm_calibration says otherwise (the
+  /// offline tools and tests run on it; the console always sets it from its
+  /// calibration files before the first cycle).
   explicit TeleopCycle(const TeleopConfig& config);
 
   // ---- inputs, between cycles ------------------------------------------------
@@ -91,6 +94,16 @@ class TeleopCycle {
   /// Requests (true) or drops absolute orientation for both arms; when
   /// requested it engages only once master and tip agree (teleop.md).
   void set_absolute_orientation(bool requested);
+
+  /// The arm's RCM calibration. Valid: its port replaces the arm's RCM (an
+  /// engaged or clutched arm is disengaged first: the same tip target at
+  /// another RCM would move the wrist). Not valid: the arm is disabled and
+  /// the reason is what the supervisor says when asked to engage.
+  void set_rcm_calibration(Arm arm, const RcmCalibration& calibration);
+  /// A new endoscope registration (base_T_cam): engaged or clutched arms are
+  /// disengaged (the view mapping changes); the next engage anchors with it.
+  /// Returns false (and changes nothing) for a non-finite or non-rigid pose.
+  bool set_base_T_cam(const Eigen::Isometry3d& base_T_cam);
 
   /// Runs one cycle at loop time t.
   CycleResult step(double t);

@@ -58,6 +58,11 @@ class TeleopLoopThread {
   void post_robot_operating_state(RobotOperatingState state);
   /// The transport reports the arm's link lost now (a missed DDS deadline).
   void post_robot_link_lost(Arm arm);
+  /// The arm's RCM calibration (TeleopCycle::set_rcm_calibration); posted
+  /// before start() it applies before the first cycle.
+  void post_rcm_calibration(Arm arm, const RcmCalibration& calibration);
+  /// A new endoscope registration (TeleopCycle::set_base_T_cam).
+  void post_base_T_cam(const Eigen::Isometry3d& base_T_cam);
 
   // ---- outputs, from any thread -------------------------------------------------
   [[nodiscard]] const Telemetry& telemetry() const { return *telemetry_; }
@@ -81,6 +86,8 @@ class TeleopLoopThread {
     std::array<std::optional<Eigen::Isometry3d>, 2> measured_base_T_ee;
     std::optional<RobotOperatingState> robot;
     std::array<std::optional<double>, 2> link_lost;
+    std::array<std::optional<RcmCalibration>, 2> rcm_calibration;
+    std::optional<Eigen::Isometry3d> base_T_cam;
   };
 
   void run_cycle(const CycleTiming& timing);

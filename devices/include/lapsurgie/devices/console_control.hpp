@@ -40,6 +40,12 @@ class ConsoleControl {
   /// The keyboard stand-in of the foot pedals. The loop sees each pedal
   /// pressed when it is pressed on the master's pedals or here.
   virtual void set_keyboard_pedals(const teleop::Pedals& pedals) = 0;
+  /// A judged RCM calibration for the arm (the console's calibration files):
+  /// valid → its port is used (an engaged arm disengages first); not valid →
+  /// the arm stays disabled and the supervisor says why.
+  virtual void set_rcm_calibration(teleop::Arm arm, const teleop::RcmCalibration& calibration) = 0;
+  /// A new endoscope registration (engaged arms disengage; re-anchored on engage).
+  virtual void set_base_T_cam(const Eigen::Isometry3d& base_T_cam) = 0;
 
   // ---- what the GUI shows -------------------------------------------------------
   /// Owner's thread, ≥ 20 Hz: hands over each new event once.

@@ -15,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "lapsurgie/devices/console_control.hpp"
@@ -27,6 +28,12 @@
 
 namespace lapsurgie::devices {
 
+/// A measured wrist pose and when (loop clock, s) it arrived.
+struct MeasuredWrist {
+  double t = 0.0;
+  Eigen::Isometry3d base_T_ee = Eigen::Isometry3d::Identity();
+};
+
 struct SessionOptions {
   teleop::TeleopConfig config;
   dds::DdsSettings dds;
@@ -37,6 +44,15 @@ struct SessionOptions {
   /// Keep the loop's cycles just behind the master stream (PhaseAligner).
   bool align_to_master = true;
   double spin_margin = 0.0;  ///< s, see teleop::MonotonicClock
+  /// Each arm's RCM calibration, applied before the first cycle. The default
+  /// is none: an arm engages only once the owner says which port is valid
+  /// (the console judges its calibration files; a test rig may pass the
+  /// configuration's ports).
+  std::array<teleop::RcmCalibration, 2> rcm_calibration{
+      teleop::RcmCalibration{false, {}, "no valid RCM calibration: none given to the session"},
+      teleop::RcmCalibration{false, {}, "no valid RCM calibration: none given to the session"}};
+  /// A registered endoscope pose replacing the configuration's base_T_cam.
+  std::optional<Eigen::Isometry3d> registered_base_T_cam;
 };
 
 class TeleopSession final : public ConsoleControl {
@@ -58,6 +74,8 @@ class TeleopSession final : public ConsoleControl {
   Expected<bool> set_scale(double scale) override;
   void set_absolute_orientation(bool requested) override;
   void set_keyboard_pedals(const teleop::Pedals& pedals) override;
+  void set_rcm_calibration(teleop::Arm arm, const teleop::RcmCalibration& calibration) override;
+  void set_base_T_cam(const Eigen::Isometry3d& base_T_cam) override;
 
   /// Owner's thread: hands over the loop's events (the newest kKeptEvents are
   /// also kept for the report) and applies the engage policy. `on_event`
@@ -72,6 +90,9 @@ class TeleopSession final : public ConsoleControl {
   [[nodiscard]] const MasterInput& master() const { return *master_; }
   [[nodiscard]] dds::RobotLinkStatistics link_statistics() const;
   [[nodiscard]] const SessionOptions& options() const { return options_; }
+  /// The newest measured wrist pose the robot reported for the arm, with
+  /// the loop time it arrived (the registration wizard's robot poses).
+  [[nodiscard]] std::optional<MeasuredWrist> measured_wrist(teleop::Arm arm) const;
   /// After stop(): everything the headless report says.
   [[nodiscard]] SessionReport report() const;
 
@@ -94,6 +115,8 @@ class TeleopSession final : public ConsoleControl {
   std::atomic<std::uint64_t> master_samples_{0};
   std::atomic<std::uint64_t> deadline_missed_{0};
   std::array<std::atomic<double>, 2> measured_jaw_{};  ///< rad, latest from the robot
+  mutable std::mutex measured_mutex_;
+  std::array<std::optional<MeasuredWrist>, 2> measured_wrist_;
   mutable std::mutex rejected_mutex_;
   std::vector<std::string> rejected_;  ///< first few rejected messages, for the report
   std::atomic<std::uint64_t> rejected_total_{0};

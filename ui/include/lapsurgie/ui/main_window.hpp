@@ -46,6 +46,10 @@ class MainWindow : public QMainWindow {
  signals:
   /// File → Settings…: the application opens the dialog (it owns the files).
   void settingsRequested();
+  /// Calibration ▸ …: the application opens the wizard (it owns the cameras and files).
+  void intrinsicsCalibrationRequested();
+  void rcmCalibrationRequested();
+  void registrationRequested();
 
  protected:
   void closeEvent(QCloseEvent* event) override;

@@ -31,7 +31,7 @@ struct Preferences {
   /// primary screen. A station's wiring, hence a preference, not the file.
   QString hmd_screen;
   /// How the display takes side by side (the GOOVIS G3 Max takes either).
-  video::SbsMode hmd_sbs_mode = video::SbsMode::full;
+  lapsurgie::video::SbsMode hmd_sbs_mode = lapsurgie::video::SbsMode::full;
   /// The HUD's disparity as the eye sees it, display pixels (0 = at the
   /// screen's depth); video::hud_disparity() turns it into offsets.
   int hud_disparity_px = 8;

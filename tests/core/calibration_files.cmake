@@ -1,0 +1,9 @@
+# tests/core: the calibration board definitions, result files and the CLI's
+# input files (issue 7).
+target_sources(lapsurgie_core_tests PRIVATE
+  calibration_boards_file_test.cpp
+  calibration_files_test.cpp
+  calibration_set_test.cpp
+)
+target_compile_definitions(lapsurgie_core_tests PRIVATE
+  LAPSURGIE_CALIBRATION_RESOURCES="${LAPSURGIE_RESOURCES_DIR}/calibration")
