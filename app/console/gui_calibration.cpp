@@ -2,6 +2,7 @@
 
 #include <QStatusBar>
 #include <iostream>
+#include <utility>
 
 #include "calibration_cameras.hpp"
 #include "gui_video.hpp"
@@ -78,7 +79,26 @@ void GuiCalibration::attach(ui::MainWindow& window, devices::TeleopSession& sess
   timer_.start(250);
 }
 
+nlohmann::json GuiCalibration::report() const {
+  nlohmann::json block = calibration_report(watcher_, demo_outcome_);
+  if (!last_wizard_kind_.empty()) {
+    block["wizard"] = {{"kind", last_wizard_kind_}, {"frames_received", last_wizard_frames_}};
+  }
+  return block;
+}
+
+void GuiCalibration::open_wizard(const std::string& kind) {
+  if (demo_rcm_) {
+    pending_wizard_ = kind;
+    return;
+  }
+  if (kind == "intrinsics") open_intrinsics_wizard();
+  if (kind == "rcm") open_rcm_wizard();
+  if (kind == "registration") open_registration_wizard();
+}
+
 void GuiCalibration::poll() {
+  if (!pending_wizard_.empty() && !demo_rcm_) open_wizard(std::exchange(pending_wizard_, {}));
   bool changed = false;
   if (demo_rcm_) {
     if (auto outcome = demo_rcm_->poll()) {
@@ -114,6 +134,9 @@ void GuiCalibration::show_wizard(ui::calibration::CalibrationWizard* wizard,
   relay->setParent(wizard);  // goes with the wizard, after it stopped its worker
   if (auto problem = cameras_->route(camera, *relay)) say(*problem);
   wizard->setAttribute(Qt::WA_DeleteOnClose);
+  last_wizard_frames_ = 0;
+  QObject::connect(relay, &ui::calibration::CalibrationFrameSource::frameArrived, this,
+                   [this] { ++last_wizard_frames_; });
   QObject::connect(wizard, &ui::calibration::CalibrationWizard::saved, this, [this](const QString& path) {
     say("saved " + path.toStdString() + ": applying");
     if (session_) watcher_.poll(*session_, true);
@@ -122,6 +145,7 @@ void GuiCalibration::show_wizard(ui::calibration::CalibrationWizard* wizard,
 }
 
 void GuiCalibration::open_intrinsics_wizard() {
+  last_wizard_kind_ = "intrinsics";
   ui::calibration::IntrinsicsWizardInputs inputs;
   inputs.calibration_directory = directory();
   auto* relay = new ui::calibration::CalibrationFrameSource();
@@ -133,6 +157,7 @@ void GuiCalibration::open_intrinsics_wizard() {
 }
 
 void GuiCalibration::open_rcm_wizard() {
+  last_wizard_kind_ = "rcm";
   demo_rcm_.reset();  // the wizard listens to the same calibration camera
   ui::calibration::RcmWizardInputs inputs;
   std::string intrinsics_source;
@@ -146,6 +171,7 @@ void GuiCalibration::open_rcm_wizard() {
 }
 
 void GuiCalibration::open_registration_wizard() {
+  last_wizard_kind_ = "registration";
   ui::calibration::RegistrationWizardInputs inputs;
   std::string intrinsics_source;
   inputs.intrinsics = intrinsics_of("endoscope", intrinsics_source);

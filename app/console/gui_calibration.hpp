@@ -45,7 +45,12 @@ class GuiCalibration : public QObject {
   /// calibration, and opens the wizards from the window's Calibration menu.
   void attach(ui::MainWindow& window, devices::TeleopSession& session, GuiVideo& video);
 
-  [[nodiscard]] nlohmann::json report() const { return calibration_report(watcher_, demo_outcome_); }
+  /// Opens the wizard ("intrinsics", "rcm", "registration") now, or for the
+  /// demo once its own RCM calibration is done (it listens to the same camera).
+  void open_wizard(const std::string& kind);
+
+  /// The report's block, with the wizard opened last (its kind and the frames that reached it).
+  [[nodiscard]] nlohmann::json report() const;
   [[nodiscard]] const std::filesystem::path& directory() const { return watcher_.directory(); }
 
  private:
@@ -74,6 +79,9 @@ class GuiCalibration : public QObject {
   GuiVideo* video_ = nullptr;
   CalibrationCameras* cameras_ = nullptr;  ///< child
   std::unique_ptr<TipTracker> tip_;
+  std::string pending_wizard_;
+  std::string last_wizard_kind_;
+  int last_wizard_frames_ = 0;  ///< frames that reached the last wizard opened
   QTimer timer_;
 };
 

@@ -210,6 +210,7 @@ int run_gui(const GuiOptions& options) {
   GuiVideo video(*video_plan, preferences, window);
   if (panels && source.config) video.follow_session(*panels, *source.config);
   if (calibration && session) calibration->attach(window, *session, video);
+  if (calibration && session && options.calibrate) calibration->open_wizard(*options.calibrate);
   ui::Preferences& live_preferences = preferences;
   QObject::connect(&window, &ui::MainWindow::settingsRequested, &window,
                    [&] { open_settings(window, source, live_preferences, video); });

@@ -17,6 +17,7 @@ struct GuiOptions {
   SessionArguments session;  ///< config default: the user's (or the shipped one with --demo); the report adds the GUI
   std::optional<double> quit_after_s;
   bool open_hmd = false;                   ///< open the HMD window at start (--hmd)
+  std::optional<std::string> calibrate;    ///< open this calibration wizard at start (--calibrate)
   kinematics::InstrumentProfile profile;   ///< of the instrument panel
 };
 

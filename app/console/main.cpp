@@ -85,6 +85,11 @@ const QCommandLineOption kCalibrationDirOption(
                    "wizards save. Default: the configuration's calibration.directory, else "
                    "$XDG_DATA_HOME/lapsurgie-console/calibration; with --demo a new directory for this run."),
     QStringLiteral("DIR"));
+const QCommandLineOption kCalibrateOption(
+    QStringLiteral("calibrate"),
+    QStringLiteral("Open a calibration wizard at start: 'intrinsics', 'rcm' or 'registration' (with --demo, once "
+                   "the demo has calibrated its RCMs)."),
+    QStringLiteral("WIZARD"));
 const QCommandLineOption kHmdOption(
     QStringLiteral("hmd"),
     QStringLiteral("Open the head-mounted display's window at start, on the screen and in the side-by-side mode "
@@ -107,7 +112,7 @@ void add_options(QCommandLineParser& parser) {
   for (const QCommandLineOption* option :
        {&kHeadlessOption, &kDemoOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
         &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kFreeRunningOption, &kQuietOption, &kVideoOption,
-        &kHmdOption, &kCalibrationDirOption}) {
+        &kHmdOption, &kCalibrationDirOption, &kCalibrateOption}) {
     parser.addOption(*option);
   }
 }
@@ -276,6 +281,15 @@ int main(int argc, char** argv) {
   lapsurgie::app::GuiOptions gui;
   if (!session_arguments(parser, gui.session)) return kUsageError;
   gui.open_hmd = parser.isSet(kHmdOption);
+  if (parser.isSet(kCalibrateOption)) {
+    const std::string wizard = parser.value(kCalibrateOption).toStdString();
+    if (wizard != "intrinsics" && wizard != "rcm" && wizard != "registration") {
+      std::cerr << "lapsurgie-console: --calibrate: must be 'intrinsics', 'rcm' or 'registration' (got '" << wizard
+                << "')\n";
+      return kUsageError;
+    }
+    gui.calibrate = wizard;
+  }
   gui.quit_after_s = launch->quit_after_s;
   gui.profile = launch->profile;
   return lapsurgie::app::run_gui(gui);

@@ -190,7 +190,14 @@ def main():
 
     run_checked(args.console, ["--headless", "--run-for", str(args.seconds), "--quiet"], args.seconds, env,
                 "headless")
-    window = run_checked(args.console, ["--quit-after", str(args.seconds)], args.seconds, env, "window")
+    # The window run also opens the RCM wizard (once the demo calibrated itself): the
+    # simulator's calibration camera must reach it through the console's own wiring.
+    window = run_checked(args.console, ["--quit-after", str(args.seconds), "--calibrate", "rcm"], args.seconds, env,
+                         "window")
+    wizard = window["calibration"].get("wizard", {})
+    if wizard.get("kind") != "rcm" or wizard.get("frames_received", 0) < 3:
+        fail(NAME, f"window: the RCM wizard got no calibration-camera frames: {wizard}")
+    print(f"{NAME}: window: the RCM wizard received {wizard['frames_received']} calibration-camera frames")
     gui = window.get("gui")
     if not gui or not (0.0 < gui["thread_cpu_share_of_core"] < 1.5) or gui["wall_s"] < args.seconds * 0.9:
         fail(NAME, f"window: the report has no plausible GUI CPU figures: {gui}")
