@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <system_error>
 #include <unistd.h>
 
@@ -136,14 +137,24 @@ nlohmann::json calibration_report(const CalibrationWatcher& watcher, const std::
   return block;
 }
 
+void print_calibration(const std::filesystem::path& directory, const CalibrationOutcome& outcome) {
+  std::cerr << "lapsurgie-console: calibration directory " << directory.string() << "\n";
+  for (teleop::Arm arm : teleop::kArms) {
+    std::cerr << "lapsurgie-console: calibration " << describe(outcome, arm) << "\n";
+  }
+}
+
+std::string millimetres(const Eigen::Vector3d& base_p) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.1f, %.1f, %.1f) mm", base_p.x() * 1e3, base_p.y() * 1e3, base_p.z() * 1e3);
+  return text;
+}
+
 std::string describe(const CalibrationOutcome& outcome, teleop::Arm arm) {
   const teleop::RcmCalibration& rcm = outcome.rcm[teleop::index_of(arm)];
   const std::string name(teleop::to_string(arm));
   if (!rcm.valid) return name + ": " + rcm.reason;
-  char port[96];
-  std::snprintf(port, sizeof port, "(%.1f, %.1f, %.1f) mm", rcm.base_p_rcm.x() * 1e3, rcm.base_p_rcm.y() * 1e3,
-                rcm.base_p_rcm.z() * 1e3);
-  return name + ": RCM " + port + " from " + outcome.set.rcm_status.source + " (" +
+  return name + ": RCM " + millimetres(rcm.base_p_rcm) + " from " + outcome.set.rcm_status.source + " (" +
          calibration::format_utc(outcome.set.rcm_status.time) + ")";
 }
 

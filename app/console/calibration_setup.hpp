@@ -82,6 +82,12 @@ class CalibrationWatcher {
 /// (or why none), whether a registration is used, the demo's own calibration.
 nlohmann::json calibration_report(const CalibrationWatcher& watcher, const std::string& demo_rcm_outcome);
 
+/// The directory and each arm's calibration, on stderr (at start).
+void print_calibration(const std::filesystem::path& directory, const CalibrationOutcome& outcome);
+
+/// A point in m as people read it: "(350.0, 60.0, -100.0) mm".
+std::string millimetres(const Eigen::Vector3d& base_p);
+
 /// "left: port (350.0, 60.0, -100.0) mm from rcm.json (2026-12-15T03:04:05Z)" or "left: <why not>".
 std::string describe(const CalibrationOutcome& outcome, teleop::Arm arm);
 

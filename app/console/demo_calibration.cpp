@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "lapsurgie/calibration/calibration_files.hpp"
+#include "calibration_setup.hpp"
 #include "video_setup.hpp"
 
 namespace lapsurgie::app {
@@ -14,12 +15,6 @@ constexpr std::int64_t kFrameIntervalNs = 100'000'000;  // detection at ≤ 10 f
 std::int64_t steady_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
-}
-
-std::string millimetres(const Eigen::Vector3d& p) {
-  char text[80];
-  std::snprintf(text, sizeof text, "(%.1f, %.1f, %.1f) mm", p.x() * 1e3, p.y() * 1e3, p.z() * 1e3);
-  return text;
 }
 
 }  // namespace

@@ -42,10 +42,7 @@ GuiCalibration::GuiCalibration(const teleop::TeleopConfig& config, std::filesyst
       watcher_(directory, config.calibration.max_age,
                judge_calibration(directory, config.calibration.max_age, calibration::unix_millis_now()),
                config.base_T_cam, [this](const std::string& line) { say(line); }) {
-  std::cerr << "lapsurgie-console: calibration directory " << watcher_.directory().string() << "\n";
-  for (teleop::Arm arm : teleop::kArms) {
-    std::cerr << "lapsurgie-console: calibration " << describe(watcher_.outcome(), arm) << "\n";
-  }
+  print_calibration(watcher_.directory(), watcher_.outcome());
 }
 
 GuiCalibration::~GuiCalibration() = default;

@@ -64,10 +64,7 @@ int run_headless(const HeadlessOptions& options) {
   const CalibrationOutcome calibration =
       judge_calibration(directory.value(), max_age_s, calibration::unix_millis_now());
   apply_to_options(calibration, session_options);
-  std::cerr << "lapsurgie-console: calibration directory " << directory.value().string() << "\n";
-  for (teleop::Arm arm : teleop::kArms) {
-    std::cerr << "lapsurgie-console: calibration " << describe(calibration, arm) << "\n";
-  }
+  print_calibration(directory.value(), calibration);
 
   auto master = make_master(arguments.master.value_or(arguments.demo ? "demo" : "dvrk"), session_options.config,
                             session_options.dds, false);

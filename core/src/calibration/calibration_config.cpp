@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../io/json_rules.hpp"
+#include "lapsurgie/calibration/input_files.hpp"
 #include "lapsurgie/sim/stereo_camera.hpp"
 
 namespace lapsurgie::calibration {
@@ -88,17 +89,6 @@ Spec read_board(const json& object, const std::string& path, const char* key,
   return loaded.value();
 }
 
-CameraIntrinsics intrinsics_of(const sim::StereoCamera& camera) {
-  CameraIntrinsics out;
-  out.width = camera.eye_width;
-  out.height = camera.eye_height;
-  out.fx = camera.fx;
-  out.fy = camera.fy;
-  out.cx = camera.cx;
-  out.cy = camera.cy;
-  return out;
-}
-
 }  // namespace
 
 CalibrationConfig read_calibration_config(const json& object, const std::string& path,
@@ -135,8 +125,8 @@ CalibrationConfig default_calibration_config() {
   CalibrationConfig out;
   out.trainer_board = shipped_trainer_board();
   out.charuco_target = shipped_charuco_board();
-  out.calibration_camera_intrinsics = intrinsics_of(sim::kDefaultStereoCamera);
-  out.endoscope_intrinsics = intrinsics_of(sim::kDefaultStereoCamera);
+  out.calibration_camera_intrinsics = left_eye_intrinsics(sim::kDefaultStereoCamera);
+  out.endoscope_intrinsics = left_eye_intrinsics(sim::kDefaultStereoCamera);
   return out;
 }
 

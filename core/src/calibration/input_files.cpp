@@ -42,6 +42,17 @@ GripperPose gripper_pose_from_json(const Json& line) {
 
 }  // namespace
 
+CameraIntrinsics left_eye_intrinsics(const sim::StereoCamera& camera) {
+  CameraIntrinsics out;
+  out.width = camera.eye_width;
+  out.height = camera.eye_height;
+  out.fx = camera.fx;
+  out.fy = camera.fy;
+  out.cx = camera.cx;
+  out.cy = camera.cy;
+  return out;
+}
+
 Expected<CameraIntrinsics> parse_camera_intrinsics(std::string_view json_text, std::string_view source) {
   const auto parsed = io::parse_json_document(json_text, source);
   if (!parsed) return parsed.error();
@@ -56,14 +67,7 @@ Expected<CameraIntrinsics> parse_camera_intrinsics(std::string_view json_text, s
                  " (read as a stereo camera file; an intrinsics calibration has \"kind\": \"" +
                  std::string(kIntrinsicsKind) + "\")"};
   }
-  CameraIntrinsics out;
-  out.width = stereo->eye_width;
-  out.height = stereo->eye_height;
-  out.fx = stereo->fx;
-  out.fy = stereo->fy;
-  out.cx = stereo->cx;
-  out.cy = stereo->cy;
-  return out;
+  return left_eye_intrinsics(stereo.value());
 }
 
 Expected<CameraIntrinsics> load_camera_intrinsics(const std::filesystem::path& file) {

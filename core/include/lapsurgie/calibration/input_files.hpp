@@ -12,8 +12,12 @@
 
 #include "lapsurgie/calibration/image.hpp"
 #include "lapsurgie/common/expected.hpp"
+#include "lapsurgie/sim/stereo_camera.hpp"
 
 namespace lapsurgie::calibration {
+
+/// A simulated stereo camera's left eye as intrinsics (no distortion).
+CameraIntrinsics left_eye_intrinsics(const sim::StereoCamera& camera);
 
 /// An intrinsics calibration document (kind lapsurgie.calibration.intrinsics)
 /// or a simulator stereo camera file (sim/stereo_camera.hpp: its left eye, no
