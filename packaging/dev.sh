@@ -5,6 +5,8 @@
 #          a child, a scripted peg transfer); offscreen smoke run without a display
 #   test   runs every test (dev preset) and proves core builds without Qt
 #   bench  builds the release preset and runs the benchmarks
+#   appimage  builds the release preset and from it
+#          build/appimage/LapSurgie_Console-<version>-x86_64.AppImage
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -56,8 +58,14 @@ case "$command" in
     # pre-encoded stream (the console's own latency) and the live simulator.
     /usr/bin/python3 bench/video_latency.py --build build/release --seconds 60
     ;;
+  appimage)
+    configure_and_build release --target lapsurgie-console lapsurgie-sim lapsurgie-kin lapsurgie-calib \
+      lapsurgie-replay lapsurgie-icon lapsurgie-appimage-runtime
+    /usr/bin/python3 packaging/appimage/make_appimage.py --build-dir build/release \
+      --runtime build/release/packaging/appimage/runtime-x86_64 --output-dir build/appimage "$@"
+    ;;
   *)
-    echo "usage: bash packaging/dev.sh demo|test|bench [extra arguments]" >&2
+    echo "usage: bash packaging/dev.sh demo|test|bench|appimage [extra arguments]" >&2
     exit 2
     ;;
 esac
