@@ -5,8 +5,10 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "lapsurgie/devices/teleop_session.hpp"
@@ -160,9 +162,11 @@ int run_headless(const HeadlessOptions& options) {
             << report.events.size() << " events\n";
   if (video) {
     const nlohmann::json figures = video->report();
+    std::ostringstream latency;  // 0.1 ms bins: one decimal, not the double's shortest form
+    latency << std::fixed << std::setprecision(1) << "p50 " << figures["glass_to_glass"]["p50_ms"].get<double>()
+            << " ms p99 " << figures["glass_to_glass"]["p99_ms"].get<double>() << " ms";
     std::cout << "lapsurgie-console: video: " << figures["presented"] << " frames decoded, " << figures["dropped"]
-              << " dropped, glass-to-glass p50 " << figures["glass_to_glass"]["p50_ms"] << " ms p99 "
-              << figures["glass_to_glass"]["p99_ms"] << " ms\n";
+              << " dropped, glass-to-glass " << latency.str() << "\n";
   }
   if (arguments.report_file) {
     nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
