@@ -22,6 +22,11 @@ function(lapsurgie_strict_warnings target)
   if(LAPSURGIE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  # GCC 12 at -O3 (Release) reports -Wrestrict inside libstdc++'s own
+  # `"literal" + std::string&&`: a known false positive (GCC bug 105329).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-Wno-restrict>)
+  endif()
 endfunction()
 
 find_program(CCACHE_PROGRAM ccache)
