@@ -138,7 +138,10 @@ static void short_safe_name(const char *appimage_path, char *out, size_t out_siz
 
 struct rt_mount *mount_start(const struct rt_context *ctx, char *why, size_t why_size)
 {
-    if (access("/dev/fuse", R_OK | W_OK) != 0) {
+    /* A user mounts through the setuid fusermount3, which opens /dev/fuse
+     * itself: the device need only exist. Root opens it directly. */
+    int needed_access = geteuid() == 0 ? (R_OK | W_OK) : F_OK;
+    if (access("/dev/fuse", needed_access) != 0) {
         snprintf(why, why_size, "/dev/fuse is not usable: %s", strerror(errno));
         return NULL;
     }
