@@ -55,8 +55,10 @@ def _host_library_cache():
     return cache
 
 
-def _copy(source, target):
+def _copy(source, target, record=None):
     """Copies a file's content (following links), keeping its permission bits."""
+    if record is not None:
+        record.append(source)
     os.makedirs(os.path.dirname(target), exist_ok=True)
     shutil.copy2(os.path.realpath(source), target)
     os.chmod(target, os.stat(target).st_mode | 0o200)  # patchelf writes it
@@ -72,6 +74,7 @@ class Deployer:
         self.host_cache = _host_library_cache()
         self.bundled = {}  # soname -> host path it came from
         self.left_out = set()
+        self.host_sources = []  # every host file copied in, for its package's copyright file
 
     # --- Qt and GStreamer --------------------------------------------------
     def deploy_qt_plugins(self):
@@ -80,7 +83,7 @@ class Deployer:
         for name in QT_PLATFORM_PLUGINS:
             source = os.path.join(plugins, "platforms", name)
             if os.path.exists(source):
-                _copy(source, os.path.join(target, "platforms", name))
+                _copy(source, os.path.join(target, "platforms", name), self.host_sources)
             elif name in QT_REQUIRED_PLATFORM_PLUGINS:
                 raise RuntimeError(f"{source}: the Qt platform plugin is missing (install qt6-qpa-plugins)")
         for directory in QT_PLUGIN_DIRECTORIES:
@@ -90,7 +93,7 @@ class Deployer:
                 continue
             for name in sorted(os.listdir(source)):
                 if name.endswith(".so"):
-                    _copy(os.path.join(source, name), os.path.join(target, directory, name))
+                    _copy(os.path.join(source, name), os.path.join(target, directory, name), self.host_sources)
         # qt.conf next to the programs: Qt looks for it in the executable's directory.
         with open(os.path.join(self.usr, "bin", "qt.conf"), "w") as f:
             f.write("[Paths]\nPrefix = ..\nPlugins = plugins\nTranslations = share/qt6/translations\n")
@@ -103,9 +106,9 @@ class Deployer:
             if not os.path.exists(source):
                 raise RuntimeError(f"{source}: GStreamer plugin missing ({GSTREAMER_PLUGINS[name]}); "
                                    "see packaging/debian-packages.txt")
-            _copy(source, os.path.join(self.lib, "gstreamer-1.0", name))
+            _copy(source, os.path.join(self.lib, "gstreamer-1.0", name), self.host_sources)
         _copy(os.path.join(scanner_dir, "gst-plugin-scanner"),
-              os.path.join(self.usr, "libexec", "gstreamer-1.0", "gst-plugin-scanner"))
+              os.path.join(self.usr, "libexec", "gstreamer-1.0", "gst-plugin-scanner"), self.host_sources)
         # GIO_MODULE_DIR (AppRun) points here: no host GIO modules.
         os.makedirs(os.path.join(self.lib, "gio", "modules"), exist_ok=True)
 
@@ -142,7 +145,7 @@ class Deployer:
                 host = self._resolve_on_host(name, source, info)
                 if host is None:
                     raise RuntimeError(f"{path} needs {name}, which this machine does not have")
-                _copy(host, target)
+                _copy(host, target, self.host_sources)
                 self.bundled[name] = host
                 sources[target] = host
                 pending.append(target)
@@ -166,3 +169,27 @@ class Deployer:
                 raise RuntimeError(f"patchelf --set-rpath {path}: {result.stderr.strip()}")
             count += 1
         self.log(f"make_appimage: RUNPATH set on {count} ELF files")
+
+    def deploy_copyright_files(self):
+        """The Debian copyright file of every package a bundled file came from,
+        in usr/share/doc/<package>/copyright (as linuxdeploy does): the
+        licences travel with the libraries."""
+        packages = set()
+        paths = sorted(set(self.host_sources) | {os.path.realpath(p) for p in self.host_sources})
+        for start in range(0, len(paths), 200):
+            listing = subprocess.run(["dpkg-query", "-S", *paths[start:start + 200]], capture_output=True,
+                                     text=True).stdout  # exit 1 for paths no package owns: those are skipped
+            for line in listing.splitlines():
+                owners, _, _ = line.partition(": ")
+                packages.update(owner.split(":")[0].strip() for owner in owners.split(","))
+        missing = []
+        for package in sorted(packages):
+            source = os.path.join("/usr/share/doc", package, "copyright")
+            if os.path.exists(source):
+                _copy(source, os.path.join(self.usr, "share", "doc", package, "copyright"))
+            else:
+                missing.append(package)
+        if not packages:
+            raise RuntimeError("dpkg-query found no package for any bundled file")
+        self.log(f"make_appimage: copyright files of {len(packages) - len(missing)} Debian packages"
+                 + (f" (none installed for {', '.join(missing)})" if missing else ""))

@@ -5,7 +5,8 @@ linuxdeploy exists in Debian 12):
 
   1. `cmake --install` into AppDir/usr (stripped);
   2. the Qt and GStreamer plugins and every library they and the programs need,
-     except the exclude list (appdir_deploy.py), RUNPATHs set with patchelf;
+     except the exclude list (appdir_deploy.py), RUNPATHs set with patchelf,
+     and the Debian copyright file of each package they came from;
   3. AppRun, the .desktop file, the icon and .DirIcon at the AppDir's root,
      validated with desktop-file-validate and appstreamcli;
   4. mksquashfs (zstd) appended to the project's type-2 runtime.
@@ -113,6 +114,7 @@ def main():
     deployer.deploy_gstreamer()
     deployer.deploy_libraries()
     deployer.set_runpaths()
+    deployer.deploy_copyright_files()
     add_root_files(appdir)
     validate_metadata(appdir)
 

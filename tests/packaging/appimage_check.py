@@ -125,6 +125,11 @@ def check_content(appimage, workdir, excluded):
         checked = subprocess.run(command, capture_output=True, text=True)
         if checked.returncode != 0:
             fail(f"{' '.join(command)}: {checked.stdout}{checked.stderr}")
+    docs = os.listdir(os.path.join(extracted, "usr", "share", "doc"))
+    for package in ("libqt6core", "libfastrtps", "libopencv-core", "libgstreamer1.0", "gstreamer1.0-libav"):
+        if not any(d.startswith(package) and os.path.isfile(os.path.join(extracted, "usr", "share", "doc", d, "copyright"))
+                   for d in docs):
+            fail(f"no Debian copyright file of {package}* in usr/share/doc")
     problems, counts = appdir_closure.static_problems(extracted, excluded)
     if problems:
         fail(f"{len(problems)} unresolved dependencies:\n  " + "\n  ".join(problems[:40]))
@@ -153,6 +158,23 @@ def check_gstreamer_elements(extracted, workdir):
     say(f"GStreamer: all {len(PIPELINE_ELEMENTS)} pipeline elements are in the bundled plugins")
 
 
+def check_fuse_mount(appimage, env, workdir, version):
+    """Where this machine allows FUSE mounts, the default path: mounted, not extracted."""
+    if not os.path.exists("/dev/fuse") or not shutil.which("fusermount3"):
+        say("FUSE: no /dev/fuse or fusermount3 here, the mount path was not tried (extract-and-run was)")
+        return
+    mounted_env = {k: v for k, v in env.items() if k != "APPIMAGE_EXTRACT_AND_RUN"}
+    started = time.monotonic()
+    out = subprocess.run([appimage, "--version"], capture_output=True, text=True, env=mounted_env, timeout=120,
+                         cwd=workdir)
+    if out.returncode != 0 or f"LapSurgie {version}" not in out.stdout:
+        fail(f"--version through a FUSE mount: exit {out.returncode}\n{out.stdout}\n{out.stderr[-2000:]}")
+    if "falling back to extract-and-run" in out.stderr:
+        say(f"FUSE: this machine refused the mount, the runtime extracted instead: {out.stderr.strip()}")
+        return
+    say(f"FUSE: --version through the mounted image ({time.monotonic() - started:.1f} s)")
+
+
 def run_tools(appimage, env, workdir, version):
     started = time.monotonic()
     out = subprocess.run([appimage, "--version"], capture_output=True, text=True, env=env, timeout=120, cwd=workdir)
@@ -161,6 +183,7 @@ def run_tools(appimage, env, workdir, version):
         fail(f"--version under a cleared environment: exit {out.returncode}\n{out.stdout}\n{out.stderr[-2000:]}")
     say(f"--version ({time.monotonic() - started:.1f} s, extract and run): "
         + "; ".join(out.stdout.strip().splitlines()))
+    check_fuse_mount(appimage, env, workdir, version)
     link = os.path.join(workdir, "bin", "lapsurgie-kin")
     os.makedirs(os.path.dirname(link), exist_ok=True)
     if os.path.lexists(link):
