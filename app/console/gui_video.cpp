@@ -27,6 +27,7 @@ GuiVideo::GuiVideo(const VideoPlan& plan, const ui::Preferences& preferences, ui
     : plan_(plan), start_steady_ns_(steady_ns()) {
   if (!plan.enabled) return;
   const ui::video::ViewBackend backend = ui::video::preferred_view_backend();
+  view_ = backend == ui::video::ViewBackend::opengl ? "opengl" : "raster";
   panels_ = new ui::video::VideoPanels(backend, preferences, &window);
   window.attach_video(panels_->preview());
   QObject::connect(panels_, &ui::video::VideoPanels::notice, &window,
@@ -76,7 +77,9 @@ nlohmann::json GuiVideo::report() {
   inputs.counters = feed.sourceCounters().value_or(devices::video::SourceCounters{});
   inputs.events = events_;
   inputs.start_steady_ns = start_steady_ns_;
-  return video_report_json(inputs);
+  nlohmann::json document = video_report_json(inputs);
+  document["view"] = view_;
+  return document;
 }
 
 ui::video::VideoFeed* GuiVideo::endoscope_feed() const { return plan_.enabled && panels_ ? &panels_->feed() : nullptr; }

@@ -7,6 +7,7 @@
 #include <QObject>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "lapsurgie/devices/video/stereo_source.hpp"
@@ -46,6 +47,8 @@ class GuiVideo {
  private:
   VideoPlan plan_;
   ui::video::VideoPanels* panels_ = nullptr;  ///< owned by the window
+  /// Which display path draws the frames: "opengl" (I420 textures, shader) or "raster" (BGRx).
+  std::string view_ = "none";
   std::vector<devices::video::SourceEvent> events_;
   QMetaObject::Connection events_connection_;  ///< captures this: cut when this goes
   std::int64_t start_steady_ns_ = 0;

@@ -9,7 +9,10 @@ from this build directory with packaging/appimage/make_appimage.py, then checks
   3. that it runs extract-and-run under a cleared environment (only what a
      desktop session has, QT_QPA_PLATFORM=offscreen): --version, the tools
      through a subcommand and an argv[0] link, and the headless demo with its
-     report checked while every shared object its processes map is watched."""
+     report checked while every shared object its processes map is watched;
+  4. the window demo on an X server (Xvfb, xcb, the OpenGL view);
+  5. the headless demo again in a bare root filesystem that has nothing of
+     the console's, only a shell and the excluded libraries."""
 import argparse
 import json
 import os
@@ -270,26 +273,55 @@ def run_in_bare_root(appimage, workdir, excluded, seconds):
     if version.returncode != 0 or "Fast DDS" not in version.stdout:
         fail(f"--version in the bare root: exit {version.returncode}\n{version.stdout}{version.stderr[-2000:]}")
     report_file = os.path.join(root, "tmp", "report.json")
-    label = "bare root headless"
+    argv = [inside, "--demo", "--headless", "--run-for", str(seconds), "--quiet", "--report", "/tmp/report.json"]
+    checked_demo(lambda: demo_report(bare_root.command(root, env, argv), report_file, seconds), "bare root headless")
+    say("the demo ran on a root filesystem without any of the console's libraries: self-contained")
+
+
+def demo_report(command, report_file, seconds):
+    """Runs one demo command and returns the report it wrote."""
+    if os.path.exists(report_file):
+        os.remove(report_file)
+    demo = subprocess.run(command, capture_output=True, text=True, timeout=seconds + 120)
+    if demo.returncode != 0 or not os.path.exists(report_file):
+        fail(f"{' '.join(command[-8:])} exited {demo.returncode}:\n{demo.stderr[-3000:]}")
+    with open(report_file) as f:
+        return json.load(f)
+
+
+def checked_demo(run_once, label):
+    """The demo's report checked as demo_check does; a run a machine stall spoilt is repeated."""
     for attempt in range(1, demo_check.MAX_ATTEMPTS + 1):
-        if os.path.exists(report_file):
-            os.remove(report_file)
-        argv = [inside, "--demo", "--headless", "--run-for", str(seconds), "--quiet", "--report", "/tmp/report.json"]
-        demo = subprocess.run(bare_root.command(root, env, argv), capture_output=True, text=True,
-                              timeout=seconds + 120)
-        if demo.returncode != 0 or not os.path.exists(report_file):
-            fail(f"the demo in the bare root exited {demo.returncode}:\n{demo.stderr[-3000:]}")
-        with open(report_file) as f:
-            report = json.load(f)
+        report = run_once()
         found = demo_check.problems(report, label)
         if not found:
             demo_check.check(report, label)
-            say("the demo ran on a root filesystem without any of the console's libraries: self-contained")
-            return
+            return report
         stalls = demo_check.events(report, "master_stale")
         if not stalls or attempt == demo_check.MAX_ATTEMPTS:
             fail("; ".join(found))
         say(f"attempt {attempt}: {found[0]} after {len(stalls)} master_stale events: a machine stall, repeating")
+    return None
+
+
+def run_window_demo(appimage, env, workdir, seconds):
+    """The window demo on an X server (Xvfb with Mesa's OpenGL): the bundled xcb
+    platform plugin and GL integration with the host's libGL, video drawn by the GL view."""
+    xvfb_run = shutil.which("xvfb-run")
+    if not xvfb_run:
+        fail("xvfb-run is missing (Debian package xvfb)")
+    report_file = os.path.join(workdir, "window-report.json")
+    assignments = [f"{k}={v}" for k, v in sorted(env.items()) if k != "QT_QPA_PLATFORM"] + ["QT_QPA_PLATFORM=xcb"]
+    # xvfb-run gives its child DISPLAY and XAUTHORITY, as a desktop session would.
+    inner = 'exec env -i DISPLAY="$DISPLAY" XAUTHORITY="$XAUTHORITY" "$@"'
+    command = [xvfb_run, "-a", "-s", "-screen 0 1920x1080x24", "sh", "-c", inner, "sh", *assignments, appimage,
+               "--demo", "--quit-after", str(seconds), "--report", report_file]
+    report = checked_demo(lambda: demo_report(command, report_file, seconds), "window on X11")
+    view = report["video"].get("view")
+    if view != "opengl" or report["video"]["presented_at"] != "on screen":
+        fail(f"window on X11: frames drawn by the {view!r} view ({report['video']['presented_at']}), not OpenGL on screen")
+    say(f"window on X11 (xcb, Mesa OpenGL): {report['video']['presented']} frames drawn by the OpenGL view, "
+        f"GUI thread {100 * report['gui']['thread_cpu_share_of_core']:.1f} % of a core")
 
 
 def main():
@@ -325,6 +357,7 @@ def main():
     env = desktop_environment(home, runtime_dir)
     run_tools(appimage, env, workdir, version)
     run_demo(appimage, env, excluded, args.build_dir, args.seconds)
+    run_window_demo(appimage, env, workdir, args.seconds)
     run_in_bare_root(appimage, workdir, excluded, args.seconds)
     say("PASS")
 
