@@ -5,11 +5,13 @@
   RUNPATH leads out of the AppDir;
 - at run time: every shared object a running program of the AppDir has
   mapped comes from the AppDir, or from the host only as an excluded library
-  or something an excluded library itself pulls in (libGL's driver, say)."""
+  or something an excluded library itself pulls in (libGL's driver, say).
+  MapWatcher samples those mappings while the AppImage's programs run."""
 import os
 import re
 import subprocess
 import sys
+import threading
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "packaging", "appimage"))
 import elf_files  # noqa: E402
@@ -130,3 +132,31 @@ def newest_host_versions(root):
             if prefix not in newest or key > newest[prefix][0]:
                 newest[prefix] = (key, os.path.relpath(path, root))
     return newest
+
+
+class MapWatcher(threading.Thread):
+    """Collects the shared objects mapped by every program running from an extracted AppImage."""
+    PROGRAM = re.compile(r"^(?P<root>.*)/usr/bin/(?P<name>lapsurgie-[a-z]+)$")
+
+    def __init__(self, excluded_dirs):
+        super().__init__(daemon=True)
+        self.stop = threading.Event()
+        self.mapped = {}
+        self.roots = {}
+        self.excluded_dirs = excluded_dirs
+
+    def run(self):
+        while not self.stop.wait(0.25):
+            for entry in os.listdir("/proc"):
+                if not entry.isdigit():
+                    continue
+                try:
+                    exe = os.readlink(f"/proc/{entry}/exe")
+                except OSError:
+                    continue
+                match = self.PROGRAM.match(exe)
+                if not match or any(exe.startswith(d) for d in self.excluded_dirs):
+                    continue
+                name = match.group("name")
+                self.roots[name] = match.group("root")
+                self.mapped.setdefault(name, set()).update(mapped_objects(int(entry)))

@@ -10,11 +10,11 @@ from this build directory with packaging/appimage/make_appimage.py, then checks
      desktop session has, QT_QPA_PLATFORM=offscreen): --version, the tools
      through a subcommand and an argv[0] link, and the headless demo with its
      report checked while every shared object its processes map is watched;
-  4. the window demo on an X server (Xvfb, xcb, the OpenGL view);
+  4. the window demo on an X server (Xvfb, xcb, the OpenGL view) and in a
+     Wayland session (headless Weston, Qt's Wayland plugin);
   5. the headless demo again in a bare root filesystem that has nothing of
      the console's, only a shell and the excluded libraries."""
 import argparse
-import json
 import os
 import re
 import shutil
@@ -22,7 +22,6 @@ import struct
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -30,11 +29,11 @@ SOURCE = os.path.normpath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, os.path.join(SOURCE, "tests", "integration"))
 sys.path.insert(0, os.path.join(SOURCE, "packaging", "appimage"))
 import appdir_closure  # noqa: E402
-import bare_root  # noqa: E402
+import appimage_runs  # noqa: E402
 import demo_check  # noqa: E402
 import elf_files  # noqa: E402
-
-NAME = "appimage"
+from appimage_runs import desktop_environment  # noqa: E402
+from check_output import fail, say  # noqa: E402
 # The oldest glibc the AppImage promises to run on (Debian 12; Ubuntu 24.04 has 2.39).
 MAX_GLIBC = (2, 36)
 APP_ID = "org.lapsurgie.Console"
@@ -42,15 +41,6 @@ APP_ID = "org.lapsurgie.Console"
 PIPELINE_ELEMENTS = ["appsrc", "appsink", "queue", "identity", "filesrc", "filesink", "videoconvert", "videotestsrc",
                      "v4l2src", "udpsrc", "udpsink", "rtph264pay", "rtph264depay", "x264enc", "h264parse",
                      "avdec_h264"]
-
-
-def fail(message):
-    print(f"{NAME}: FAIL: {message}", flush=True)
-    sys.exit(1)
-
-
-def say(message):
-    print(f"{NAME}: {message}", flush=True)
 
 
 def elf_image_size(path):
@@ -62,14 +52,6 @@ def elf_image_size(path):
     shoff, = struct.unpack_from("<Q", header, 0x28)
     shentsize, shnum = struct.unpack_from("<HH", header, 0x3A)
     return shoff + shentsize * shnum, header
-
-
-def desktop_environment(home, runtime_dir):
-    """A cleared environment with only what a desktop session sets, offscreen."""
-    return {"HOME": home, "USER": "surgeon", "LOGNAME": "surgeon", "SHELL": "/bin/sh",
-            "PATH": "/usr/local/bin:/usr/bin:/bin", "LANG": "C.UTF-8", "XDG_RUNTIME_DIR": runtime_dir,
-            "XDG_DATA_DIRS": "/usr/local/share:/usr/share", "XDG_CONFIG_DIRS": "/etc/xdg",
-            "QT_QPA_PLATFORM": "offscreen", "APPIMAGE_EXTRACT_AND_RUN": "1"}
 
 
 def check_format(appimage):
@@ -204,36 +186,8 @@ def run_tools(appimage, env, workdir, version):
     say("subcommands sim and calib reach their programs")
 
 
-class MapWatcher(threading.Thread):
-    """Collects the shared objects mapped by every program running from an extracted AppImage."""
-    PROGRAM = re.compile(r"^(?P<root>.*)/usr/bin/(?P<name>lapsurgie-[a-z]+)$")
-
-    def __init__(self, excluded_dirs):
-        super().__init__(daemon=True)
-        self.stop = threading.Event()
-        self.mapped = {}
-        self.roots = {}
-        self.excluded_dirs = excluded_dirs
-
-    def run(self):
-        while not self.stop.wait(0.25):
-            for entry in os.listdir("/proc"):
-                if not entry.isdigit():
-                    continue
-                try:
-                    exe = os.readlink(f"/proc/{entry}/exe")
-                except OSError:
-                    continue
-                match = self.PROGRAM.match(exe)
-                if not match or any(exe.startswith(d) for d in self.excluded_dirs):
-                    continue
-                name = match.group("name")
-                self.roots[name] = match.group("root")
-                self.mapped.setdefault(name, set()).update(appdir_closure.mapped_objects(int(entry)))
-
-
 def run_demo(appimage, env, excluded, build_dir, seconds):
-    watcher = MapWatcher([os.path.realpath(build_dir)])
+    watcher = appdir_closure.MapWatcher([os.path.realpath(build_dir)])
     watcher.start()
     started = time.monotonic()
     report = demo_check.run_checked(appimage, ["--headless", "--run-for", str(seconds), "--quiet"], seconds, env,
@@ -251,77 +205,6 @@ def run_demo(appimage, env, excluded, build_dir, seconds):
         fail(f"{len(problems)} host libraries loaded:\n  " + "\n  ".join(problems[:40]))
     counts = ", ".join(f"{p} {len(m)}" for p, m in sorted(watcher.mapped.items()))
     say(f"mapped files seen ({counts}): every one from the AppDir or excluded")
-
-
-def run_in_bare_root(appimage, workdir, excluded, seconds):
-    """The demo on a root filesystem with nothing but a shell and the excluded libraries."""
-    why = bare_root.usable()
-    if why:
-        fail(f"cannot build the bare root to run the AppImage in: {why}")
-    root = os.path.join(workdir, "bare-root")
-    held = bare_root.build(root, excluded)
-    if any(n.startswith(("libQt6", "libgst", "libfastrtps", "libopencv", "libceres")) for n in os.listdir(
-            os.path.join(root, "usr", "lib", "x86_64-linux-gnu"))):
-        fail(f"{root}: the bare root holds the console's own libraries")
-    shutil.copy2(appimage, os.path.join(root, "opt"))
-    inside = "/opt/" + os.path.basename(appimage)
-    os.makedirs(os.path.join(root, "tmp", "run"), mode=0o700, exist_ok=True)
-    env = desktop_environment("/root", "/tmp/run")
-    say(f"bare root {root}: a shell, {len(held)} of the {len(excluded)} excluded libraries and what they need")
-    version = subprocess.run(bare_root.command(root, env, [inside, "--version"]), capture_output=True, text=True,
-                             timeout=120)
-    if version.returncode != 0 or "Fast DDS" not in version.stdout:
-        fail(f"--version in the bare root: exit {version.returncode}\n{version.stdout}{version.stderr[-2000:]}")
-    report_file = os.path.join(root, "tmp", "report.json")
-    argv = [inside, "--demo", "--headless", "--run-for", str(seconds), "--quiet", "--report", "/tmp/report.json"]
-    checked_demo(lambda: demo_report(bare_root.command(root, env, argv), report_file, seconds), "bare root headless")
-    say("the demo ran on a root filesystem without any of the console's libraries: self-contained")
-
-
-def demo_report(command, report_file, seconds):
-    """Runs one demo command and returns the report it wrote."""
-    if os.path.exists(report_file):
-        os.remove(report_file)
-    demo = subprocess.run(command, capture_output=True, text=True, timeout=seconds + 120)
-    if demo.returncode != 0 or not os.path.exists(report_file):
-        fail(f"{' '.join(command[-8:])} exited {demo.returncode}:\n{demo.stderr[-3000:]}")
-    with open(report_file) as f:
-        return json.load(f)
-
-
-def checked_demo(run_once, label):
-    """The demo's report checked as demo_check does; a run a machine stall spoilt is repeated."""
-    for attempt in range(1, demo_check.MAX_ATTEMPTS + 1):
-        report = run_once()
-        found = demo_check.problems(report, label)
-        if not found:
-            demo_check.check(report, label)
-            return report
-        stalls = demo_check.events(report, "master_stale")
-        if not stalls or attempt == demo_check.MAX_ATTEMPTS:
-            fail("; ".join(found))
-        say(f"attempt {attempt}: {found[0]} after {len(stalls)} master_stale events: a machine stall, repeating")
-    return None
-
-
-def run_window_demo(appimage, env, workdir, seconds):
-    """The window demo on an X server (Xvfb with Mesa's OpenGL): the bundled xcb
-    platform plugin and GL integration with the host's libGL, video drawn by the GL view."""
-    xvfb_run = shutil.which("xvfb-run")
-    if not xvfb_run:
-        fail("xvfb-run is missing (Debian package xvfb)")
-    report_file = os.path.join(workdir, "window-report.json")
-    assignments = [f"{k}={v}" for k, v in sorted(env.items()) if k != "QT_QPA_PLATFORM"] + ["QT_QPA_PLATFORM=xcb"]
-    # xvfb-run gives its child DISPLAY and XAUTHORITY, as a desktop session would.
-    inner = 'exec env -i DISPLAY="$DISPLAY" XAUTHORITY="$XAUTHORITY" "$@"'
-    command = [xvfb_run, "-a", "-s", "-screen 0 1920x1080x24", "sh", "-c", inner, "sh", *assignments, appimage,
-               "--demo", "--quit-after", str(seconds), "--report", report_file]
-    report = checked_demo(lambda: demo_report(command, report_file, seconds), "window on X11")
-    view = report["video"].get("view")
-    if view != "opengl" or report["video"]["presented_at"] != "on screen":
-        fail(f"window on X11: frames drawn by the {view!r} view ({report['video']['presented_at']}), not OpenGL on screen")
-    say(f"window on X11 (xcb, Mesa OpenGL): {report['video']['presented']} frames drawn by the OpenGL view, "
-        f"GUI thread {100 * report['gui']['thread_cpu_share_of_core']:.1f} % of a core")
 
 
 def main():
@@ -357,8 +240,9 @@ def main():
     env = desktop_environment(home, runtime_dir)
     run_tools(appimage, env, workdir, version)
     run_demo(appimage, env, excluded, args.build_dir, args.seconds)
-    run_window_demo(appimage, env, workdir, args.seconds)
-    run_in_bare_root(appimage, workdir, excluded, args.seconds)
+    appimage_runs.run_window_demo(appimage, env, workdir, args.seconds)
+    appimage_runs.run_wayland_demo(appimage, env, workdir, args.seconds)
+    appimage_runs.run_in_bare_root(appimage, workdir, excluded, args.seconds)
     say("PASS")
 
 
