@@ -140,7 +140,7 @@ class Deployer:
                     self.left_out.add(name)
                     continue
                 target = os.path.join(self.lib, name)
-                if name in self.bundled or os.path.exists(target):
+                if os.path.exists(target):
                     continue
                 host = self._resolve_on_host(name, source, info)
                 if host is None:

@@ -111,12 +111,18 @@ def problems(report, label):
 
 
 def run_checked(console, extra, seconds, env, label):
-    """A run whose master stream went stale (this VM stalls every thread for
-    15-27 ms now and then) disengages the arms, and the demo re-engages them
-    a moment later; if that made it miss the clutch window the run is
-    repeated and said so. A failure without a stall fails at once."""
+    """The demo run and its report checked (checked_runs)."""
+    return checked_runs(lambda: run(console, extra, seconds, env)[0], label)
+
+
+def checked_runs(run_once, label):
+    """run_once() runs a demo and returns its report. A run whose master
+    stream went stale (this VM stalls every thread for 15-27 ms now and then)
+    disengages the arms, and the demo re-engages them a moment later; if that
+    made it miss the clutch window the run is repeated and said so. A failure
+    without a stall fails at once."""
     for attempt in range(1, MAX_ATTEMPTS + 1):
-        report, _ = run(console, extra, seconds, env)
+        report = run_once()
         found = problems(report, label)
         if not found:
             check(report, label)

@@ -61,29 +61,45 @@ def static_problems(root, excluded):
     return problems, {"elf_files": len(files), "dynamic": dynamic_count, "needed": needed_count}
 
 
+# Where Debian keeps libraries; with merged /usr both name one directory.
+HOST_LIBRARY_DIRECTORIES = ("/usr/lib/x86_64-linux-gnu", "/lib/x86_64-linux-gnu")
+
+
+def excluded_on_host(excluded):
+    """The excluded libraries this machine has, each once (from the first directory holding it)."""
+    found = []
+    for name in sorted(excluded):
+        for directory in HOST_LIBRARY_DIRECTORIES:
+            if os.path.exists(os.path.join(directory, name)):
+                found.append(os.path.join(directory, name))
+                break
+    return found
+
+
+def host_dependencies(paths):
+    """Every file the given programs and libraries need (the loader too), as ldd here resolves them."""
+    needed = set()
+    for path in paths:
+        listing = subprocess.run(["ldd", path], capture_output=True, text=True).stdout
+        for line in listing.splitlines():
+            target = line.split("=>", 1)[-1].strip().split(" (")[0].strip()
+            if target.startswith("/"):
+                needed.add(target)
+    return needed
+
+
 def host_allowance(excluded):
     """Host files a bundled program may map: the excluded libraries present on
     this machine, the graphics drivers libglvnd loads, and all they need."""
-    roots = []
-    for directory in ("/lib/x86_64-linux-gnu", "/usr/lib/x86_64-linux-gnu"):
-        for name in excluded:
-            if os.path.exists(os.path.join(directory, name)):
-                roots.append(os.path.join(directory, name))
+    roots = excluded_on_host(excluded)
+    for directory in {os.path.realpath(d) for d in HOST_LIBRARY_DIRECTORIES}:
         dri = os.path.join(directory, "dri")
         if os.path.isdir(dri):
             roots += [os.path.join(dri, n) for n in os.listdir(dri) if n.endswith(".so")]
         for driver in ("libEGL_mesa.so.0", "libGLX_mesa.so.0"):
             if os.path.exists(os.path.join(directory, driver)):
                 roots.append(os.path.join(directory, driver))
-    allowed = {os.path.realpath(path) for path in roots}
-    for path in roots:
-        listing = subprocess.run(["ldd", path], capture_output=True, text=True).stdout
-        for line in listing.splitlines():
-            if "=>" in line:
-                target = line.split("=>", 1)[1].split("(")[0].strip()
-                if target.startswith("/"):
-                    allowed.add(os.path.realpath(target))
-    return allowed
+    return {os.path.realpath(path) for path in roots + sorted(host_dependencies(roots))}
 
 
 def mapped_objects(pid):

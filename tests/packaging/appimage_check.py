@@ -32,11 +32,12 @@ import appdir_closure  # noqa: E402
 import appimage_runs  # noqa: E402
 import demo_check  # noqa: E402
 import elf_files  # noqa: E402
+import make_appimage  # noqa: E402
+from make_appimage import APP_ID  # noqa: E402
 from appimage_runs import desktop_environment  # noqa: E402
 from check_output import fail, say  # noqa: E402
 # The oldest glibc the AppImage promises to run on (Debian 12; Ubuntu 24.04 has 2.39).
 MAX_GLIBC = (2, 36)
-APP_ID = "org.lapsurgie.Console"
 # Every element the video pipelines name (devices/src/video, app/sim).
 PIPELINE_ELEMENTS = ["appsrc", "appsink", "queue", "identity", "filesrc", "filesink", "videoconvert", "videotestsrc",
                      "v4l2src", "udpsrc", "udpsink", "rtph264pay", "rtph264depay", "x264enc", "h264parse",
@@ -104,12 +105,10 @@ def check_content(appimage, workdir, excluded):
     desktops = [n for n in os.listdir(extracted) if n.endswith(".desktop")]
     if desktops != [f"{APP_ID}.desktop"]:
         fail(f"the AppDir's root has desktop files {desktops}, not exactly one")
-    for command in (["desktop-file-validate", os.path.join(extracted, desktops[0])],
-                    ["appstreamcli", "validate", "--no-net",
-                     os.path.join(extracted, "usr", "share", "metainfo", f"{APP_ID}.appdata.xml")]):
-        checked = subprocess.run(command, capture_output=True, text=True)
-        if checked.returncode != 0:
-            fail(f"{' '.join(command)}: {checked.stdout}{checked.stderr}")
+    try:  # the packager's own validation, now on what the image holds
+        make_appimage.validate_metadata(extracted)
+    except RuntimeError as error:
+        fail(f"the metadata in the image: {error}")
     docs = os.listdir(os.path.join(extracted, "usr", "share", "doc"))
     for package in ("libqt6core", "libfastrtps", "libopencv-core", "libgstreamer1.0", "gstreamer1.0-libav"):
         if not any(d.startswith(package) and os.path.isfile(os.path.join(extracted, "usr", "share", "doc", d, "copyright"))

@@ -46,7 +46,7 @@ def run_in_bare_root(appimage, workdir, excluded, seconds):
         fail(f"--version in the bare root: exit {version.returncode}\n{version.stdout}{version.stderr[-2000:]}")
     report_file = os.path.join(root, "tmp", "report.json")
     argv = [inside, "--demo", "--headless", "--run-for", str(seconds), "--quiet", "--report", "/tmp/report.json"]
-    checked_demo(lambda: demo_report(bare_root.command(root, env, argv), report_file, seconds), "bare root headless")
+    demo_check.checked_runs(lambda: demo_report(bare_root.command(root, env, argv), report_file, seconds), "bare root headless")
     say("the demo ran on a root filesystem without any of the console's libraries: self-contained")
 
 
@@ -61,21 +61,6 @@ def demo_report(command, report_file, seconds, env=None):
         return json.load(f)
 
 
-def checked_demo(run_once, label):
-    """The demo's report checked as demo_check does; a run a machine stall spoilt is repeated."""
-    for attempt in range(1, demo_check.MAX_ATTEMPTS + 1):
-        report = run_once()
-        found = demo_check.problems(report, label)
-        if not found:
-            demo_check.check(report, label)
-            return report
-        stalls = demo_check.events(report, "master_stale")
-        if not stalls or attempt == demo_check.MAX_ATTEMPTS:
-            fail("; ".join(found))
-        say(f"attempt {attempt}: {found[0]} after {len(stalls)} master_stale events: a machine stall, repeating")
-    return None
-
-
 def run_window_demo(appimage, env, workdir, seconds):
     """The window demo on an X server (Xvfb with Mesa's OpenGL): the bundled xcb
     platform plugin and GL integration with the host's libGL, video drawn by the GL view."""
@@ -88,7 +73,7 @@ def run_window_demo(appimage, env, workdir, seconds):
     inner = 'exec env -i DISPLAY="$DISPLAY" XAUTHORITY="$XAUTHORITY" "$@"'
     command = [xvfb_run, "-a", "-s", "-screen 0 1920x1080x24", "sh", "-c", inner, "sh", *assignments, appimage,
                "--demo", "--quit-after", str(seconds), "--report", report_file]
-    report = checked_demo(lambda: demo_report(command, report_file, seconds), "window on X11")
+    report = demo_check.checked_runs(lambda: demo_report(command, report_file, seconds), "window on X11")
     view = report["video"].get("view")
     if view != "opengl" or report["video"]["presented_at"] != "on screen":
         fail(f"window on X11: frames drawn by the {view!r} view ({report['video']['presented_at']}), not OpenGL on screen")
@@ -125,7 +110,7 @@ def run_wayland_demo(appimage, env, workdir, seconds):
     watcher = appdir_closure.MapWatcher([])
     watcher.start()
     try:
-        report = checked_demo(lambda: demo_report(command, report_file, seconds, wayland_env), "window on Wayland")
+        report = demo_check.checked_runs(lambda: demo_report(command, report_file, seconds, wayland_env), "window on Wayland")
     finally:
         watcher.stop.set()
         watcher.join()

@@ -10,9 +10,10 @@ import os
 import shutil
 import subprocess
 
+import appdir_closure
+
 # What AppRun runs besides the programs (POSIX sh, coreutils), and env.
 TOOLS = ["/bin/sh", "/usr/bin/basename", "/usr/bin/dirname", "/usr/bin/readlink", "/usr/bin/env"]
-LIBRARY_DIRECTORIES = ["/usr/lib/x86_64-linux-gnu", "/lib/x86_64-linux-gnu"]
 FONT_FILES = ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"]
 
 
@@ -30,18 +31,6 @@ def _copy_file(path, root):
         shutil.copy2(path, target)
 
 
-def _library_closure(paths):
-    """The files paths need, as ldd on this machine resolves them."""
-    needed = set()
-    for path in paths:
-        listing = subprocess.run(["ldd", path], capture_output=True, text=True).stdout
-        for line in listing.splitlines():
-            fields = line.split("=>", 1)[-1].strip().split(" (")[0].strip()
-            if fields.startswith("/"):
-                needed.add(fields)
-    return needed
-
-
 def build(root, excluded):
     """Makes root (replacing it) and returns the excluded libraries it holds."""
     if os.path.exists(root):
@@ -52,9 +41,8 @@ def build(root, excluded):
         if os.path.islink("/" + name):
             os.makedirs(os.path.join(root, "usr", name), exist_ok=True)
             os.symlink(os.readlink("/" + name), os.path.join(root, name))
-    libraries = sorted(next(os.path.join(d, n) for d in LIBRARY_DIRECTORIES if os.path.exists(os.path.join(d, n)))
-                       for n in excluded if any(os.path.exists(os.path.join(d, n)) for d in LIBRARY_DIRECTORIES))
-    for path in TOOLS + libraries + sorted(_library_closure(TOOLS + libraries)) + FONT_FILES:
+    libraries = appdir_closure.excluded_on_host(excluded)
+    for path in TOOLS + libraries + sorted(appdir_closure.host_dependencies(TOOLS + libraries)) + FONT_FILES:
         _copy_file(path, root)
     shutil.copytree("/etc/fonts", root + "/etc/fonts", symlinks=True)
     for directory in ("proc", "dev", "tmp", "root", "opt", "var/cache/fontconfig"):

@@ -1,12 +1,16 @@
-"""What the AppImage checks print: one line per finding, and a failure that ends the test."""
+"""What the AppImage checks print: one line per finding, and a failure that ends
+the test (dds_processes.fail, under this test's name)."""
+import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
+import dds_processes  # noqa: E402
 
 NAME = "appimage"
 
 
 def fail(message):
-    print(f"{NAME}: FAIL: {message}", flush=True)
-    sys.exit(1)
+    dds_processes.fail(NAME, message)
 
 
 def say(message):

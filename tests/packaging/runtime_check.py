@@ -16,9 +16,11 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 
 from runtime_appdir import build_appdir, fuse_mounts, tree_manifest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
+from dds_processes import wait_for_file  # noqa: E402
 
 FAILURES = []
 def check(condition, what):
@@ -43,15 +45,6 @@ def parse_report(stdout):
             env[key] = value
     fds = [line[3:] for line in stdout.splitlines() if line.startswith("FD:")]
     return args, env, fds
-
-
-def wait_for_file(path, timeout=15.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if os.path.exists(path):
-            return True
-        time.sleep(0.02)
-    return False
 
 
 def kill_quietly(pid):
@@ -183,7 +176,7 @@ def check_sigterm(appimage, tmpdir, workdir, env_extra, label):
                **env_extra)
     proc = subprocess.Popen([appimage], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                             text=True)
-    started = wait_for_file(ready)
+    started = wait_for_file(ready, timeout=15.0)
     check(started, f"{label}: AppRun started and waits for SIGTERM")
     proc.send_signal(signal.SIGTERM)
     try:
