@@ -25,6 +25,8 @@ nlohmann::json video_report_json(const VideoReportInputs& inputs) {
           {"presented", s.presented},
           {"dropped", s.dropped},
           {"unstamped", s.unstamped},
+          {"repeated", s.repeated},
+          {"stamps_from_future", s.stamps_from_future},
           {"fps_last_second", s.fps},
           {"glass_to_glass", latency_ms(s.glass_to_glass)},
           {"console_added", latency_ms(s.console_added)},

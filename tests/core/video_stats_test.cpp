@@ -210,6 +210,22 @@ TEST(VideoStats, TheSameFrameShownAgainIsFrozenAtOnce) {
   EXPECT_FALSE(run.at(run.captured(3) + 20 * kMs).frozen);
 }
 
+TEST(VideoStats, ARestartedSendersFirstFrameIsNewNotARepeat) {
+  // The first sender got one frame out (frame 0) before it died; the new one
+  // numbers from 0 again, captured later: a new image with a latency sample.
+  StampedRun run;
+  run.frame(0, 20 * kMs);
+  const std::int64_t later = 3'000 * kMs;
+  run.stats.on_received(FrameStamp{kRealtime0 + later, 0}, kSteady0 + later + 10 * kMs);
+  run.stats.on_presented(FrameStamp{kRealtime0 + later, 0}, 0, kSteady0 + later + 20 * kMs,
+                         kRealtime0 + later + 20 * kMs);
+  const VideoSummary s = run.at(later + 20 * kMs);
+  EXPECT_EQ(s.presented, 2u);
+  EXPECT_EQ(s.repeated, 0u);
+  EXPECT_EQ(s.glass_to_glass.count, 2u);
+  EXPECT_FALSE(s.frozen);
+}
+
 TEST(VideoStats, UnstampedFramesAndClocksAheadAreCountedNotMeasured) {
   VideoStats stats;
   stats.on_received(std::nullopt, kSteady0);

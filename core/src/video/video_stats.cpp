@@ -47,7 +47,9 @@ void VideoStats::on_presented(const std::optional<FrameStamp>& stamp,
                               std::int64_t presented_realtime_ns) {
   ++presented_;
   frame_waiting_ = false;
-  if (stamp && last_presented_index_ == stamp->frame_index) {
+  // A repeat is the same stamp, capture time included: a restarted sender
+  // numbers its frames from 0 again, and its frame 0 is a new image.
+  if (stamp && last_presented_stamp_ == stamp) {
     ++repeated_;
     repeat_on_screen_ = true;
     return;
@@ -58,7 +60,7 @@ void VideoStats::on_presented(const std::optional<FrameStamp>& stamp,
 
   Presentation presentation{presented_steady_ns, -1.0};
   if (stamp) {
-    last_presented_index_ = stamp->frame_index;
+    last_presented_stamp_ = stamp;
     const std::int64_t latency_ns = presented_realtime_ns - stamp->capture_ns;
     if (stamp->capture_ns == 0) {
       // numbered but not timed: no glass-to-glass sample
@@ -70,7 +72,7 @@ void VideoStats::on_presented(const std::optional<FrameStamp>& stamp,
     }
   } else {
     ++unstamped_;
-    last_presented_index_.reset();
+    last_presented_stamp_.reset();
   }
   if (first_packet_steady_ns > 0 && presented_steady_ns >= first_packet_steady_ns) {
     console_added_.add(seconds(presented_steady_ns - first_packet_steady_ns));

@@ -85,7 +85,7 @@ class VideoStats {
   bool frame_waiting_ = false;  // received and not yet presented
   bool repeat_on_screen_ = false;
   std::optional<std::uint32_t> last_received_index_;
-  std::optional<std::uint32_t> last_presented_index_;
+  std::optional<FrameStamp> last_presented_stamp_;
   std::optional<std::int64_t> first_presented_ns_;
   std::int64_t last_new_presented_ns_ = 0;
 };
