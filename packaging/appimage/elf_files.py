@@ -1,12 +1,15 @@
 """What the AppImage tools need to know about ELF files: which files are ELF,
-their dynamic section (NEEDED, RUNPATH/RPATH, SONAME, as readelf prints it)
-and the exclude list of libraries that are never bundled."""
+their dynamic section (NEEDED, RUNPATH/RPATH, SONAME, as readelf prints it),
+their sections' file offsets and the exclude list of libraries that are never
+bundled."""
 import os
 import re
 import subprocess
 from dataclasses import dataclass, field
 
 _DYNAMIC_ENTRY = re.compile(r"\((NEEDED|RUNPATH|RPATH|SONAME)\)\s+[^\[]*\[(.*)\]")
+# readelf -SW: [Nr] Name Type Address Off Size ...
+_SECTION = re.compile(r"\[\s*\d+\]\s+(\S+)\s+\S+\s+[0-9a-f]+\s+([0-9a-f]+)\s+([0-9a-f]+)")
 
 
 @dataclass
@@ -64,6 +67,12 @@ def dynamic(path):
     if interpreter:
         info.interpreter = interpreter.group(1)
     return info
+
+
+def sections(path):
+    """Section name → (file offset, size) in bytes."""
+    return {m.group(1): (int(m.group(2), 16), int(m.group(3), 16))
+            for m in _SECTION.finditer(_readelf("-S", path))}
 
 
 def expand_origin(entry, elf_path):

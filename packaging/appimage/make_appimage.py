@@ -9,10 +9,12 @@ linuxdeploy exists in Debian 12):
      and the Debian copyright file of each package they came from;
   3. AppRun, the .desktop file, the icon and .DirIcon at the AppDir's root,
      validated with desktop-file-validate and appstreamcli;
-  4. mksquashfs (zstd) appended to the project's type-2 runtime.
+  4. mksquashfs (zstd) appended to the project's type-2 runtime, and the MD5
+     digest embedded in .digest_md5 as appimagetool does.
 
 Usage: make_appimage.py --build-dir build/release --runtime FILE --output-dir DIR"""
 import argparse
+import hashlib
 import os
 import re
 import shutil
@@ -23,8 +25,12 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import appdir_deploy  # noqa: E402
+import elf_files  # noqa: E402
 
 APP_ID = "org.lapsurgie.Console"
+# libappimage's type-2 digest reads these sections as zero bytes, so a digest
+# or a signature written later does not change it.
+DIGEST_SKIPPED_SECTIONS = (".digest_md5", ".sha256_sig", ".sig_key")
 
 
 def log(message):
@@ -92,6 +98,36 @@ def squashfs_image(appdir, image, compression_level):
     run(command)
 
 
+def type2_digest_md5(appimage):
+    """The AppImage's MD5 with the skipped sections read as zeros (libappimage's
+    appimage_type2_digest_md5), and where .digest_md5 is: (digest, offset, size)."""
+    found = elf_files.sections(appimage)
+    missing = [name for name in DIGEST_SKIPPED_SECTIONS if name not in found]
+    if missing:
+        raise RuntimeError(f"{appimage}: the runtime has no {', '.join(missing)} section")
+    md5 = hashlib.md5()
+    position = 0
+    with open(appimage, "rb") as f:
+        for offset, size in sorted(found[name] for name in DIGEST_SKIPPED_SECTIONS):
+            md5.update(f.read(offset - position))
+            md5.update(bytes(size))
+            f.seek(offset + size)
+            position = offset + size
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            md5.update(chunk)
+    return (md5.digest(), *found[".digest_md5"])
+
+
+def embed_digest(appimage):
+    digest, offset, size = type2_digest_md5(appimage)
+    if size < len(digest):
+        raise RuntimeError(f"{appimage}: .digest_md5 is {size} bytes, the digest needs {len(digest)}")
+    with open(appimage, "r+b") as f:
+        f.seek(offset)
+        f.write(digest)
+    log(f"make_appimage: MD5 digest {digest.hex()} in .digest_md5")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build-dir", required=True, help="a configured and built CMake build directory")
@@ -126,6 +162,7 @@ def main():
                 shutil.copyfileobj(f, out)
     os.chmod(appimage, 0o755)
     os.remove(image)
+    embed_digest(appimage)
     log(f"make_appimage: {appimage}: {os.path.getsize(appimage) / 1e6:.1f} MB "
         f"(runtime {os.path.getsize(args.runtime)} bytes), built in {time.monotonic() - started:.0f} s")
 

@@ -2,7 +2,8 @@
 from this build directory with packaging/appimage/make_appimage.py, then checks
 
   1. the format: ELF with 'AI\\x02' at offset 8, the squashfs right after the
-     ELF image (and --appimage-offset says so), .upd_info / .sha256_sig present;
+     ELF image (and --appimage-offset says so), .upd_info / .sha256_sig /
+     .sig_key present, the type-2 MD5 digest in .digest_md5;
   2. its content: AppRun, the desktop file, a 256x256 icon and .DirIcon, valid
      metadata; every bundled ELF resolves inside the AppDir or the exclude list;
      every GStreamer element the pipelines use is in the bundled plugins;
@@ -15,6 +16,7 @@ from this build directory with packaging/appimage/make_appimage.py, then checks
   5. the headless demo again in a bare root filesystem that has nothing of
      the console's, only a shell and the excluded libraries."""
 import argparse
+import hashlib
 import os
 import re
 import shutil
@@ -55,6 +57,23 @@ def elf_image_size(path):
     return shoff + shentsize * shnum, header
 
 
+def check_digest(appimage, sections):
+    """.digest_md5 holds the MD5 of the whole file with .digest_md5, .sha256_sig
+    and .sig_key read as zeros (libappimage's appimage_type2_digest_md5), as
+    appimagetool embeds it."""
+    with open(appimage, "rb") as f:
+        content = bytearray(f.read())
+    offset, size = sections[".digest_md5"]
+    stored = bytes(content[offset:offset + 16])
+    for name in (".digest_md5", ".sha256_sig", ".sig_key"):
+        start, length = sections[name]
+        content[start:start + length] = bytes(length)
+    expected = hashlib.md5(content).digest()
+    if size != 16 or stored != expected:
+        fail(f".digest_md5 ({size} bytes) holds {stored.hex()}, the file's type-2 digest is {expected.hex()}")
+    return stored
+
+
 def check_format(appimage):
     size, header = elf_image_size(appimage)
     if header[8:11] != b"AI\x02":
@@ -66,15 +85,16 @@ def check_format(appimage):
     said = subprocess.run([appimage, "--appimage-offset"], capture_output=True, text=True, timeout=30)
     if said.returncode != 0 or said.stdout.strip() != str(size):
         fail(f"--appimage-offset said {said.stdout.strip()!r} (exit {said.returncode}), the ELF header says {size}")
-    sections = subprocess.run(["readelf", "-SW", appimage], capture_output=True, text=True).stdout
-    for section in (".upd_info", ".sha256_sig"):
+    sections = elf_files.sections(appimage)
+    for section in (".upd_info", ".sha256_sig", ".sig_key", ".digest_md5"):
         if section not in sections:
             fail(f"no {section} section in the runtime")
+    digest = check_digest(appimage, sections)
     interpreter = elf_files.dynamic(appimage)
     if interpreter.interpreter or interpreter.needed:
         fail(f"the runtime is not static: interpreter {interpreter.interpreter!r}, needs {interpreter.needed}")
-    say(f"format: magic AI\\x02 at 8, squashfs at {size} (= --appimage-offset), .upd_info and .sha256_sig, "
-        f"static runtime; {os.path.getsize(appimage) / 1e6:.1f} MB")
+    say(f"format: magic AI\\x02 at 8, squashfs at {size} (= --appimage-offset), .upd_info, .sha256_sig, "
+        f".sig_key, MD5 digest {digest.hex()} in .digest_md5, static runtime; {os.path.getsize(appimage) / 1e6:.1f} MB")
     return size
 
 

@@ -77,7 +77,7 @@ def check_elf(runtime, appimage):
         sections[m.group(1)] = (int(m.group(2), 16), int(m.group(3), 16))
     with open(appimage, "rb") as f:
         blob = f.read(os.path.getsize(runtime))
-    for name, size in ((".upd_info", 1024), (".sha256_sig", 1024), (".sig_key", 8192)):
+    for name, size in ((".upd_info", 1024), (".sha256_sig", 1024), (".sig_key", 8192), (".digest_md5", 16)):
         offset, actual = sections.get(name, (0, -1))
         check(actual == size, f"section {name} is {size} bytes (found {actual})")
         check(actual > 0 and blob[offset:offset + actual] == bytes(actual),
