@@ -40,7 +40,8 @@ find_package(Threads REQUIRED)
 
 set(_rt ${CMAKE_CURRENT_LIST_DIR}/runtime)
 add_executable(lapsurgie-appimage-runtime
-               ${_rt}/main.c ${_rt}/payload.c ${_rt}/extract.c ${_rt}/mount.c ${_rt}/run.c)
+               ${_rt}/main.c ${_rt}/payload.c ${_rt}/extract.c ${_rt}/mount.c ${_rt}/run.c
+               ${_rt}/portable.c)
 set_target_properties(lapsurgie-appimage-runtime PROPERTIES
                       C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS ON
                       OUTPUT_NAME runtime-${CMAKE_SYSTEM_PROCESSOR}

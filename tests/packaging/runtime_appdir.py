@@ -10,6 +10,7 @@ APPRUN = r"""#!/bin/sh
 # Test AppRun: reports what the runtime gave it, then exits with $RT_EXIT_CODE.
 for arg in "$@"; do printf 'ARG:%s\n' "$arg"; done
 printf 'APPIMAGE=%s\nAPPDIR=%s\nARGV0=%s\nOWD=%s\n' "$APPIMAGE" "$APPDIR" "$ARGV0" "$OWD"
+printf 'HOME=%s\nXDG_CONFIG_HOME=%s\n' "$HOME" "$XDG_CONFIG_HOME"
 printf 'APPDIR_MODE=%s\n' "$(stat -c %a "$APPDIR")"
 [ -x "$APPDIR/usr/bin/lapsurgie-tool" ] && echo 'TOOL_EXECUTABLE=yes'
 for fd in /proc/$$/fd/*; do printf 'FD:%s\n' "$(readlink "$fd")"; done

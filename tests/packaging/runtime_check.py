@@ -18,6 +18,7 @@ import subprocess
 import sys
 
 from runtime_appdir import build_appdir, fuse_mounts, tree_manifest
+from runtime_portable import check_portable
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
 from dds_processes import wait_for_file  # noqa: E402
@@ -367,6 +368,7 @@ def main():
                                              "TARGET_APPIMAGE": appimage}, [], appimage,
               "TARGET_APPIMAGE")
     check_sigterm(appimage, tmpdir, workdir, {"APPIMAGE_EXTRACT_AND_RUN": "1"}, "extract SIGTERM")
+    check_portable(appimage, link, tmpdir, check, run, parse_report)
     mode = check_fuse(appimage, appdir, tmpdir, workdir, caller)
     check_damaged(opts.runtime, appimage, tmpdir, workdir)
 

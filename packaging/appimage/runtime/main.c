@@ -48,6 +48,10 @@ static const char *const flags_help[][2] = {
      "      (also APPIMAGE_EXTRACT_AND_RUN=1; NO_CLEANUP=1 keeps the directory)"},
     {"--appimage-mount", "mount the payload, print the mount point, serve until SIGINT/SIGTERM"},
     {"--appimage-offset", "print the offset of the squashfs payload in the file"},
+    {"--appimage-portable-home",
+     "create <this file>.home; while it exists, AppRun runs with HOME set to it"},
+    {"--appimage-portable-config",
+     "create <this file>.config; while it exists, AppRun runs with XDG_CONFIG_HOME set to it"},
     {"--appimage-updateinformation", "print the update information (.upd_info section)"},
     {"--appimage-updateinfo", "same as --appimage-updateinformation"},
     {"--appimage-signature", "print the signature (.sha256_sig section)"},
@@ -66,7 +70,8 @@ static void print_help(const char *argv0)
     printf("Usage: %s [--appimage-FLAG | ARGS...]\n\n"
            "An AppImage (type 2): without a flag the embedded squashfs image is mounted with\n"
            "FUSE (or, when FUSE is unavailable, extracted) and its AppRun runs with ARGS.\n"
-           "AppRun gets APPIMAGE, APPDIR, ARGV0 and OWD in its environment.\n"
+           "AppRun gets APPIMAGE, APPDIR, ARGV0 and OWD in its environment, and HOME or\n"
+           "XDG_CONFIG_HOME when a portable <file>.home or <file>.config directory exists.\n"
            "TARGET_APPIMAGE=FILE makes this runtime operate on another AppImage.\n\n"
            "Flags (only as the first argument):\n",
            argv0);
@@ -170,6 +175,10 @@ static int handle_flag(struct rt_context *ctx, int argc, char **argv)
         return print_section(ctx->appimage_path, ".upd_info");
     if (strcmp(flag, "--appimage-signature") == 0)
         return print_section(ctx->appimage_path, ".sha256_sig");
+    if (strcmp(flag, "--appimage-portable-home") == 0)
+        return portable_create(ctx, PORTABLE_HOME_SUFFIX);
+    if (strcmp(flag, "--appimage-portable-config") == 0)
+        return portable_create(ctx, PORTABLE_CONFIG_SUFFIX);
 
     bool known = strcmp(flag, "--appimage-extract") == 0 ||
                  strcmp(flag, "--appimage-extract-and-run") == 0 ||

@@ -53,6 +53,8 @@ int run_apprun(const struct rt_context *ctx, const char *appdir)
         rt_error("path too long: '%s/AppRun'", appdir);
         return 127;
     }
+    if (portable_apply(ctx) != 0)
+        return 127;
     if (set_env("APPIMAGE", ctx->appimage_path) || set_env("APPDIR", appdir) ||
         set_env("ARGV0", ctx->argv0) || (ctx->owd[0] && set_env("OWD", ctx->owd)))
         return 127;

@@ -73,6 +73,16 @@ int run_apprun(const struct rt_context *ctx, const char *appdir);
 /* Creates a private 0700 directory "$TMPDIR/<prefix>XXXXXX" (or /tmp). */
 int make_private_tempdir(const char *prefix, char *out, size_t out_size);
 
+/* ---- portable.c ---- */
+
+#define PORTABLE_HOME_SUFFIX ".home"
+#define PORTABLE_CONFIG_SUFFIX ".config"
+/* Creates "<AppImage><suffix>" (an existing one is fine) and prints its path. */
+int portable_create(const struct rt_context *ctx, const char *suffix);
+/* HOME = "<AppImage>.home" and XDG_CONFIG_HOME = "<AppImage>.config" for
+ * those that exist (one stderr line each); -1 on error (message printed). */
+int portable_apply(const struct rt_context *ctx);
+
 /* ---- main.c helpers shared by all ---- */
 void rt_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* True when the variable is set, non-empty and not "0". */
