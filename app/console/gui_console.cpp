@@ -183,6 +183,7 @@ int run_gui(const GuiOptions& options) {
       std::cerr << "lapsurgie-console: " << started.error().message << "\n";
       return 1;
     }
+    if (const auto warning = realtime_warning(*session)) std::cerr << "lapsurgie-console: " << *warning << "\n";
     panels = new ui::ConsolePanels(*session, preferences, chosen.hands, &window);
     window.attach_console(*panels);
     panels->start();

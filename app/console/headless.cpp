@@ -131,6 +131,7 @@ int run_headless(const HeadlessOptions& options) {
             << session.master().describe() << ", loop " << session.options().config.loop_rate
             << " Hz" << (options.run_for_s ? ", for " + std::to_string(*options.run_for_s) + " s" : "")
             << "\n";
+  if (const auto warning = realtime_warning(session)) std::cerr << "lapsurgie-console: " << *warning << "\n";
   auto on_event = [&](const teleop::Event& event) {
     if (!options.quiet) print_event(event, t0);
   };

@@ -2,8 +2,11 @@
 
 #include "lapsurgie/devices/dds/dvrk_master.hpp"
 #include "lapsurgie/teleop/demo_script.hpp"
+#include "lapsurgie/teleop/realtime.hpp"
 
 #include <unistd.h>
+
+#include <sstream>
 
 namespace lapsurgie::app {
 
@@ -45,6 +48,16 @@ Expected<MasterChoice> make_master(const std::string& spec, const teleop::Teleop
   if (!input) return input.error();
   choice.input = std::move(input).value();
   return choice;
+}
+
+std::optional<std::string> realtime_warning(const devices::TeleopSession& session) {
+  if (session.link_status().loop_realtime) return std::nullopt;
+  std::ostringstream text;
+  text << "warning: the " << session.options().config.loop_rate << " Hz teleoperation loop runs without "
+       << "real-time scheduling (SCHED_FIFO priority " << teleop::kLoopPriority << " was refused), so its cycles "
+       << "can miss their deadlines when the machine is busy. Allow this user real-time priority (an rtprio "
+       << "limit in /etc/security/limits.d) or give lapsurgie-console CAP_SYS_NICE.";
+  return text.str();
 }
 
 }  // namespace lapsurgie::app

@@ -35,4 +35,9 @@ struct MasterChoice {
 Expected<MasterChoice> make_master(const std::string& spec, const teleop::TeleopConfig& config,
                                    const devices::dds::DdsSettings& settings, bool interactive_allowed);
 
+/// A warning line when the started session's loop thread did not get
+/// real-time scheduling (a normal user without an rtprio limit): its
+/// deadlines are then at the mercy of every other process. Empty otherwise.
+std::optional<std::string> realtime_warning(const devices::TeleopSession& session);
+
 }  // namespace lapsurgie::app

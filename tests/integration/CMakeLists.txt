@@ -58,6 +58,12 @@ add_test(NAME integration.video_sim_restart
          COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/video_check.py
                  ${lapsurgie_dds_programs} --domain 67)
 list(APPEND lapsurgie_dds_tests integration.video_sim_restart)
+# Without SCHED_FIFO (rtprio 0, no CAP_SYS_NICE) the console warns at start.
+add_test(NAME integration.console_not_realtime
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/realtime_check.py
+                 --console $<TARGET_FILE:lapsurgie-console>
+                 --calibration-dir ${LAPSURGIE_TEST_CALIBRATION_DIR} --domain 68)
+list(APPEND lapsurgie_dds_tests integration.console_not_realtime)
 # Real-time processes: each takes a core's worth of loop while it runs, so
 # at most two of them at a time on a 2-core machine (RESOURCE_LOCK would
 # serialise them all; PROCESSORS lets CTest -j plan for it).

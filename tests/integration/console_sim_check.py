@@ -8,7 +8,6 @@ import argparse
 import json
 import math
 import subprocess
-import sys
 
 import dds_processes as dp
 

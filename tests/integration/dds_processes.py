@@ -77,8 +77,9 @@ class Harness:
     def sim(self, label="sim", extra=()):
         return self._start(label, [self.args.sim, "--domain", str(self.args.domain), "--quiet", *extra])
 
-    def console(self, master, label="console", run_for=None, extra=()):
-        command = [self.args.console, "--headless", "--domain", str(self.args.domain), "--master", master,
+    def console(self, master, label="console", run_for=None, extra=(), wrapper=()):
+        """wrapper: a command the console runs under (prlimit, setpriv)."""
+        command = [*wrapper, self.args.console, "--headless", "--domain", str(self.args.domain), "--master", master,
                    "--calibration-dir", self.args.calibration_dir]
         if run_for is not None:
             command += ["--run-for", str(run_for)]

@@ -11,7 +11,6 @@ on real Fast DDS:
    says so; start a new console → it engages anew, again without a jump.
 """
 import argparse
-import sys
 import time
 
 import dds_processes as dp

@@ -1,5 +1,7 @@
 #include "lapsurgie/teleop/teleop_loop_thread.hpp"
 
+#include <future>
+
 #include "lapsurgie/teleop/realtime.hpp"
 
 namespace lapsurgie::teleop {
@@ -19,10 +21,15 @@ TeleopLoopThread::~TeleopLoopThread() { stop(); }
 void TeleopLoopThread::start() {
   if (thread_.joinable()) return;
   stop_ = false;
-  thread_ = std::thread([this] {
-    realtime_ = make_current_thread_realtime();
+  // start() returns once the thread has asked for SCHED_FIFO, so realtime()
+  // is settled for whoever reports it at start.
+  std::promise<bool> scheduled;
+  std::future<bool> scheduling = scheduled.get_future();
+  thread_ = std::thread([this, scheduled = std::move(scheduled)]() mutable {
+    scheduled.set_value(make_current_thread_realtime());
     loop_.run([this](const CycleTiming& timing) { run_cycle(timing); }, stop_);
   });
+  realtime_ = scheduling.get();
 }
 
 void TeleopLoopThread::stop() {

@@ -71,7 +71,7 @@ class TeleopLoopThread {
   /// Loop statistics; read after stop() (the loop thread writes them).
   [[nodiscard]] const LoopStatistics& statistics() const { return loop_.statistics(); }
   [[nodiscard]] double now() const { return clock_.now(); }
-  /// Whether the loop thread got SCHED_FIFO (valid once it has started).
+  /// Whether the loop thread got SCHED_FIFO (settled when start() returns).
   [[nodiscard]] bool realtime() const { return realtime_; }
 
  private:
