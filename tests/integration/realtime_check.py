@@ -22,6 +22,9 @@ def refused_fifo_wrapper():
     wrapper = ["prlimit", "--rtprio=0:0"]
     if os.geteuid() == 0:  # root has CAP_SYS_NICE, which overrides the limit
         wrapper += ["setpriv", "--bounding-set", "-sys_nice", "--inh-caps", "-sys_nice"]
+    usable = subprocess.run(wrapper + ["true"], capture_output=True, text=True)
+    if usable.returncode != 0:
+        dp.fail(NAME, f"{' '.join(wrapper)} does not run here: {usable.stderr.strip()}")
     if subprocess.run(wrapper + ["chrt", "-f", "1", "true"], capture_output=True).returncode == 0:
         dp.fail(NAME, f"SCHED_FIFO is still granted under {' '.join(wrapper)}")
     return wrapper
