@@ -9,6 +9,7 @@
 #include "lapsurgie/teleop/phase_aligner.hpp"
 #include "lapsurgie/teleop/telemetry_ring.hpp"
 #include "lapsurgie/teleop/config_file.hpp"
+#include "lapsurgie/teleop/realtime.hpp"
 #include "lapsurgie/teleop/teleop_loop_thread.hpp"
 
 namespace lapsurgie::teleop {
@@ -228,6 +229,21 @@ TEST(TeleopLoopThread, RunsTheCycleInItsOwnThreadOnTheMonotonicClock) {
   EXPECT_EQ(sunk.load(), loop.statistics().cycles);
   for (std::size_t i = 1; i < records.size(); ++i) EXPECT_GT(records[i].cycle, records[i - 1].cycle);
   EXPECT_EQ(records.back().arms[0].state, ArmState::ready);
+}
+
+// What the loop thread got is known when start() returns: the console warns
+// at start from it. The expectation is what this process may have (SCHED_FIFO
+// as root or with an rtprio limit), asked for by a plain thread first.
+TEST(TeleopLoopThread, RealtimeIsSettledWhenStartReturns) {
+  bool may_have_fifo = false;
+  std::thread probe([&] { may_have_fifo = make_current_thread_realtime(); });
+  probe.join();
+  MonotonicClock clock;
+  TeleopLoopThread loop(default_config(), clock, [](const CycleResult&) {});
+  loop.start();
+  const bool realtime = loop.realtime();
+  loop.stop();
+  EXPECT_EQ(realtime, may_have_fifo) << "SCHED_FIFO " << (may_have_fifo ? "is" : "is not") << " granted here";
 }
 
 }  // namespace

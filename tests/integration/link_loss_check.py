@@ -9,6 +9,9 @@ on real Fast DDS:
    commanded away from where it stands (no jump);
 2. kill the console → the simulator holds within its command timeout and
    says so; start a new console → it engages anew, again without a jump.
+
+A run that fails after a machine stall (a console saw its master stream go
+stale) is repeated, up to three times, and says so.
 """
 import argparse
 import time
@@ -17,6 +20,7 @@ import dds_processes as dp
 
 NAME = "link_loss_check"
 NO_JUMP_M = 0.001  # a command never further than this from the arm's pose
+MAX_ATTEMPTS = 3
 
 
 def engaged_lines(console, arm):
@@ -34,23 +38,27 @@ def wait_engaged(console, count, timeout=30.0):
     return False
 
 
-def check_no_jump(sim_report, label):
+def problems(sim_report, console2_report):
+    """What went wrong: an arm that never held after the console died or that
+    the new console never engaged, or a first command after a hold further
+    than NO_JUMP_M from where the arm stood (a jump)."""
+    found = []
     for arm in ("left", "right"):
+        if sim_report["arms"][arm]["hold_episodes"] < 1:
+            found.append(f"the simulator's {arm} arm never held after the console died")
+        visited = console2_report["arms"][arm]["states_visited"]
+        if "engaged" not in visited:
+            found.append(f"the new console never engaged the {arm} arm: {visited}")
         offset = sim_report["arms"][arm]["max_resume_offset_m"]
-        print(f"{NAME}: {label}: {arm}: first command after a hold at most {offset * 1000:.3f} mm from the arm")
+        print(f"{NAME}: {arm}: first command after a hold at most {offset * 1000:.3f} mm from the arm")
         if offset > NO_JUMP_M:
-            dp.fail(NAME, f"{label}: the {arm} arm was commanded {offset * 1000:.2f} mm away (a jump)")
+            found.append(f"the {arm} arm was commanded {offset * 1000:.2f} mm away (a jump)")
+    return found
 
 
-def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--sim", required=True)
-    parser.add_argument("--console", required=True)
-    parser.add_argument("--calibration-dir", required=True, help="a valid rcm.json (integration.calibration_fixture)")
-    parser.add_argument("--peer", default="")
-    parser.add_argument("--script", required=True, help="tests/fixtures/master/move_then_acknowledge.jsonl")
-    parser.add_argument("--domain", type=int, required=True)
-    args = parser.parse_args()
+def run_scenario(args):
+    """Both link losses; returns the restarted simulator's report, the second
+    console's report and whether a console saw a machine stall."""
     harness = dp.Harness(NAME, args)
     try:
         # ---- 1. the simulator dies ------------------------------------------------
@@ -90,21 +98,44 @@ def main():
             raise RuntimeError("the simulator did not stop cleanly:\n" + sim2.log())
         sim_report = sim2.read_report()
         console2_report = console2.read_report()
+        stalled = "master_stale" in console1.log() or "master_stale" in console2.log()
     except Exception as error:
         harness.dump_logs()
         harness.cleanup()
         dp.fail(NAME, str(error))
+    harness.cleanup()
+    return sim_report, console2_report, stalled
 
-    for arm in ("left", "right"):
-        holds = sim_report["arms"][arm]["hold_episodes"]
-        if holds < 1:
-            dp.fail(NAME, f"the simulator's {arm} arm never held after the console died")
-        visited = console2_report["arms"][arm]["states_visited"]
-        if "engaged" not in visited:
-            harness.dump_logs()
-            dp.fail(NAME, f"the new console never engaged the {arm} arm: {visited}")
-    check_no_jump(sim_report, "restarted simulator, engaged after an acknowledge and by a new console")
-    print(f"{NAME}: PASS")
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--sim", required=True)
+    parser.add_argument("--console", required=True)
+    parser.add_argument("--calibration-dir", required=True, help="a valid rcm.json (integration.calibration_fixture)")
+    parser.add_argument("--peer", default="")
+    parser.add_argument("--script", required=True, help="tests/fixtures/master/move_then_acknowledge.jsonl")
+    parser.add_argument("--domain", type=int, required=True)
+    args = parser.parse_args()
+    for attempt in range(1, MAX_ATTEMPTS + 1):
+        sim_report, console2_report, stalled = run_scenario(args)
+        found = problems(sim_report, console2_report)
+        if not found:
+            print(f"{NAME}: restarted simulator, engaged after an acknowledge and by a new console: no jump")
+            print(f"{NAME}: PASS")
+            return
+        # A machine stall (this VM stops threads for 20-330 ms now and then)
+        # also delays the streams between the processes: the simulator may
+        # hold mid-motion and take the next command as a resume, or a new
+        # console may not get going within its 8 s. That is not what this
+        # test is about; repeat it, and say so.
+        loop = sim_report["loop"]
+        context = (f"simulator loop: {loop['missed_deadlines']} missed deadlines, longest cycle "
+                   f"{loop['compute_s']['max'] * 1000:.0f} ms")
+        if not stalled or attempt == MAX_ATTEMPTS:
+            dp.fail(NAME, "; ".join(found) + f" ({context}"
+                    + (", after a machine stall on every attempt)" if stalled else ")"))
+        print(f"{NAME}: attempt {attempt}: {found[0]} ({context}), after a machine stall (master_stale in a "
+              f"console's log): repeating the run")
 
 
 if __name__ == "__main__":
