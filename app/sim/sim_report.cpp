@@ -30,6 +30,8 @@ ordered_json arm_json(const sim::SimulatedArm& arm) {
   const sim::ArmOutput& out = arm.output();
   ordered_json latency = latency_json(s.servo_latency);
   latency["stamp_after_reception"] = s.stale_stamps;
+  ordered_json resumes = ordered_json::array();
+  for (const auto& resume : s.first_resumes) resumes.push_back({{"t_s", resume.t}, {"offset_m", resume.offset}});
   return {
       {"commands_received", s.commands_received},
       {"commands_refused", s.commands_refused},
@@ -43,6 +45,7 @@ ordered_json arm_json(const sim::SimulatedArm& arm) {
       {"servo_cp_latency_s", latency},
       {"max_resume_offset_m", s.max_resume_offset},
       {"max_command_offset_m", s.max_command_offset},
+      {"first_resumes", resumes},
       {"tracking_error",
        {{"samples", s.tracking_position.count},
         {"position_m", error_json(s.tracking_position)},

@@ -215,6 +215,13 @@ TEST(SimPatientSimulator, ReportsHowFarACommandAfterAHoldIsFromTheWrist) {
   jump.translation().x() += 0.01;
   ASSERT_FALSE(sim.submit_servo_cp(Arm::left, servo(jump, 0.2)));
   EXPECT_NEAR(sim.statistics(Arm::left).max_resume_offset, 0.01, 1e-9) << "a jump after a hold";
+  // Each resume is kept with its time: the start (t 0) and the one after the hold.
+  const auto& resumes = sim.statistics(Arm::left).first_resumes;
+  ASSERT_EQ(resumes.size(), 2u);
+  EXPECT_DOUBLE_EQ(resumes[0].t, 0.0);
+  EXPECT_NEAR(resumes[0].offset, 0.0002, 1e-12);
+  EXPECT_DOUBLE_EQ(resumes[1].t, 0.2);
+  EXPECT_NEAR(resumes[1].offset, 0.01, 1e-9);
 }
 
 TEST(SimPatientSimulator, JointsAreTheChainCoordinates) {

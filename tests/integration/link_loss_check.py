@@ -52,13 +52,17 @@ def problems(sim_report, console2_report):
         offset = sim_report["arms"][arm]["max_resume_offset_m"]
         print(f"{NAME}: {arm}: first command after a hold at most {offset * 1000:.3f} mm from the arm")
         if offset > NO_JUMP_M:
-            found.append(f"the {arm} arm was commanded {offset * 1000:.2f} mm away (a jump)")
+            resumes = ", ".join(f"{r['offset_m'] * 1000:.2f} mm at {r['t_s']:.3f} s"
+                                for r in sim_report["arms"][arm]["first_resumes"])
+            found.append(f"the {arm} arm was commanded {offset * 1000:.2f} mm away (a jump); "
+                         f"its resumes: {resumes}")
     return found
 
 
 def run_scenario(args):
     """Both link losses; returns the restarted simulator's report, the second
-    console's report and whether a console saw a machine stall."""
+    console's report, whether a console saw a machine stall and the folder
+    with the logs and reports (kept for a failure's diagnosis)."""
     harness = dp.Harness(NAME, args)
     try:
         # ---- 1. the simulator dies ------------------------------------------------
@@ -104,7 +108,7 @@ def run_scenario(args):
         harness.cleanup()
         dp.fail(NAME, str(error))
     harness.cleanup()
-    return sim_report, console2_report, stalled
+    return sim_report, console2_report, stalled, harness.workdir
 
 
 def main():
@@ -117,7 +121,7 @@ def main():
     parser.add_argument("--domain", type=int, required=True)
     args = parser.parse_args()
     for attempt in range(1, MAX_ATTEMPTS + 1):
-        sim_report, console2_report, stalled = run_scenario(args)
+        sim_report, console2_report, stalled, workdir = run_scenario(args)
         found = problems(sim_report, console2_report)
         if not found:
             print(f"{NAME}: restarted simulator, engaged after an acknowledge and by a new console: no jump")
@@ -130,7 +134,7 @@ def main():
         # test is about; repeat it, and say so.
         loop = sim_report["loop"]
         context = (f"simulator loop: {loop['missed_deadlines']} missed deadlines, longest cycle "
-                   f"{loop['compute_s']['max'] * 1000:.0f} ms")
+                   f"{loop['compute_s']['max'] * 1000:.0f} ms; logs and reports in {workdir}")
         if not stalled or attempt == MAX_ATTEMPTS:
             dp.fail(NAME, "; ".join(found) + f" ({context}"
                     + (", after a machine stall on every attempt)" if stalled else ")"))

@@ -88,7 +88,12 @@ std::optional<std::string> SimulatedArm::command(const ServoCpCommand& command,
   }
   const double offset =
       (target.value().translation() - output_.instrument.base_T_ee.translation()).norm();
-  if (follower_.holding()) statistics_.max_resume_offset = std::max(statistics_.max_resume_offset, offset);
+  if (follower_.holding()) {
+    statistics_.max_resume_offset = std::max(statistics_.max_resume_offset, offset);
+    if (statistics_.first_resumes.size() < ArmStatistics::kKeptResumes) {
+      statistics_.first_resumes.push_back({command.t, offset});
+    }
+  }
   statistics_.max_command_offset = std::max(statistics_.max_command_offset, offset);
   follower_.set_target(target.value(), command.t, events);
   return std::nullopt;

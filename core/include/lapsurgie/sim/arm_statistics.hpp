@@ -60,6 +60,13 @@ struct ArmStatistics {
   /// Distance of the first command after a hold (or the start) from where
   /// the wrist stands: a console that jumps the robot shows here.
   double max_resume_offset = 0.0;           ///< m
+  /// The first resumes (a command while holding), to tell them apart.
+  struct Resume {
+    double t = 0.0;       ///< s, reception time on the simulator's clock
+    double offset = 0.0;  ///< m, from where the wrist stood
+  };
+  static constexpr std::size_t kKeptResumes = 8;
+  std::vector<Resume> first_resumes;        ///< at most kKeptResumes
   /// Largest distance of any valid command from the wrist (lag included).
   double max_command_offset = 0.0;          ///< m
   ErrorSummary tracking_position;           ///< |p_ee − p_cmd|, m, while following
