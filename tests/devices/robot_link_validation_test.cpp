@@ -49,6 +49,8 @@ TEST(RobotLinkValidation, NonUnitQuaternionAndWrongFrameAreRejectedNotDelivered)
   auto* writer = bridge.writer<geometry_msgs::msg::PoseStampedPubSubType>(
       topic_names(settings).measured_cp[0], 0.010);
   ASSERT_NE(writer, nullptr);
+  // It listens to the console too: without a servo_cp reader its link is not up.
+  ASSERT_NE(bridge.reader<geometry_msgs::msg::PoseStampedPubSubType>(topic_names(settings).servo_cp[0]), nullptr);
 
   const auto rejected_containing = [&](const std::string& text) {
     for (const auto& [topic, problem] : rejected.get()) {
@@ -79,6 +81,36 @@ TEST(RobotLinkValidation, NonUnitQuaternionAndWrongFrameAreRejectedNotDelivered)
   const RobotLinkStatistics stats = (*link)->statistics();
   EXPECT_EQ(stats.measured_rejected, rejected.get().size());
   EXPECT_EQ(stats.measured_received, delivered_stamps.get().size());
+}
+
+// A robot whose state comes in but which cannot hear the console yet (its
+// servo_cp reader not matched, as happens for a moment during discovery, or
+// a bridge that only publishes): the link is not up, nothing is passed on.
+TEST(RobotLinkValidation, MeasuredStateWaitsUntilTheRobotCanHearTheConsole) {
+  const DdsSettings settings = settings_for(8);
+  std::atomic<int> delivered{0};
+  RobotLinkCallbacks callbacks;
+  callbacks.on_measured = [&](Arm, const MeasuredArm&) { delivered.fetch_add(1); };
+  auto link = RobotLink::create(settings, callbacks);
+  ASSERT_TRUE(link) << link.error().message;
+  RawPeer bridge(settings.domain_id);
+  auto* writer = bridge.writer<geometry_msgs::msg::PoseStampedPubSubType>(
+      topic_names(settings).measured_cp[0], 0.010);
+  ASSERT_NE(writer, nullptr);
+  auto valid = raw_pose("base", 0.0, 1.0, 1);
+  ASSERT_TRUE(wait_until([&] {
+    writer->write(&valid);
+    return (*link)->statistics().measured_while_unheard >= 3;
+  }));
+  EXPECT_EQ(delivered.load(), 0);
+  EXPECT_EQ((*link)->statistics().measured_received, 0u);
+  // The bridge subscribes the left arm's commands: now its state counts.
+  ASSERT_NE(bridge.reader<geometry_msgs::msg::PoseStampedPubSubType>(topic_names(settings).servo_cp[0]), nullptr);
+  ASSERT_TRUE(wait_until([&] {
+    writer->write(&valid);
+    return delivered.load() > 0;
+  }));
+  EXPECT_EQ((*link)->statistics().measured_received, static_cast<std::uint64_t>(delivered.load()));
 }
 
 TEST(RobotLinkValidation, DeadlineMissedAfterPatientSideStopsPublishing) {

@@ -69,6 +69,7 @@ class RobotLinkImpl final : public RobotLink {
   std::atomic<std::uint64_t> servo_published_{0};
   std::atomic<std::uint64_t> measured_received_{0};
   std::atomic<std::uint64_t> measured_rejected_{0};
+  std::atomic<std::uint64_t> measured_unheard_{0};
   std::atomic<std::uint64_t> deadline_missed_{0};
   std::atomic<std::uint64_t> operating_state_received_{0};
   std::atomic<std::uint64_t> operating_state_rejected_{0};
@@ -157,6 +158,7 @@ RobotLinkStatistics RobotLinkImpl::statistics() const {
   s.servo_published = servo_published_.load();
   s.measured_received = measured_received_.load();
   s.measured_rejected = measured_rejected_.load();
+  s.measured_while_unheard = measured_unheard_.load();
   s.deadline_missed = deadline_missed_.load();
   s.operating_state_received = operating_state_received_.load();
   s.operating_state_rejected = operating_state_rejected_.load();
@@ -181,6 +183,14 @@ void RobotLinkImpl::on_measured(teleop::Arm arm, const PoseStamped& msg) {
   auto base_T_ee = math::make_pose(received.position, received.quaternion_xyzw);
   if (!base_T_ee) {
     reject(measured_rejected_, topic, base_T_ee.error().message);
+    return;
+  }
+  // The link is up only both ways: until this arm's servo_cp writer has
+  // matched a reader, commands would be lost while the robot's state comes
+  // in, and an arm engaged then would get its first commands late, from
+  // wherever the master had moved meanwhile (a jump).
+  if (servo_matched_[teleop::index_of(arm)].matched() == 0) {
+    measured_unheard_.fetch_add(1);
     return;
   }
   measured_received_.fetch_add(1);

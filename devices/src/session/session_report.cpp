@@ -77,6 +77,7 @@ std::string to_json(const SessionReport& report) {
   dds["servo_published"] = report.link.servo_published;
   dds["measured_received"] = report.link.measured_received;
   dds["measured_rejected"] = report.link.measured_rejected;
+  dds["measured_while_unheard"] = report.link.measured_while_unheard;
   dds["deadline_missed"] = report.deadline_missed;
   dds["operating_state_received"] = report.link.operating_state_received;
   dds["joint_states_received"] = report.link.joints_received;

@@ -29,7 +29,8 @@
 namespace lapsurgie::devices::dds {
 
 struct RobotLinkCallbacks {
-  /// A valid measured wrist pose (DDS thread).
+  /// A valid measured wrist pose (DDS thread), only while that arm's
+  /// servo_cp writer has a matched reader: the link is up both ways.
   std::function<void(teleop::Arm, const MeasuredArm&)> on_measured;
   std::function<void(const RobotOperatingReport&)> on_operating_state;
   /// Valid measured_js (names and finite positions of equal length) and
@@ -47,6 +48,9 @@ struct RobotLinkStatistics {
   std::uint64_t servo_published = 0;           ///< servo_cp samples written (both arms)
   std::uint64_t measured_received = 0;         ///< valid measured_cp passed on
   std::uint64_t measured_rejected = 0;         ///< measured_cp that failed validation
+  /// Valid measured_cp held back: no servo_cp reader matched that arm yet
+  /// (the robot cannot hear the console, so its link is not up).
+  std::uint64_t measured_while_unheard = 0;
   std::uint64_t deadline_missed = 0;           ///< one per missed period per arm
   std::uint64_t operating_state_received = 0;  ///< valid operating_state passed on
   int matched_command_readers = 0;  ///< servo_cp readers matched (both arms)
