@@ -22,6 +22,8 @@ from runtime_portable import check_portable
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
 from dds_processes import wait_for_file  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "packaging", "appimage"))
+import elf_files  # noqa: E402
 
 FAILURES = []
 def check(condition, what):
@@ -72,10 +74,7 @@ def check_elf(runtime, appimage):
     with open(runtime, "rb") as f:
         head = f.read(16)
     check(head[:4] == b"\x7fELF" and head[8:11] == b"AI\x02", "magic 'AI' 0x02 at offset 8")
-    sections = {}
-    for m in re.finditer(r"\[\s*\d+\]\s+(\S+)\s+\S+\s+[0-9a-f]+\s+([0-9a-f]+)\s+([0-9a-f]+)",
-                         run(["readelf", "-SW", runtime]).stdout):
-        sections[m.group(1)] = (int(m.group(2), 16), int(m.group(3), 16))
+    sections = elf_files.sections(runtime)
     with open(appimage, "rb") as f:
         blob = f.read(os.path.getsize(runtime))
     for name, size in ((".upd_info", 1024), (".sha256_sig", 1024), (".sig_key", 8192), (".digest_md5", 16)):
