@@ -8,5 +8,6 @@ target_link_libraries(lapsurgie-replay PRIVATE lapsurgie::core)
 lapsurgie_strict_warnings(lapsurgie-replay)
 
 add_subdirectory(sim)
+add_subdirectory(g1_bridge)
 add_subdirectory(calib)
 add_subdirectory(console)

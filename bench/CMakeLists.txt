@@ -11,6 +11,12 @@ add_executable(bench_teleop bench_teleop.cpp)
 target_link_libraries(bench_teleop PRIVATE lapsurgie::core)
 lapsurgie_strict_warnings(bench_teleop)
 
+# The G1 arm IK per solve along smooth 500 Hz trajectories, and
+# `compare_g1_ik.py`: lapsurgie-kin g1 ik against SciPy on xr_teleoperate's cost.
+add_executable(bench_g1_ik bench_g1_ik.cpp)
+target_link_libraries(bench_g1_ik PRIVATE lapsurgie::core)
+lapsurgie_strict_warnings(bench_g1_ik)
+
 find_program(LAPSURGIE_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_custom_target(bench-compare
   COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compare_scipy.py

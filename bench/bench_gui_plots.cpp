@@ -45,6 +45,8 @@ class BenchControl final : public devices::ConsoleControl {
   [[nodiscard]] const teleop::TeleopLoopThread::Telemetry& telemetry() const override { return *ring_; }
   [[nodiscard]] devices::LinkStatus link_status() const override { return {}; }
   [[nodiscard]] const teleop::TeleopConfig& config() const override { return teleop::default_config(); }
+  [[nodiscard]] std::optional<devices::TimedBridgeState> bridge_state() const override { return std::nullopt; }
+  void request_bridge(const std::string&) override {}
 
  private:
   std::unique_ptr<teleop::TeleopLoopThread::Telemetry> ring_;

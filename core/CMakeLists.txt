@@ -56,6 +56,8 @@ include(video.cmake)
 include(sim_render.cmake)
 include(calibration.cmake)
 include(calibration_files.cmake)
+include(robot.cmake)
+include(robot_bridge.cmake)
 target_include_directories(lapsurgie_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(lapsurgie_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -17,9 +17,13 @@ add_library(lapsurgie_devices STATIC
   src/dds/endpoints.cpp
   src/dds/qos.cpp
   src/dds/conversions.cpp
+  src/dds/bridge_conversions.cpp
   src/dds/robot_link.cpp
   src/dds/patient_side_link.cpp
   src/dds/dvrk_master.cpp
+  # the Unitree G1's own topics (docs/g1.md)
+  src/dds/g1_conversions.cpp
+  src/dds/g1_link.cpp
   # scripted master and the teleoperation session
   src/master/scripted_master.cpp
   src/master/interactive_master.cpp

@@ -5,15 +5,18 @@
 set(LAPSURGIE_APP_ID org.lapsurgie.Console)
 
 install(TARGETS lapsurgie-console lapsurgie-sim lapsurgie-kin lapsurgie-calib lapsurgie-replay
+                lapsurgie-g1-bridge
         RUNTIME DESTINATION bin)
 
 # The shipped data, for technicians to read and copy (the programs have it
 # compiled in): the instrument profile, the default configuration, the trainer
-# box, the calibration boards, each with its schema.
+# box, the calibration boards, the G1 bridge's configuration and the G1's URDF
+# with its licence, each with its schema.
 install(DIRECTORY ${LAPSURGIE_RESOURCES_DIR}/instruments ${LAPSURGIE_RESOURCES_DIR}/config
                   ${LAPSURGIE_RESOURCES_DIR}/trainer ${LAPSURGIE_RESOURCES_DIR}/calibration
+                  ${LAPSURGIE_RESOURCES_DIR}/robots
         DESTINATION share/lapsurgie-console
-        FILES_MATCHING PATTERN "*.json" PATTERN "*.md")
+        FILES_MATCHING PATTERN "*.json" PATTERN "*.md" PATTERN "*.urdf" PATTERN "LICENSE")
 
 # Desktop integration (freedesktop.org): the launcher, the icon (an SVG, and the
 # 256x256 PNG the AppImage spec asks for, rendered from it), AppStream metadata.

@@ -41,14 +41,20 @@ case "$command" in
     ;;
   bench)
     configure_and_build release --target bench_kinematics bench_teleop bench_gui_plots bench_video_replay \
-      lapsurgie-kin lapsurgie-sim lapsurgie-console lapsurgie-cyclone-peer
+      bench_g1_ik lapsurgie-kin lapsurgie-sim lapsurgie-console lapsurgie-cyclone-peer lapsurgie-g1-bridge \
+      lapsurgie-calib
     build/release/bench/bench_kinematics --benchmark_min_time=1 "$@"
     /usr/bin/python3 bench/compare_scipy.py --kin build/release/app/lapsurgie-kin \
       --profile resources/instruments/artisential-fenestrated.json
+    # The G1 arm IK: per-arm solve times at 500 Hz, then side by side with SciPy.
+    build/release/bench/bench_g1_ik
+    /usr/bin/python3 bench/compare_g1_ik.py --kin build/release/app/lapsurgie-kin
     build/release/bench/bench_teleop cycle
     build/release/bench/bench_teleop loop --seconds 60 --rate 1000
     build/release/bench/bench_teleop loop --seconds 60 --rate 500
     /usr/bin/python3 bench/end_to_end_latency.py --build build/release --rate 1000 --samples 10000
+    # Through lapsurgie-g1-bridge to the simulated G1: servo_cp -> rt/arm_sdk and master -> rt/arm_sdk.
+    /usr/bin/python3 bench/g1_latency.py --build build/release --rate 500 --seconds 30
     # The GUI thread's share of a core at 1 kHz telemetry: the plots alone, then
     # the whole demo window (offscreen raster painting).
     QT_QPA_PLATFORM=offscreen build/release/bench/bench_gui_plots 20
@@ -60,7 +66,7 @@ case "$command" in
     ;;
   appimage)
     configure_and_build release --target lapsurgie-console lapsurgie-sim lapsurgie-kin lapsurgie-calib \
-      lapsurgie-replay lapsurgie-icon lapsurgie-appimage-runtime
+      lapsurgie-replay lapsurgie-g1-bridge lapsurgie-icon lapsurgie-appimage-runtime
     /usr/bin/python3 packaging/appimage/make_appimage.py --build-dir build/release \
       --runtime build/release/packaging/appimage/runtime-x86_64 --output-dir build/appimage "$@"
     ;;

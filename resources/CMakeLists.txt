@@ -29,3 +29,5 @@ configure_file(shipped_trainer_box.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/
 set(LAPSURGIE_SHIPPED_TRAINER_BOX_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/shipped_trainer_box.cpp
     CACHE INTERNAL "")
 include(calibration.cmake)
+include(g1_bridge.cmake)
+include(robots.cmake)

@@ -33,6 +33,7 @@ include(settings.cmake)
 include(master_pad.cmake)
 include(video.cmake)
 include(calibration.cmake)
+include(robot.cmake)
 
 add_library(lapsurgie::ui ALIAS lapsurgie_ui)
 # moc runs for this target only; core and devices stay free of Qt tooling.

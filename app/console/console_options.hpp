@@ -20,6 +20,8 @@ struct SessionArguments {
   std::optional<std::string> video;        ///< --video SPEC (video_setup.hpp); default: the configuration's
   std::optional<std::string> report_file;
   std::optional<std::string> calibration_dir;  ///< --calibration-dir (calibration_setup.hpp)
+  /// --robot g1 (with --demo): lapsurgie-g1-bridge and lapsurgie-sim --robot g1 instead of the task-space simulator.
+  bool robot_g1 = false;
 };
 
 }  // namespace lapsurgie::app

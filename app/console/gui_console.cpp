@@ -29,7 +29,8 @@
 #include "gui_calibration.hpp"
 #include "gui_video.hpp"
 #include "session_setup.hpp"
-#include "simulator_process.hpp"
+#include "demo_patient_side.hpp"
+#include "robot_bridge_report.hpp"
 
 namespace lapsurgie::app {
 namespace {
@@ -82,8 +83,9 @@ ConfigurationSource load_configuration(const GuiOptions& options) {
 }
 
 void write_report(const std::string& file, const devices::SessionReport& report, double gui_cpu_s, double wall_s,
-                  nlohmann::json video, nlohmann::json calibration) {
+                  nlohmann::json video, nlohmann::json calibration, nlohmann::json robot_bridge) {
   nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
+  document["robot_bridge"] = std::move(robot_bridge);
   if (!video.is_null()) document["video"] = std::move(video);
   if (!calibration.is_null()) document["calibration"] = std::move(calibration);
   document["gui"] = {{"thread_cpu_s", gui_cpu_s},
@@ -127,7 +129,7 @@ int run_gui(const GuiOptions& options) {
 
   // Declared before the window: the window and its panels (which hold the
   // session's ConsoleControl) go first, the session next, the simulator last.
-  SimulatorProcess simulator;
+  DemoPatientSide simulator;
   std::unique_ptr<GuiCalibration> calibration;  // its demo directory outlives the session
   std::unique_ptr<devices::TeleopSession> session;
   ui::InstrumentPanelController instrument(options.profile);
@@ -166,7 +168,7 @@ int run_gui(const GuiOptions& options) {
       std::vector<std::string> simulator_arguments = video_plan->simulator_arguments();
       simulator_arguments.insert(simulator_arguments.end(), calibration->simulator_arguments().begin(),
                                  calibration->simulator_arguments().end());
-      if (auto started = simulator.start(session_options.dds.domain_id, simulator_arguments); !started) {
+      if (auto started = simulator.start(session_options.dds.domain_id, options.session.robot_g1, simulator_arguments); !started) {
         std::cerr << "lapsurgie-console: " << started.error().message << "\n";
         return 1;
       }
@@ -188,6 +190,13 @@ int run_gui(const GuiOptions& options) {
     window.attach_console(*panels);
     panels->start();
     const devices::LinkStatus status = session->link_status();
+    const QString g1_note =
+        options.session.robot_g1
+            ? QObject::tr(" The robot is a simulated Unitree G1: lapsurgie-g1-bridge turns the console's wrist "
+                          "commands into its joints (rt/arm_sdk on DDS domain %1); the Robot tab shows each arm's "
+                          "joints against their limits.")
+                  .arg(demo_robot_domain(status.domain_id))
+            : QString();
     window.show_notice(
         options.session.demo
             ? QObject::tr("Demo: the simulated patient side (lapsurgie-sim) runs on DDS domain %1, on this machine "
@@ -199,7 +208,7 @@ int run_gui(const GuiOptions& options) {
                           "rendered endoscope; the HMD window button opens the surgeon's side-by-side view with its HUD.")
                   .arg(status.domain_id)
                   .arg(preferences.operator_present_key.toString(), preferences.clutch_key.toString(),
-                       preferences.camera_key.toString())
+                       preferences.camera_key.toString()) + g1_note
             : QObject::tr("Session on DDS domain %1 with %2.")
                   .arg(status.domain_id)
                   .arg(QString::fromStdString(status.master_description)),
@@ -260,7 +269,7 @@ int run_gui(const GuiOptions& options) {
               << 100.0 * gui_cpu_s / std::max(wall_s, 1e-9) << " % of a core over " << wall_s << " s\n";
     if (options.session.report_file) {
       write_report(*options.session.report_file, report, gui_cpu_s, wall_s, video.report(),
-                   calibration ? calibration->report() : nlohmann::json());
+                   calibration ? calibration->report() : nlohmann::json(), robot_bridge_json(session->bridge_state()));
     }
   }
   simulator.stop();

@@ -16,7 +16,8 @@
 #include "calibration_setup.hpp"
 #include "demo_calibration.hpp"
 #include "session_setup.hpp"
-#include "simulator_process.hpp"
+#include "demo_patient_side.hpp"
+#include "robot_bridge_report.hpp"
 #include "video_monitor.hpp"
 #include "video_setup.hpp"
 
@@ -79,7 +80,7 @@ int run_headless(const HeadlessOptions& options) {
     std::cerr << "lapsurgie-console: " << video_plan.error().message << "\n";
     return 1;
   }
-  SimulatorProcess simulator;  // before the session: it outlives it
+  DemoPatientSide simulator;  // before the session: it outlives it
   std::unique_ptr<DemoRcmCalibration> demo_rcm;
   if (arguments.demo) {
     auto calibration_camera = plan_demo_calibration_camera();
@@ -90,7 +91,7 @@ int run_headless(const HeadlessOptions& options) {
     std::vector<std::string> simulator_arguments = video_plan->simulator_arguments();
     simulator_arguments.insert(simulator_arguments.end(), calibration_camera->simulator_arguments.begin(),
                                calibration_camera->simulator_arguments.end());
-    if (auto started = simulator.start(session_options.dds.domain_id, simulator_arguments); !started) {
+    if (auto started = simulator.start(session_options.dds.domain_id, arguments.robot_g1, simulator_arguments); !started) {
       std::cerr << "lapsurgie-console: " << started.error().message << "\n";
       return 1;
     }
@@ -138,8 +139,14 @@ int run_headless(const HeadlessOptions& options) {
   CalibrationWatcher watcher(directory.value(), max_age_s, calibration, config.value().base_T_cam,
                              [](const std::string& line) { std::cerr << "lapsurgie-console: calibration " << line << "\n"; });
   std::string demo_rcm_outcome;
+  std::string bridge_seen;
   while (!g_stop_requested) {
     session.poll(on_event);
+    if (const auto bridge = session.bridge_state(); bridge && !options.quiet) {
+      if (const std::string line = describe_bridge_change(bridge->state, bridge_seen); !line.empty()) {
+        std::cerr << "lapsurgie-console: " << line << "\n";
+      }
+    }
     bool calibration_changed = false;
     if (demo_rcm) {
       if (auto outcome = demo_rcm->poll()) {
@@ -173,6 +180,7 @@ int run_headless(const HeadlessOptions& options) {
     nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
     if (video) document["video"] = video->report();
     document["calibration"] = calibration_report(watcher, demo_rcm_outcome);
+    document["robot_bridge"] = robot_bridge_json(session.bridge_state());
     std::ofstream out(*arguments.report_file);
     out << document.dump(2) << "\n";
     if (!out) {

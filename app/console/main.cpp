@@ -90,6 +90,12 @@ const QCommandLineOption kCalibrateOption(
     QStringLiteral("Open a calibration wizard at start: 'intrinsics', 'rcm' or 'registration' (with --demo, once "
                    "the demo has calibrated its RCMs)."),
     QStringLiteral("WIZARD"));
+const QCommandLineOption kRobotOption(
+    QStringLiteral("robot"),
+    QStringLiteral("With --demo, what plays the robot: 'sim' (default: lapsurgie-sim's task-space arms) or 'g1' "
+                   "(lapsurgie-g1-bridge driving lapsurgie-sim as a Unitree G1 at the joint level, over rt/arm_sdk "
+                   "and rt/lowstate on a second private domain)."),
+    QStringLiteral("ROBOT"));
 const QCommandLineOption kHmdOption(
     QStringLiteral("hmd"),
     QStringLiteral("Open the head-mounted display's window at start, on the screen and in the side-by-side mode "
@@ -112,7 +118,7 @@ void add_options(QCommandLineParser& parser) {
   for (const QCommandLineOption* option :
        {&kHeadlessOption, &kDemoOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
         &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kFreeRunningOption, &kQuietOption, &kVideoOption,
-        &kHmdOption, &kCalibrationDirOption, &kCalibrateOption}) {
+        &kHmdOption, &kCalibrationDirOption, &kCalibrateOption, &kRobotOption}) {
     parser.addOption(*option);
   }
 }
@@ -152,6 +158,17 @@ bool session_arguments(const QCommandLineParser& parser, SessionArguments& out) 
     out.domain_id = static_cast<int>(*domain);
   }
   out.loop_rate_hz = number_option(parser, kLoopRateOption, 100, 2000, bad);
+  if (parser.isSet(kRobotOption)) {
+    const std::string robot = parser.value(kRobotOption).toStdString();
+    if (robot != "sim" && robot != "g1") {
+      std::cerr << "lapsurgie-console: --robot: must be 'sim' or 'g1' (got '" << robot << "')\n";
+      bad = true;
+    } else if (!out.demo) {
+      std::cerr << "lapsurgie-console: --robot: only with --demo (a real G1 runs its own lapsurgie-g1-bridge)\n";
+      bad = true;
+    }
+    out.robot_g1 = robot == "g1";
+  }
   return !bad;
 }
 

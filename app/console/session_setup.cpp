@@ -10,7 +10,7 @@
 
 namespace lapsurgie::app {
 
-int demo_domain() { return 100 + static_cast<int>(::getpid() % 100); }
+int demo_domain() { return 100 + static_cast<int>(::getpid() % kDemoDomainCount); }
 
 devices::SessionOptions session_options_for(const teleop::TeleopConfig& config, const SessionArguments& arguments) {
   devices::SessionOptions options;

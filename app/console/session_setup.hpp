@@ -17,7 +17,9 @@
 namespace lapsurgie::app {
 
 /// The demo's DDS domain: private to this run (two demos on one machine do
-/// not meet) and away from 0, where a real robot would be: 100 + pid % 100.
+/// not meet) and away from 0, where a real robot would be: 100 + pid % 66;
+/// the demo G1's robot domain is 66 above it (demo_patient_side.hpp).
+inline constexpr int kDemoDomainCount = 66;
 int demo_domain();
 
 /// The session the arguments ask for on `config`: the overrides, the demo's

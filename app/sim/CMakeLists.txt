@@ -7,6 +7,9 @@ add_executable(lapsurgie-sim
   sim_loop.cpp
   sim_report.cpp
   shutdown_signal.cpp
+  sim_setup.cpp
+  g1_sim.cpp
+  g1_sim_loop.cpp
 )
 include(video.cmake)
 target_link_libraries(lapsurgie-sim PRIVATE lapsurgie::devices Threads::Threads)

@@ -26,7 +26,9 @@
 #include "shutdown_signal.hpp"
 #include "sim_loop.hpp"
 #include "sim_options.hpp"
+#include "g1_sim.hpp"
 #include "sim_report.hpp"
+#include "sim_setup.hpp"
 #include "video_stream.hpp"
 
 namespace {
@@ -36,18 +38,7 @@ namespace app = lapsurgie::app;
 namespace dds = lapsurgie::devices::dds;
 namespace sim = lapsurgie::sim;
 
-constexpr const char* kName = "lapsurgie-sim";
-
-// One line per event: "lapsurgie-sim: [   1.234 s] command_timeout: left arm holding, …".
-void print_event(double t, const std::string& name, const std::string& message) {
-  std::ostringstream line;
-  line << kName << ": [";
-  line.setf(std::ios::fixed);
-  line.precision(3);
-  line.width(8);
-  line << t << " s] " << name << ": " << message << '\n';
-  std::cerr << line.str();
-}
+constexpr const char* kName = app::kSimName;
 
 // The DDS threads only post here; the loop takes the commands each cycle.
 dds::PatientSideCallbacks mailbox_callbacks(app::CommandMailbox& mailbox,
@@ -72,85 +63,10 @@ dds::PatientSideCallbacks mailbox_callbacks(app::CommandMailbox& mailbox,
   return callbacks;
 }
 
-// "1234 frames rendered (59.9 fps), 1230 pushed, 4 dropped by the sender, …,
-// render p50 3.1 ms p99 5.2 ms".
-std::string describe(const app::VideoStreamStatistics& s) {
-  std::ostringstream line;
-  line.setf(std::ios::fixed);
-  line.precision(1);
-  line << s.frames_rendered << " frames rendered (" << s.sustained_fps() << " fps), "
-       << s.frames_pushed << " pushed, " << s.frames_dropped_by_sender
-       << " dropped by the sender, " << s.ticks_skipped << " frame times skipped, render p50 "
-       << s.render.quantile(0.5) * 1e3 << " ms p99 " << s.render.quantile(0.99) * 1e3 << " ms";
-  if (!s.error.empty()) line << ", error: " << s.error;
-  return line.str();
-}
-
-struct Loaded {
-  sim::TrainerBox box;
-  lapsurgie::kinematics::InstrumentProfile profile;
-  std::string profile_source;
-  sim::StereoCamera camera;
-  std::string camera_source;
-};
-
-std::optional<Loaded> load_inputs(const app::SimOptions& options) {
-  Loaded loaded;
-  if (options.trainer_file) {
-    auto box = sim::load_trainer_box(*options.trainer_file);
-    if (!box) {
-      std::cerr << kName << ": " << box.error().message << "\n";
-      return std::nullopt;
-    }
-    loaded.box = std::move(box).value();
-  } else {
-    loaded.box = sim::shipped_trainer_box();
-  }
-  if (options.profile_file) {
-    auto profile = lapsurgie::kinematics::load_profile(*options.profile_file);
-    if (!profile) {
-      std::cerr << kName << ": " << profile.error().message << "\n";
-      return std::nullopt;
-    }
-    loaded.profile = std::move(profile).value();
-    loaded.profile_source = *options.profile_file;
-  } else {
-    loaded.profile = lapsurgie::kinematics::shipped_profile();
-    loaded.profile_source = "shipped (" + loaded.profile.name + ")";
-  }
-  loaded.camera = sim::kDefaultStereoCamera;
-  loaded.camera_source = "default";
-  if (options.video.camera_file) {
-    auto camera = sim::load_stereo_camera(*options.video.camera_file);
-    if (!camera) {
-      std::cerr << kName << ": " << camera.error().message << "\n";
-      return std::nullopt;
-    }
-    loaded.camera = camera.value();
-    loaded.camera_source = *options.video.camera_file;
-  }
-  if (options.video.fps) loaded.camera.fps = *options.video.fps;
-  return loaded;
-}
-
-// The calibration camera's stream, when asked for; an error when it cannot exist.
-lapsurgie::Expected<std::unique_ptr<app::VideoStream>> calib_camera_stream(
-    const app::SimOptions& options, const sim::TrainerBox& box, const sim::SceneMailbox& scenes) {
-  if (!options.calib_camera.enabled()) return std::unique_ptr<app::VideoStream>();
-  app::VideoStreamSettings stream;
-  stream.name = "calibration camera";
-  stream.host = options.video.host;
-  stream.port = options.calib_camera.port;
-  stream.camera = box.calibration_camera.camera;
-  if (options.calib_camera.fps) stream.camera.fps = *options.calib_camera.fps;
-  stream.camera_source = "trainer box " + box.source + ", calibration_camera";
-  stream.content = {sim::Viewpoint::calibration_camera, false};
-  return app::VideoStream::create(stream, scenes);
-}
-
 int run(const app::SimOptions& options) {
-  const auto inputs = load_inputs(options);
+  const auto inputs = app::load_sim_inputs(options);
   if (!inputs) return 1;
+  if (options.robot == app::SimRobot::g1 && !options.write_calibration_views) return app::run_g1(options, *inputs);
   if (options.write_calibration_views) {
     const auto written = app::write_calibration_views(*options.write_calibration_views, inputs->box,
                                                       inputs->profile, inputs->camera);
@@ -199,23 +115,14 @@ int run(const app::SimOptions& options) {
   }
   sim::PatientSimulator simulator = std::move(created).value();
   app::SimLoop loop(simulator, *link.value(), mailbox, clock, options.rate);
-  std::unique_ptr<app::VideoStream> video;
-  if (options.video.enabled()) {
+  auto created_video = app::endoscope_stream(options, *inputs, loop.scene());
+  if (!created_video) {
     // A requested stream that cannot exist is an error, never a silent absence.
-    app::VideoStreamSettings stream;
-    stream.host = options.video.host;
-    stream.port = options.video.port;
-    stream.camera = inputs->camera;
-    stream.camera_source = inputs->camera_source;
-    stream.content.tip_target = options.calibration_targets;
-    auto created_video = app::VideoStream::create(stream, loop.scene());
-    if (!created_video) {
-      std::cerr << kName << ": video: " << created_video.error().message << "\n";
-      return 1;
-    }
-    video = std::move(created_video).value();
+    std::cerr << kName << ": video: " << created_video.error().message << "\n";
+    return 1;
   }
-  auto created_calib = calib_camera_stream(options, inputs->box, loop.scene());
+  std::unique_ptr<app::VideoStream> video = std::move(created_video).value();
+  auto created_calib = app::calib_camera_stream(options, inputs->box, loop.scene());
   if (!created_calib) {
     std::cerr << kName << ": calibration camera: " << created_calib.error().message << "\n";
     return 1;
@@ -241,7 +148,7 @@ int run(const app::SimOptions& options) {
            << options.calib_camera.port << ", " << 2 * c.eye_width << "x" << c.eye_height
            << " side by side at " << c.fps << " fps";
     }
-    print_event(0.0, "start", what.str());
+    app::print_sim_event(0.0, "start", what.str());
   }
   loop.start();
   if (video) video->start();
@@ -251,16 +158,16 @@ int run(const app::SimOptions& options) {
   std::string stop_reason = "run-for";
   const auto print_events = [&] {
     for (const auto& event : loop.take_events()) {
-      if (!options.quiet) print_event(event.t - t0, event.name, event.message);
+      if (!options.quiet) app::print_sim_event(event.t - t0, event.name, event.message);
     }
     for (const auto& text : mailbox.take_rejected()) {
-      if (!options.quiet) print_event(clock.now() - t0, "message_rejected", text);
+      if (!options.quiet) app::print_sim_event(clock.now() - t0, "message_rejected", text);
     }
     for (app::VideoStream* stream : {video.get(), calib.get()}) {
       if (stream == nullptr) continue;
       if (auto failure = stream->take_failure()) {
         video_failed = true;  // printed even when quiet: the stream the user asked for is gone
-        print_event(clock.now() - t0, "video_failed",
+        app::print_sim_event(clock.now() - t0, "video_failed",
                     stream->settings().name + ": " + *failure + " (the stream has stopped)");
       }
     }
@@ -284,7 +191,7 @@ int run(const app::SimOptions& options) {
   link.value()->publish_operating_state(
       app::operating_report(lapsurgie::teleop::RobotOperatingState::disabled));
   for (const auto& event : simulator.take_events()) {
-    if (!options.quiet) print_event(event.t - t0, event.name, event.message);
+    if (!options.quiet) app::print_sim_event(event.t - t0, event.name, event.message);
   }
 
   const auto link_statistics = link.value()->statistics();
@@ -294,16 +201,16 @@ int run(const app::SimOptions& options) {
          << " cycles, " << loop.statistics().missed_deadlines << " missed deadlines, "
          << loop.measured_published() << " measured samples published, "
          << link_statistics.servo_received << " servo_cp received";
-    print_event(t_stop - t0, "stop", what.str());
+    app::print_sim_event(t_stop - t0, "stop", what.str());
   }
   if (video) {
     if (!video->statistics().error.empty()) video_failed = true;
-    if (!options.quiet) print_event(t_stop - t0, "video", describe(video->statistics()));
+    if (!options.quiet) app::print_sim_event(t_stop - t0, "video", app::describe(video->statistics()));
   }
   if (calib) {
     if (!calib->statistics().error.empty()) video_failed = true;
     if (!options.quiet) {
-      print_event(t_stop - t0, "calibration_camera_video", describe(calib->statistics()));
+      app::print_sim_event(t_stop - t0, "calibration_camera_video", app::describe(calib->statistics()));
     }
   }
   if (options.report_file) {

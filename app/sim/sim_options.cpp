@@ -16,6 +16,19 @@ constexpr std::string_view kUsage =
     "measured state over DDS exactly as the humanoid bridge does (interfaces.md).\n"
     "\n"
     "  --domain N               DDS domain id, 0-232 (default 0)\n"
+    "  --robot arms|g1          arms (default): two wrists following servo_cp as above; g1: a Unitree G1 at\n"
+    "                           the joint level (docs/g1.md): reads rt/arm_sdk (CRC checked, bad ones counted\n"
+    "                           and ignored), blends it with its own hold posture by the weight, moves the 14\n"
+    "                           arm joints with a lag within the URDF's limits and publishes rt/lowstate at\n"
+    "                           --rate (valid CRC, mode_machine 5) on --robot-domain; the instruments are\n"
+    "                           rigid with the wrists through the mounts. servo_cp, measured_cp, measured_js\n"
+    "                           and operating_state are then lapsurgie-g1-bridge's; the simulator keeps the\n"
+    "                           jaws (jaw/servo_jp in, jaw/measured_js and tool/measured_cp out on --domain)\n"
+    "  --robot-domain N         with --robot g1: the robot's DDS domain (default: --domain)\n"
+    "  --g1-config FILE         with --robot g1: the bridge configuration whose base_T_pelvis, mounts and\n"
+    "                           joint_limit_margin_deg place the G1 (default: the shipped one)\n"
+    "  --urdf FILE              with --robot g1: the G1's URDF (default: the configuration's, else shipped)\n"
+    "  --joint-tau S            with --robot g1: each joint's lag toward its command, (0, 1] s (default 0.020)\n"
     "  --trainer FILE           trainer box (default: the shipped trainer-box.json, compiled in)\n"
     "  --profile FILE           instrument profile of both arms (default: the shipped ArtiSential)\n"
     "  --rate HZ                measured-state rate, 10-2000 Hz (default 500)\n"
@@ -89,6 +102,8 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
   SimCommand command;
   SimOptions& o = command.options;
   bool video_host_given = false;
+  const char* g1_only = nullptr;       // an option that means something only with --robot g1
+  const char* arms_only = nullptr;     // one that means something only without it
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -105,6 +120,7 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
     }
     if (arg == "--start-disabled") {
       o.start_disabled = true;
+      arms_only = "--start-disabled";
       continue;
     }
     if (arg == "--quiet") {
@@ -121,7 +137,9 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
                              arg == "--run-for" || arg == "--report" || arg == "--video-port" ||
                              arg == "--video-host" || arg == "--camera" || arg == "--video-fps" ||
                              arg == "--calib-camera-port" || arg == "--calib-camera-fps" ||
-                             arg == "--write-calibration-views";
+                             arg == "--write-calibration-views" || arg == "--robot" ||
+                             arg == "--robot-domain" || arg == "--g1-config" || arg == "--urdf" ||
+                             arg == "--joint-tau";
     if (!takes_value) return Error{"unexpected argument '" + std::string(arg) + "'"};
     if (i + 1 >= argc) return Error{std::string(arg) + ": needs a value"};
     const char* value = argv[++i];
@@ -142,15 +160,19 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
     } else if (arg == "--tau") {
       parsed = number(arg, value, 0.0, 1.0, false, false);
       if (parsed) o.follower.tau = *parsed;
+      arms_only = "--tau";
     } else if (arg == "--command-timeout") {
       parsed = number(arg, value, 0.0, 1.0, true, false);
       if (parsed) o.follower.command_timeout = *parsed;
+      arms_only = "--command-timeout";
     } else if (arg == "--max-speed") {
       parsed = number(arg, value, 0.0, 2.0, true, false);
       if (parsed) o.follower.max_linear_speed = *parsed;
+      arms_only = "--max-speed";
     } else if (arg == "--max-angular-speed") {
       parsed = number(arg, value, 0.0, 20.0, true, false);
       if (parsed) o.follower.max_angular_speed = *parsed;
+      arms_only = "--max-angular-speed";
     } else if (arg == "--video-host") {
       if (std::string_view(value).empty()) return Error{"--video-host: must not be empty"};
       o.video.host = value;
@@ -180,11 +202,40 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
     } else if (arg == "--video-fps") {
       parsed = number(arg, value, 0.0, 240.0, true, false);
       if (parsed) o.video.fps = *parsed;
+    } else if (arg == "--robot") {
+      if (std::string_view(value) == "arms") {
+        o.robot = SimRobot::arms;
+      } else if (std::string_view(value) == "g1") {
+        o.robot = SimRobot::g1;
+      } else {
+        return Error{"--robot: must be 'arms' or 'g1' (got '" + std::string(value) + "')"};
+      }
+    } else if (arg == "--robot-domain") {
+      parsed = number(arg, value, 0.0, 232.0, false, false);
+      if (parsed && std::floor(*parsed) != *parsed) parsed = Error{"--robot-domain: must be an integer"};
+      if (parsed) o.g1.robot_domain = static_cast<int>(*parsed);
+      g1_only = "--robot-domain";
+    } else if (arg == "--g1-config") {
+      o.g1.bridge_config = value;
+      g1_only = "--g1-config";
+    } else if (arg == "--urdf") {
+      o.g1.urdf_file = value;
+      g1_only = "--urdf";
+    } else if (arg == "--joint-tau") {
+      parsed = number(arg, value, 0.0, 1.0, true, false);
+      if (parsed) o.g1.joint_tau = *parsed;
+      g1_only = "--joint-tau";
     } else if (arg == "--run-for") {
       parsed = number(arg, value, 0.0, 1e7, true, false);
       if (parsed) o.run_for = *parsed;
     }
     if (!parsed) return parsed.error();
+  }
+  if (o.robot == SimRobot::g1 && arms_only != nullptr) {
+    return Error{std::string(arms_only) + ": not with --robot g1 (the G1's joints follow rt/arm_sdk; see --joint-tau)"};
+  }
+  if (o.robot != SimRobot::g1 && g1_only != nullptr) {
+    return Error{std::string(g1_only) + ": only with --robot g1"};
   }
   if (o.write_calibration_views) {
     // Offline: nothing is streamed or published, so stream options would be ignored.

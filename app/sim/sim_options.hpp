@@ -27,8 +27,22 @@ struct SimCalibCameraOptions {
   [[nodiscard]] bool enabled() const { return port != 0; }
 };
 
+/// What plays the robot: task-space arms following servo_cp, or a Unitree G1
+/// at the joint level (rt/arm_sdk in, rt/lowstate out; the G1 bridge between).
+enum class SimRobot { arms, g1 };
+
+/// --robot g1: the simulated G1 (docs/g1.md "The simulated G1").
+struct SimG1Options {
+  std::optional<int> robot_domain;              ///< none: the --domain
+  std::optional<std::string> bridge_config;     ///< mounts and base_T_pelvis; none: the shipped bridge configuration
+  std::optional<std::string> urdf_file;         ///< none: the bridge configuration's, else the shipped G1
+  double joint_tau = 0.020;                     ///< s, each joint's lag toward its command
+};
+
 struct SimOptions {
   int domain = 0;
+  SimRobot robot = SimRobot::arms;
+  SimG1Options g1;
   std::optional<std::string> trainer_file;  ///< none: the shipped trainer box
   std::optional<std::string> profile_file;  ///< none: the shipped ArtiSential profile
   double rate = 500.0;                      ///< Hz of the measured loop

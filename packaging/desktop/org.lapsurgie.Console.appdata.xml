@@ -35,6 +35,7 @@
     <binary>lapsurgie-kin</binary>
     <binary>lapsurgie-calib</binary>
     <binary>lapsurgie-replay</binary>
+    <binary>lapsurgie-g1-bridge</binary>
   </provides>
   <content_rating type="oars-1.1"/>
   <releases>

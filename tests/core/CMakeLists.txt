@@ -30,6 +30,8 @@ include(video.cmake)
 include(sim_render.cmake)
 include(calibration.cmake)
 include(calibration_files.cmake)
+include(robot.cmake)
+include(robot_bridge.cmake)
 target_link_libraries(lapsurgie_core_tests PRIVATE lapsurgie::core GTest::gtest_main)
 target_compile_definitions(lapsurgie_core_tests PRIVATE
   LAPSURGIE_SHIPPED_PROFILE_FILE="${LAPSURGIE_DEFAULT_PROFILE}"

@@ -6,6 +6,11 @@ add_test(NAME integration.kin_cli_vs_reference
                  --kin $<TARGET_FILE:lapsurgie-kin> --profile ${LAPSURGIE_DEFAULT_PROFILE}
                  --check-optimum)
 set_tests_properties(integration.kin_cli_vs_reference PROPERTIES LABELS integration TIMEOUT 300)
+# lapsurgie-kin g1 against the independent NumPy G1 kinematics (bench/reference).
+add_test(NAME integration.g1_kin_cli_vs_reference
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/g1_kin_check.py
+                 --kin $<TARGET_FILE:lapsurgie-kin> --urdf ${LAPSURGIE_G1_URDF})
+set_tests_properties(integration.g1_kin_cli_vs_reference PROPERTIES LABELS integration TIMEOUT 300)
 
 # lapsurgie-replay as a program: output shape, --config, refusal of a bad file.
 add_test(NAME integration.replay_cli
@@ -77,3 +82,4 @@ add_test(NAME integration.console_demo
                  --console $<TARGET_FILE:lapsurgie-console>)
 set_tests_properties(integration.console_demo PROPERTIES LABELS "integration;gui" TIMEOUT 240 PROCESSORS 2)
 include(calib_cli.cmake)
+include(g1.cmake)

@@ -16,7 +16,7 @@ NAME = "demo"
 
 
 def simulators_of(console_pid):
-    """lapsurgie-sim processes whose parent is the console."""
+    """lapsurgie-sim (and lapsurgie-g1-bridge) processes whose parent is the console."""
     found = []
     for entry in os.listdir("/proc"):
         if not entry.isdigit():
@@ -28,7 +28,8 @@ def simulators_of(console_pid):
                 comm = f.read().strip()
         except OSError:
             continue
-        if comm.startswith("lapsurgie-sim") and int(fields[1]) == console_pid:
+        # comm is cut at 15 characters: lapsurgie-g1-bridge shows as lapsurgie-g1-br.
+        if comm.startswith(("lapsurgie-sim", "lapsurgie-g1-br")) and int(fields[1]) == console_pid:
             found.append(int(entry))
     return found
 
@@ -42,9 +43,10 @@ def alive(pid):
         return False
 
 
-def simulator_outlives_a_killed_console(console, env):
-    """SIGKILL the console: the kernel's parent-death signal stops its simulator."""
-    process = subprocess.Popen([console, "--demo", "--headless", "--quiet"], stdout=subprocess.DEVNULL,
+def simulator_outlives_a_killed_console(console, env, robot=()):
+    """SIGKILL the console: the kernel's parent-death signal stops its
+    simulator (and its G1 bridge, which releases the arms first)."""
+    process = subprocess.Popen([console, "--demo", "--headless", "--quiet", *robot], stdout=subprocess.DEVNULL,
                                stderr=subprocess.PIPE, env=env, text=True)
     line = process.stderr.readline()
     while line and "lapsurgie-sim (pid" not in line:
@@ -52,16 +54,19 @@ def simulator_outlives_a_killed_console(console, env):
     if not line:
         process.kill()
         fail(NAME, "the headless demo never said which simulator it started")
-    sim_pid = int(line.split("lapsurgie-sim (pid", 1)[1].split(")", 1)[0])
+    children = {"lapsurgie-sim": int(line.split("lapsurgie-sim (pid", 1)[1].split(")", 1)[0])}
+    if "lapsurgie-g1-bridge (pid" in line:
+        children["lapsurgie-g1-bridge"] = int(line.split("lapsurgie-g1-bridge (pid", 1)[1].split(")", 1)[0])
     process.kill()
     process.wait()
     end = time.monotonic() + 20.0
-    while alive(sim_pid) and time.monotonic() < end:
+    while any(alive(pid) for pid in children.values()) and time.monotonic() < end:
         time.sleep(0.05)
-    if alive(sim_pid):
-        os.kill(sim_pid, 9)
-        fail(NAME, f"lapsurgie-sim {sim_pid} kept running after its console was killed")
-    print(f"{NAME}: the console was killed and its simulator (pid {sim_pid}) stopped too")
+    for name, pid in children.items():
+        if alive(pid):
+            os.kill(pid, 9)
+            fail(NAME, f"{name} {pid} kept running after its console was killed")
+    print(f"{NAME}: the console was killed and its children stopped too: {children}")
 
 
 def run(console, extra, seconds, env):
@@ -80,7 +85,7 @@ def run(console, extra, seconds, env):
     if "lapsurgie-sim (pid" not in err:
         fail(NAME, f"the console did not say which simulator it started\n{err[-2000:]}")
     if simulators_of(process.pid):
-        fail(NAME, "a lapsurgie-sim started by the console is still running")
+        fail(NAME, "a lapsurgie-sim or lapsurgie-g1-bridge started by the console is still running")
     import json
     with open(report) as f:
         return json.load(f), err
@@ -107,6 +112,31 @@ def problems(report, label):
             found.append(f"{label}: {arm}: no clutch press and release")
     if report["dds"]["domain"] < 100:
         found.append(f"{label}: the demo ran on domain {report['dds']['domain']}, not a private one (>= 100)")
+    if ROBOT == "g1":
+        found += g1_problems(report, label)
+    return found
+
+
+def g1_problems(report, label):
+    """With --robot g1 the arms moved through lapsurgie-g1-bridge and the
+    simulated G1's joints: the bridge reported itself active, holding for no
+    fault, and the console tracked its wrist commands through the joints."""
+    found = []
+    bridge = report.get("robot_bridge")
+    if not bridge:
+        return [f"{label}: no robot_bridge block: the bridge never reported"]
+    if bridge["phase"] not in ("active", "releasing", "released"):
+        found.append(f"{label}: the bridge's last phase was {bridge['phase']}")
+    if bridge["lowstate_rejected"]:
+        found.append(f"{label}: the bridge refused {bridge['lowstate_rejected']} rt/lowstate samples")
+    for arm in ("left", "right"):
+        cause = bridge["arms"][arm]["hold_cause"]
+        if cause not in ("none", "no_command", "stale_command", "not_active"):
+            found.append(f"{label}: the bridge's {arm} arm held for {cause}: {bridge['arms'][arm]['message']}")
+        tracking = report["arms"][arm]["tracking_error"]  # the joints lag (20 ms): a few mm at the fastest
+        if tracking["position_mean_m"] > 0.002 or tracking["position_max_m"] > 0.015:
+            found.append(f"{label}: the {arm} wrist tracked its commands through the G1 within "
+                         f"{tracking['position_mean_m'] * 1e3:.1f} mm (mean) / {tracking['position_max_m'] * 1e3:.1f} mm")
     return found
 
 
@@ -186,20 +216,28 @@ def check(report, label):
           f"commands, max |theta| {max(report['arms'][a]['max_abs_theta_rad'] for a in ('left', 'right')):.3f} rad")
 
 
+ROBOT = "sim"
+
+
 def main():
+    global ROBOT
     parser = argparse.ArgumentParser()
     parser.add_argument("--console", required=True)
+    parser.add_argument("--robot", choices=("sim", "g1"), default="sim",
+                        help="g1: the console drives lapsurgie-sim as a G1 through lapsurgie-g1-bridge")
     # The script's first clutch ends at 11.2 s; the arms engage once the demo has calibrated its RCMs (a few s).
     parser.add_argument("--seconds", type=float, default=16.0)
     args = parser.parse_args()
+    ROBOT = args.robot
+    robot = ["--robot", "g1"] if ROBOT == "g1" else []
     env = dict(os.environ, QT_QPA_PLATFORM="offscreen", XDG_CONFIG_HOME=tempfile.mkdtemp(prefix="lapsurgie-xdg-"))
 
-    run_checked(args.console, ["--headless", "--run-for", str(args.seconds), "--quiet"], args.seconds, env,
+    run_checked(args.console, ["--headless", "--run-for", str(args.seconds), "--quiet", *robot], args.seconds, env,
                 "headless")
     # The window run also opens the RCM wizard (once the demo calibrated itself): the
     # simulator's calibration camera must reach it through the console's own wiring.
-    window = run_checked(args.console, ["--quit-after", str(args.seconds), "--calibrate", "rcm"], args.seconds, env,
-                         "window")
+    window = run_checked(args.console, ["--quit-after", str(args.seconds), "--calibrate", "rcm", *robot], args.seconds,
+                         env, "window")
     wizard = window["calibration"].get("wizard", {})
     if wizard.get("kind") != "rcm" or wizard.get("frames_received", 0) < 3:
         fail(NAME, f"window: the RCM wizard got no calibration-camera frames: {wizard}")
@@ -210,7 +248,10 @@ def main():
     print(f"{NAME}: window: GUI thread {100 * gui['thread_cpu_share_of_core']:.1f} % of a core "
           f"over {gui['wall_s']:.1f} s (offscreen)")
 
-    simulator_outlives_a_killed_console(args.console, env)
+    simulator_outlives_a_killed_console(args.console, env, robot)
+    if ROBOT == "g1":
+        print(f"{NAME}: PASS")
+        return
 
     # Without --demo and without a user configuration: no session, and it says what is missing.
     xdg = env["XDG_CONFIG_HOME"]

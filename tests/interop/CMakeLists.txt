@@ -19,13 +19,17 @@ endif()
 # tree (never committed). -t leaves out the XTypes type information (as
 # rmw_cyclonedds does); -b keeps the package/msg/ layout so the generated
 # headers include each other as "std_msgs/msg/Header.h".
+# The unitree_hg IDL (devices/idl's LAPSURGIE_UNITREE_IDL_FILES) spells the
+# dds_ module itself, so idlc's names are already the robot's
+# (unitree_hg::msg::dds_::LowCmd_); the G1 peer uses them as they come.
 set(cyclone_root ${CMAKE_CURRENT_BINARY_DIR}/cyclone_generated)
+set(cyclone_idl_files ${LAPSURGIE_IDL_FILES} ${LAPSURGIE_UNITREE_IDL_FILES})
 set(all_idl)
-foreach(idl IN LISTS LAPSURGIE_IDL_FILES)
+foreach(idl IN LISTS cyclone_idl_files)
   list(APPEND all_idl ${LAPSURGIE_IDL_DIR}/${idl}.idl)
 endforeach()
 set(cyclone_sources)
-foreach(idl IN LISTS LAPSURGIE_IDL_FILES)
+foreach(idl IN LISTS cyclone_idl_files)
   get_filename_component(package_dir ${idl} DIRECTORY)
   add_custom_command(
     OUTPUT ${cyclone_root}/${idl}.c ${cyclone_root}/${idl}.h
@@ -74,3 +78,36 @@ add_test(NAME integration.interop.cyclone_vs_fastdds_types
 # Timing matters (500 Hz masters, latencies): nothing else runs beside it.
 set_tests_properties(integration.interop.cyclone_vs_fastdds_types PROPERTIES
                      LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+
+# lapsurgie-g1-peer: plays a Unitree G1 at the joint level on one domain and
+# the console on another, for the bridge's integration tests.
+# Its CRC is its own (g1_peer/g1_crc.c), never the project's C++ code.
+find_package(cJSON CONFIG REQUIRED)
+add_executable(lapsurgie-g1-peer
+  g1_peer/g1_main.c
+  g1_peer/g1_loop.c
+  g1_peer/g1_script.c
+  g1_peer/g1_motion.c
+  g1_peer/g1_crc.c
+  g1_peer/g1_robot.c
+  g1_peer/g1_echo.c
+  g1_peer/g1_dds.c
+  g1_peer/g1_listen.c
+  g1_peer/g1_json.c
+  g1_peer/g1_report.c)
+target_link_libraries(lapsurgie-g1-peer PRIVATE lapsurgie_cyclone_types CycloneDDS::ddsc cjson
+                                                Threads::Threads m)
+target_compile_definitions(lapsurgie-g1-peer PRIVATE _POSIX_C_SOURCE=200809L
+                           LAPSURGIE_PEER_VERSION="${PROJECT_VERSION}")
+set_target_properties(lapsurgie-g1-peer PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
+                                                   C_EXTENSIONS OFF)
+lapsurgie_strict_warnings(lapsurgie-g1-peer)
+
+# Two peers against each other: the G1 and a trivial bridge (--echo-arm-sdk).
+add_test(NAME integration.interop.g1_peer_selftest
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/g1_peer_selftest.py
+                 --peer $<TARGET_FILE:lapsurgie-g1-peer>
+                 --robot-domain 205 --console-domain 206
+                 --work-dir ${CMAKE_CURRENT_BINARY_DIR}/g1_peer_selftest
+                 --crc-vectors ${PROJECT_SOURCE_DIR}/tests/fixtures/g1/crc_vectors.json)
+set_tests_properties(integration.interop.g1_peer_selftest PROPERTIES LABELS integration TIMEOUT 60)

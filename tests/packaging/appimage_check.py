@@ -115,7 +115,11 @@ def check_content(appimage, workdir, excluded):
     for relative in ("AppRun", f"{APP_ID}.desktop", ".DirIcon", "usr/bin/qt.conf",
                      "usr/libexec/gstreamer-1.0/gst-plugin-scanner", "usr/plugins/platforms/libqxcb.so",
                      "usr/plugins/platforms/libqoffscreen.so",
-                     *[f"usr/bin/lapsurgie-{tool}" for tool in ("console", "sim", "kin", "calib", "replay")]):
+                     "usr/share/lapsurgie-console/robots/unitree_g1/g1_29dof_rev_1_0.urdf",
+                     "usr/share/lapsurgie-console/robots/unitree_g1/LICENSE",
+                     "usr/share/lapsurgie-console/robots/g1-bridge.json",
+                     *[f"usr/bin/lapsurgie-{tool}" for tool in ("console", "sim", "kin", "calib", "replay",
+                                                                "g1-bridge")]):
         if not os.path.exists(os.path.join(extracted, relative)):
             fail(f"{relative} is not in the AppImage")
     if not os.access(os.path.join(extracted, "AppRun"), os.X_OK):
@@ -198,11 +202,18 @@ def run_tools(appimage, env, workdir, version):
     if kin.returncode != 0 or '"status":"ok"' not in kin.stdout:
         fail(f"lapsurgie-kin through an argv[0] link: exit {kin.returncode}\n{kin.stdout}\n{kin.stderr[-2000:]}")
     say(f"argv[0] link lapsurgie-kin fk: {kin.stdout.strip()[:120]}")
-    for tool, usage in (("sim", "usage: lapsurgie-sim"), ("calib", "lapsurgie-calib")):
+    for tool, usage in (("sim", "usage: lapsurgie-sim"), ("calib", "lapsurgie-calib"),
+                        ("g1-bridge", "usage: lapsurgie-g1-bridge")):
         helped = subprocess.run([appimage, tool, "--help"], capture_output=True, text=True, env=env, timeout=120)
         if usage not in helped.stdout + helped.stderr:
             fail(f"'{tool} --help' through the AppImage: exit {helped.returncode}\n{helped.stdout}{helped.stderr}")
-    say("subcommands sim and calib reach their programs")
+    say("subcommands sim, calib and g1-bridge reach their programs")
+    # The bridge with the URDF compiled in: started, it waits for the robot; --run-for ends it.
+    bridge = subprocess.run([appimage, "g1-bridge", "--run-for", "1", "--loopback-only", "--robot-domain", "229",
+                             "--console-domain", "230"], capture_output=True, text=True, env=env, timeout=120)
+    if bridge.returncode != 0 or "g1_29dof_rev_1_0" not in bridge.stderr:
+        fail(f"'g1-bridge --run-for 1' through the AppImage: exit {bridge.returncode}\n{bridge.stderr[-2000:]}")
+    say("lapsurgie-g1-bridge ran from the AppImage with its shipped URDF (g1_29dof_rev_1_0)")
 
 
 def run_demo(appimage, env, excluded, build_dir, seconds):

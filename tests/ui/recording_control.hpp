@@ -36,6 +36,11 @@ class RecordingControl final : public devices::ConsoleControl {
   [[nodiscard]] const teleop::TeleopLoopThread::Telemetry& telemetry() const override { return *ring_; }
   [[nodiscard]] devices::LinkStatus link_status() const override { return status; }
   [[nodiscard]] const teleop::TeleopConfig& config() const override { return config_; }
+  /// Test side: what the robot bridge reports (none: no bridge).
+  std::optional<devices::TimedBridgeState> bridge;
+  [[nodiscard]] std::optional<devices::TimedBridgeState> bridge_state() const override { return bridge; }
+  /// Recorded as "bridge release" / "bridge takeover".
+  void request_bridge(const std::string& request) override { actions.push_back("bridge " + request); }
 
  private:
   teleop::TeleopConfig config_;

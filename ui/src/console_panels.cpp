@@ -9,6 +9,7 @@
 #include "lapsurgie/ui/link_panel.hpp"
 #include "lapsurgie/ui/master_pad.hpp"
 #include "lapsurgie/ui/plots_panel.hpp"
+#include "lapsurgie/ui/robot_panel.hpp"
 #include "lapsurgie/ui/session_pump.hpp"
 
 namespace lapsurgie::ui {
@@ -23,7 +24,8 @@ ConsolePanels::ConsolePanels(devices::ConsoleControl& control, const Preferences
       link_(new LinkPanel(control, window)),
       events_(new EventsPanel(control, window)),
       controls_(new ControlsPanel(control, preferences, window)),
-      plots_(new PlotsPanel(control.config(), preferences.warning_band_deg, window)) {
+      plots_(new PlotsPanel(control.config(), preferences.warning_band_deg, window)),
+      robot_(new RobotPanel(control, window)) {
   if (hands) master_pad_ = new MasterPad(std::move(hands), control.config(), window);
   // Same thread: direct connections, the batch is passed by reference.
   connect(pump_, &SessionPump::telemetryArrived, arms_, &ArmsPanel::showTelemetry);
@@ -31,6 +33,7 @@ ConsolePanels::ConsolePanels(devices::ConsoleControl& control, const Preferences
   connect(pump_, &SessionPump::telemetryArrived, events_, &EventsPanel::showTelemetry);
   connect(pump_, &SessionPump::telemetryArrived, controls_, &ControlsPanel::showTelemetry);
   connect(pump_, &SessionPump::telemetryArrived, plots_, &PlotsPanel::appendTelemetry);
+  connect(pump_, &SessionPump::telemetryArrived, robot_, &RobotPanel::showTelemetry);
   connect(pump_, &SessionPump::eventArrived, events_, &EventsPanel::addEvent);
   connect(keyboard_pedals_, &KeyboardPedals::pedalsChanged, this,
           [this](const teleop::Pedals& pedals) { control_.set_keyboard_pedals(pedals); });

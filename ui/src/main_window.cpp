@@ -21,6 +21,7 @@
 #include "lapsurgie/ui/link_panel.hpp"
 #include "lapsurgie/ui/master_pad.hpp"
 #include "lapsurgie/ui/plots_panel.hpp"
+#include "lapsurgie/ui/robot_panel.hpp"
 
 namespace lapsurgie::ui {
 namespace {
@@ -163,6 +164,12 @@ void MainWindow::attach_console(ConsolePanels& panels) {
   controls->raise();
   QDockWidget* link = dock_panel(scrollable(panels.link()), tr("Link"), QStringLiteral("linkDock"),
                                  Qt::RightDockWidgetArea);
+  QDockWidget* robot = dock_panel(scrollable(panels.robot()), tr("Robot"), QStringLiteral("robotDock"),
+                                  Qt::RightDockWidgetArea);
+  tabifyDockWidget(link, robot);
+  link->raise();
+  // A G1 session: its bridge's state is what the operator needs beside the arms.
+  connect(panels.robot(), &RobotPanel::bridgeAppeared, robot, &QDockWidget::raise);
   QDockWidget* events = dock_panel(new RelayoutBarrier(panels.events()), tr("Events"), QStringLiteral("eventsDock"),
                                    Qt::BottomDockWidgetArea);
   // A first layout that shows every figure; restore_layout() replaces it with the user's.

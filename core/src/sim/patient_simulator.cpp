@@ -64,6 +64,16 @@ void PatientSimulator::step(double t) {
   if (t > t_) t_ = t;
 }
 
+std::array<bool, 2> PatientSimulator::step_wrists(double t, const std::array<Eigen::Isometry3d, 2>& base_T_ee) {
+  std::array<bool, 2> taken{true, true};
+  for (teleop::Arm a : teleop::kArms) {
+    const std::size_t i = teleop::index_of(a);
+    taken[i] = arms_[i].drive(base_T_ee[i], t, events_);
+  }
+  if (t > t_) t_ = t;
+  return taken;
+}
+
 std::vector<teleop::Event> PatientSimulator::take_events() {
   std::vector<teleop::Event> taken;
   taken.swap(events_);

@@ -131,9 +131,17 @@ void SimulatedArm::hold(double t) {
 }
 
 void SimulatedArm::step(double t, std::vector<teleop::Event>& events) {
+  if (!(t - output_.t > 0.0)) return;
+  move_wrist(follower_.propose(t, events), t, events);
+}
+
+bool SimulatedArm::drive(const Eigen::Isometry3d& base_T_ee, double t, std::vector<teleop::Event>& events) {
+  if (!(t - output_.t > 0.0)) return true;
+  return move_wrist(base_T_ee, t, events);
+}
+
+bool SimulatedArm::move_wrist(const Eigen::Isometry3d& proposal, double t, std::vector<teleop::Event>& events) {
   const double dt = t - output_.t;
-  if (!(dt > 0.0)) return;
-  const Eigen::Isometry3d proposal = follower_.propose(t, events);
   const std::string name(teleop::to_string(arm_));
   auto pose = instrument_.at(proposal);
   if (pose) {
@@ -167,6 +175,7 @@ void SimulatedArm::step(double t, std::vector<teleop::Event>& events) {
     statistics_.tracking_position.add((wrist.translation() - command.translation()).norm());
     statistics_.tracking_rotation.add(math::rotation_distance(wrist.linear(), command.linear()));
   }
+  return pose.has_value();
 }
 
 void SimulatedArm::record(const InstrumentPose& pose) {

@@ -105,6 +105,8 @@ TopicNames topic_names(const DdsSettings& settings) {
   names.camera = settings.console_namespace + "/camera";
   names.console_state = prefix + "/console/state";
   names.operating_state = prefix + "/robot/operating_state";
+  names.bridge_state = prefix + "/robot/bridge_state";
+  names.bridge_request = prefix + "/robot/request";
   return names;
 }
 

@@ -3,10 +3,13 @@
 #include <array>
 #include <atomic>
 
+#include "bridge_conversions.hpp"
 #include "conversions.hpp"
 #include "crtk_msgs/msg/OperatingStatePubSubTypes.h"
 #include "endpoints.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "lapsurgie_msgs/msg/BridgeRequestPubSubTypes.h"
+#include "lapsurgie_msgs/msg/BridgeStatePubSubTypes.h"
 #include "lapsurgie_msgs/msg/ConsoleStatePubSubTypes.h"
 #include "qos.hpp"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
@@ -22,9 +25,12 @@ using sensor_msgs::msg::JointStatePubSubType;
 
 class PatientSideLinkImpl final : public PatientSideLink {
  public:
-  PatientSideLinkImpl(const DdsSettings& settings, PatientSideCallbacks callbacks,
+  PatientSideLinkImpl(const DdsSettings& settings, PatientSideCallbacks callbacks, PatientSideTopics topics,
                       std::shared_ptr<SharedParticipant> participant)
-      : names_(topic_names(settings)), callbacks_(std::move(callbacks)), endpoints_(std::move(participant)) {}
+      : names_(topic_names(settings)),
+        callbacks_(std::move(callbacks)),
+        topics_(topics),
+        endpoints_(std::move(participant)) {}
   ~PatientSideLinkImpl() override { endpoints_.close(); }
   PatientSideLinkImpl(const PatientSideLinkImpl&) = delete;
   PatientSideLinkImpl& operator=(const PatientSideLinkImpl&) = delete;
@@ -32,9 +38,13 @@ class PatientSideLinkImpl final : public PatientSideLink {
   Expected<bool> open();
   void publish_measured(teleop::Arm arm, const MeasuredArmOutput& measured) override;
   void publish_operating_state(const RobotOperatingReport& report) override;
+  void publish_bridge_state(const BridgeStateView& state) override;
   [[nodiscard]] PatientSideStatistics statistics() const override;
 
  private:
+  Expected<bool> open_arms(teleop::Arm arm);
+  Expected<bool> open_jaws(teleop::Arm arm);
+  Expected<bool> open_bridge();
   void on_servo(teleop::Arm arm, const PoseStamped& msg);
   void on_jaw(teleop::Arm arm, const JointState& msg);
   void on_console_state(const lapsurgie_msgs::msg::ConsoleState& msg);
@@ -42,11 +52,13 @@ class PatientSideLinkImpl final : public PatientSideLink {
 
   TopicNames names_;
   PatientSideCallbacks callbacks_;
+  PatientSideTopics topics_;
 
   std::array<MatchCounter, 2> measured_matched_;
   std::array<std::unique_ptr<ReaderListener<PoseStamped>>, 2> servo_listeners_;
   std::array<std::unique_ptr<ReaderListener<JointState>>, 2> jaw_listeners_;
   std::unique_ptr<ReaderListener<lapsurgie_msgs::msg::ConsoleState>> console_listener_;
+  std::unique_ptr<ReaderListener<lapsurgie_msgs::msg::BridgeRequest>> request_listener_;
   Endpoints endpoints_;  // after the listeners: destroyed (closed) before them
 
   std::array<fdds::DataWriter*, 2> measured_cp_writers_{};
@@ -54,74 +66,123 @@ class PatientSideLinkImpl final : public PatientSideLink {
   std::array<fdds::DataWriter*, 2> measured_js_writers_{};
   std::array<fdds::DataWriter*, 2> jaw_measured_writers_{};
   fdds::DataWriter* operating_writer_ = nullptr;
+  fdds::DataWriter* bridge_writer_ = nullptr;
 
   std::atomic<std::uint64_t> servo_received_{0};
   std::atomic<std::uint64_t> measured_published_{0};
   std::atomic<std::uint64_t> rejected_{0};
 };
 
+Expected<bool> PatientSideLinkImpl::open_arms(teleop::Arm arm) {
+  const std::size_t i = teleop::index_of(arm);
+  const fdds::DataWriterQos measured = qos::measured_writer();
+  auto cp = endpoints_.add_writer<PoseStampedPubSubType>(names_.measured_cp[i], measured, &measured_matched_[i]);
+  if (!cp) return cp.error();
+  measured_cp_writers_[i] = *cp;
+  auto js = endpoints_.add_writer<JointStatePubSubType>(names_.measured_js[i], measured, nullptr);
+  if (!js) return js.error();
+  measured_js_writers_[i] = *js;
+  servo_listeners_[i] = std::make_unique<ReaderListener<PoseStamped>>(
+      endpoints_.gate(), [this, arm](const PoseStamped& msg) { on_servo(arm, msg); });
+  auto servo = endpoints_.add_reader<PoseStampedPubSubType>(names_.servo_cp[i], qos::reader(),
+                                                            servo_listeners_[i].get());
+  if (!servo) return servo.error();
+  return true;
+}
+
+Expected<bool> PatientSideLinkImpl::open_jaws(teleop::Arm arm) {
+  const std::size_t i = teleop::index_of(arm);
+  const fdds::DataWriterQos measured = qos::measured_writer();
+  auto tool = endpoints_.add_writer<PoseStampedPubSubType>(names_.tool_measured_cp[i], measured, nullptr);
+  if (!tool) return tool.error();
+  tool_measured_writers_[i] = *tool;
+  auto jaw = endpoints_.add_writer<JointStatePubSubType>(names_.jaw_measured_js[i], measured, nullptr);
+  if (!jaw) return jaw.error();
+  jaw_measured_writers_[i] = *jaw;
+  jaw_listeners_[i] = std::make_unique<ReaderListener<JointState>>(
+      endpoints_.gate(), [this, arm](const JointState& msg) { on_jaw(arm, msg); });
+  auto jaw_cmd = endpoints_.add_reader<JointStatePubSubType>(names_.jaw_servo_jp[i], qos::reader(),
+                                                             jaw_listeners_[i].get());
+  if (!jaw_cmd) return jaw_cmd.error();
+  return true;
+}
+
+Expected<bool> PatientSideLinkImpl::open_bridge() {
+  auto state = endpoints_.add_writer<lapsurgie_msgs::msg::BridgeStatePubSubType>(names_.bridge_state,
+                                                                                 qos::state_writer(), nullptr);
+  if (!state) return state.error();
+  bridge_writer_ = *state;
+  request_listener_ = std::make_unique<ReaderListener<lapsurgie_msgs::msg::BridgeRequest>>(
+      endpoints_.gate(), [this](const lapsurgie_msgs::msg::BridgeRequest& msg) {
+        if (callbacks_.on_bridge_request) callbacks_.on_bridge_request(msg.request());
+      });
+  // Reliable: a request is an event, not a stream; the console's writer is reliable too.
+  fdds::DataReaderQos request_qos = qos::reader();
+  request_qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  request_qos.history().depth = qos::kStateDepth;
+  auto request = endpoints_.add_reader<lapsurgie_msgs::msg::BridgeRequestPubSubType>(
+      names_.bridge_request, request_qos, request_listener_.get());
+  if (!request) return request.error();
+  return true;
+}
+
 Expected<bool> PatientSideLinkImpl::open() {
   for (const teleop::Arm arm : teleop::kArms) {
-    const std::size_t i = teleop::index_of(arm);
-    const fdds::DataWriterQos measured = qos::measured_writer();
-    auto cp = endpoints_.add_writer<PoseStampedPubSubType>(names_.measured_cp[i], measured,
-                                                           &measured_matched_[i]);
-    if (!cp) return cp.error();
-    measured_cp_writers_[i] = *cp;
-    auto tool = endpoints_.add_writer<PoseStampedPubSubType>(names_.tool_measured_cp[i], measured, nullptr);
-    if (!tool) return tool.error();
-    tool_measured_writers_[i] = *tool;
-    auto js = endpoints_.add_writer<JointStatePubSubType>(names_.measured_js[i], measured, nullptr);
-    if (!js) return js.error();
-    measured_js_writers_[i] = *js;
-    auto jaw = endpoints_.add_writer<JointStatePubSubType>(names_.jaw_measured_js[i], measured, nullptr);
-    if (!jaw) return jaw.error();
-    jaw_measured_writers_[i] = *jaw;
-
-    servo_listeners_[i] = std::make_unique<ReaderListener<PoseStamped>>(
-        endpoints_.gate(), [this, arm](const PoseStamped& msg) { on_servo(arm, msg); });
-    auto servo = endpoints_.add_reader<PoseStampedPubSubType>(names_.servo_cp[i], qos::reader(),
-                                                              servo_listeners_[i].get());
-    if (!servo) return servo.error();
-    jaw_listeners_[i] = std::make_unique<ReaderListener<JointState>>(
-        endpoints_.gate(), [this, arm](const JointState& msg) { on_jaw(arm, msg); });
-    auto jaw_cmd = endpoints_.add_reader<JointStatePubSubType>(names_.jaw_servo_jp[i], qos::reader(),
-                                                               jaw_listeners_[i].get());
-    if (!jaw_cmd) return jaw_cmd.error();
+    if (topics_.arms) {
+      if (auto opened = open_arms(arm); !opened) return opened.error();
+    }
+    if (topics_.jaws) {
+      if (auto opened = open_jaws(arm); !opened) return opened.error();
+    }
   }
-  auto operating = endpoints_.add_writer<crtk_msgs::msg::OperatingStatePubSubType>(
-      names_.operating_state, qos::state_writer(), nullptr);
-  if (!operating) return operating.error();
-  operating_writer_ = *operating;
-
-  console_listener_ = std::make_unique<ReaderListener<lapsurgie_msgs::msg::ConsoleState>>(
-      endpoints_.gate(), [this](const lapsurgie_msgs::msg::ConsoleState& msg) { on_console_state(msg); });
-  auto console = endpoints_.add_reader<lapsurgie_msgs::msg::ConsoleStatePubSubType>(
-      names_.console_state, qos::reader(), console_listener_.get());
-  if (!console) return console.error();
+  if (topics_.arms) {
+    auto operating = endpoints_.add_writer<crtk_msgs::msg::OperatingStatePubSubType>(
+        names_.operating_state, qos::state_writer(), nullptr);
+    if (!operating) return operating.error();
+    operating_writer_ = *operating;
+    console_listener_ = std::make_unique<ReaderListener<lapsurgie_msgs::msg::ConsoleState>>(
+        endpoints_.gate(), [this](const lapsurgie_msgs::msg::ConsoleState& msg) { on_console_state(msg); });
+    auto console = endpoints_.add_reader<lapsurgie_msgs::msg::ConsoleStatePubSubType>(
+        names_.console_state, qos::reader(), console_listener_.get());
+    if (!console) return console.error();
+  }
+  if (topics_.bridge) {
+    if (auto opened = open_bridge(); !opened) return opened.error();
+  }
   return true;
 }
 
 void PatientSideLinkImpl::publish_measured(teleop::Arm arm, const MeasuredArmOutput& measured) {
   const std::size_t i = teleop::index_of(arm);
   const builtin_interfaces::msg::Time stamp = to_time(stamp_or_now(measured.stamp));
-  PoseStamped ee = to_pose_stamped(measured.base_T_ee, stamp, kBaseFrame);
-  if (measured_cp_writers_[i]->write(&ee)) measured_published_.fetch_add(1);
-  PoseStamped tt = to_pose_stamped(measured.base_T_tt, stamp, kBaseFrame);
-  tool_measured_writers_[i]->write(&tt);
-  JointState js = to_joint_state(stamp, measured.joint_names, measured.joint_positions);
-  measured_js_writers_[i]->write(&js);
-  JointState jaw = to_joint_state(stamp, {"jaw"}, {measured.jaw});
-  jaw_measured_writers_[i]->write(&jaw);
+  if (measured_cp_writers_[i] != nullptr) {
+    PoseStamped ee = to_pose_stamped(measured.base_T_ee, stamp, kBaseFrame);
+    if (measured_cp_writers_[i]->write(&ee)) measured_published_.fetch_add(1);
+    JointState js = to_joint_state(stamp, measured.joint_names, measured.joint_positions);
+    measured_js_writers_[i]->write(&js);
+  }
+  if (tool_measured_writers_[i] != nullptr) {
+    PoseStamped tt = to_pose_stamped(measured.base_T_tt, stamp, kBaseFrame);
+    tool_measured_writers_[i]->write(&tt);
+    JointState jaw = to_joint_state(stamp, {"jaw"}, {measured.jaw});
+    jaw_measured_writers_[i]->write(&jaw);
+  }
 }
 
 void PatientSideLinkImpl::publish_operating_state(const RobotOperatingReport& report) {
+  if (operating_writer_ == nullptr) return;
   crtk_msgs::msg::OperatingState msg;
   msg.header().stamp(to_time(stamp_or_now(report.stamp)));
   msg.state(report.state_text.empty() ? std::string(teleop::to_string(report.state)) : report.state_text);
   msg.is_homed(report.is_homed);
   msg.is_busy(report.is_busy);
   operating_writer_->write(&msg);
+}
+
+void PatientSideLinkImpl::publish_bridge_state(const BridgeStateView& state) {
+  if (bridge_writer_ == nullptr) return;
+  lapsurgie_msgs::msg::BridgeState msg = to_bridge_state(state);
+  bridge_writer_->write(&msg);
 }
 
 PatientSideStatistics PatientSideLinkImpl::statistics() const {
@@ -169,12 +230,13 @@ void PatientSideLinkImpl::reject(const std::string& topic, const std::string& pr
 }  // namespace
 
 Expected<std::unique_ptr<PatientSideLink>> PatientSideLink::create(const DdsSettings& settings,
-                                                                   PatientSideCallbacks callbacks) {
+                                                                   PatientSideCallbacks callbacks,
+                                                                   PatientSideTopics topics) {
   auto valid = validate(settings);
   if (!valid) return valid.error();
   auto participant = SharedParticipant::acquire(*valid);
   if (!participant) return participant.error();
-  auto link = std::make_unique<PatientSideLinkImpl>(*valid, std::move(callbacks), *participant);
+  auto link = std::make_unique<PatientSideLinkImpl>(*valid, std::move(callbacks), topics, *participant);
   if (auto opened = link->open(); !opened) return opened.error();
   return std::unique_ptr<PatientSideLink>(std::move(link));
 }

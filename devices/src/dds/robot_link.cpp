@@ -3,12 +3,16 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <mutex>
 
+#include "bridge_conversions.hpp"
 #include "conversions.hpp"
 #include "crtk_msgs/msg/OperatingStatePubSubTypes.h"
 #include "endpoints.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "lapsurgie/math/validation.hpp"
+#include "lapsurgie_msgs/msg/BridgeRequestPubSubTypes.h"
+#include "lapsurgie_msgs/msg/BridgeStatePubSubTypes.h"
 #include "lapsurgie_msgs/msg/ConsoleStatePubSubTypes.h"
 #include "qos.hpp"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
@@ -37,6 +41,7 @@ class RobotLinkImpl final : public RobotLink {
   Expected<bool> open();
   void publish_commands(const teleop::CycleResult& result) override;
   void publish_console_state(const ConsoleStateView& state) override;
+  void publish_bridge_request(const std::string& request) override;
   [[nodiscard]] RobotLinkStatistics statistics() const override;
 
  private:
@@ -45,6 +50,8 @@ class RobotLinkImpl final : public RobotLink {
   void on_joints(teleop::Arm arm, const sensor_msgs::msg::JointState& msg);
   void on_jaw(teleop::Arm arm, const sensor_msgs::msg::JointState& msg);
   void on_deadline_missed(teleop::Arm arm);
+  void on_bridge_state(const lapsurgie_msgs::msg::BridgeState& msg);
+  Expected<bool> open_bridge();
   void reject(std::atomic<std::uint64_t>& counter, const std::string& topic, const std::string& problem);
 
   DdsSettings settings_;
@@ -56,6 +63,7 @@ class RobotLinkImpl final : public RobotLink {
   std::unique_ptr<ReaderListener<OperatingState>> operating_listener_;
   std::array<std::unique_ptr<ReaderListener<sensor_msgs::msg::JointState>>, 2> joints_listeners_;
   std::array<std::unique_ptr<ReaderListener<sensor_msgs::msg::JointState>>, 2> jaw_listeners_;
+  std::unique_ptr<ReaderListener<lapsurgie_msgs::msg::BridgeState>> bridge_listener_;
   Endpoints endpoints_;  // after the listeners: destroyed (closed) before them
 
   std::array<fdds::DataWriter*, 2> servo_writers_{};
@@ -65,6 +73,8 @@ class RobotLinkImpl final : public RobotLink {
   std::array<sensor_msgs::msg::JointState, 2> jaw_messages_;
   std::array<fdds::DataWriter*, 2> setpoint_writers_{};
   fdds::DataWriter* console_writer_ = nullptr;
+  fdds::DataWriter* request_writer_ = nullptr;
+  std::mutex request_mutex_;  ///< publish_bridge_request may be called from any thread
 
   std::atomic<std::uint64_t> servo_published_{0};
   std::atomic<std::uint64_t> measured_received_{0};
@@ -75,6 +85,8 @@ class RobotLinkImpl final : public RobotLink {
   std::atomic<std::uint64_t> operating_state_rejected_{0};
   std::atomic<std::uint64_t> joints_received_{0};
   std::atomic<std::uint64_t> joints_rejected_{0};
+  std::atomic<std::uint64_t> bridge_state_received_{0};
+  std::atomic<std::uint64_t> bridge_state_rejected_{0};
 };
 
 Expected<bool> RobotLinkImpl::open() {
@@ -126,7 +138,39 @@ Expected<bool> RobotLinkImpl::open() {
   auto operating = endpoints_.add_reader<crtk_msgs::msg::OperatingStatePubSubType>(
       names_.operating_state, qos::reader(), operating_listener_.get());
   if (!operating) return operating.error();
+  return open_bridge();
+}
+
+Expected<bool> RobotLinkImpl::open_bridge() {
+  bridge_listener_ = std::make_unique<ReaderListener<lapsurgie_msgs::msg::BridgeState>>(
+      endpoints_.gate(), [this](const lapsurgie_msgs::msg::BridgeState& msg) { on_bridge_state(msg); });
+  auto state = endpoints_.add_reader<lapsurgie_msgs::msg::BridgeStatePubSubType>(
+      names_.bridge_state, qos::reader(), bridge_listener_.get());
+  if (!state) return state.error();
+  // A request is an event: reliable, a few kept, so the bridge does not miss it.
+  auto request = endpoints_.add_writer<lapsurgie_msgs::msg::BridgeRequestPubSubType>(
+      names_.bridge_request, qos::state_writer(), nullptr);
+  if (!request) return request.error();
+  request_writer_ = *request;
   return true;
+}
+
+void RobotLinkImpl::publish_bridge_request(const std::string& request) {
+  lapsurgie_msgs::msg::BridgeRequest msg;
+  msg.header().stamp(to_time(wall_clock_now()));
+  msg.request(request);
+  const std::lock_guard lock(request_mutex_);
+  request_writer_->write(&msg);
+}
+
+void RobotLinkImpl::on_bridge_state(const lapsurgie_msgs::msg::BridgeState& msg) {
+  auto view = to_bridge_state_view(msg);
+  if (!view) {
+    reject(bridge_state_rejected_, names_.bridge_state, view.error().message);
+    return;
+  }
+  bridge_state_received_.fetch_add(1);
+  if (callbacks_.on_bridge_state) callbacks_.on_bridge_state(*view);
 }
 
 void RobotLinkImpl::publish_commands(const teleop::CycleResult& result) {
@@ -164,6 +208,8 @@ RobotLinkStatistics RobotLinkImpl::statistics() const {
   s.operating_state_rejected = operating_state_rejected_.load();
   s.joints_received = joints_received_.load();
   s.joints_rejected = joints_rejected_.load();
+  s.bridge_state_received = bridge_state_received_.load();
+  s.bridge_state_rejected = bridge_state_rejected_.load();
   for (std::size_t i = 0; i < 2; ++i) {
     s.matched_command_readers += servo_matched_[i].matched();
     if (measured_listeners_[i]) s.matched_measured_writers += measured_listeners_[i]->matched();

@@ -61,6 +61,11 @@ Expected<std::unique_ptr<TeleopSession>> TeleopSession::create(SessionOptions op
   callbacks.on_measured_jaw = [self](Arm arm, double /*stamp*/, double jaw) {
     self->measured_jaw_[teleop::index_of(arm)] = jaw;
   };
+  callbacks.on_bridge_state = [self](const dds::BridgeStateView& state) {
+    const double now = self->loop_->now();
+    const std::lock_guard lock(self->bridge_mutex_);
+    self->bridge_state_ = TimedBridgeState{now, state};
+  };
   callbacks.on_deadline_missed = [self](Arm arm) {
     ++self->deadline_missed_;
     self->loop_->post_robot_link_lost(arm);
@@ -201,6 +206,15 @@ LinkStatus TeleopSession::link_status() const {
 }
 
 const teleop::TeleopLoopThread::Telemetry& TeleopSession::telemetry() const { return loop_->telemetry(); }
+
+std::optional<TimedBridgeState> TeleopSession::bridge_state() const {
+  const std::lock_guard lock(bridge_mutex_);
+  return bridge_state_;
+}
+
+void TeleopSession::request_bridge(const std::string& request) {
+  if (link_) link_->publish_bridge_request(request);
+}
 
 void TeleopSession::poll(const std::function<void(const teleop::Event&)>& on_event) {
   for (teleop::Event& event : loop_->take_events()) {

@@ -51,6 +51,10 @@ class PatientSimulator {
   void set_operating_state(teleop::RobotOperatingState state, double t);
   /// Advances both arms to `t`.
   void step(double t);
+  /// Advances both arms to `t` with their wrists where a joint-level robot
+  /// put them (lapsurgie-sim --robot g1) instead of following servo_cp; by
+  /// arm, whether the instrument could take that wrist pose.
+  std::array<bool, 2> step_wrists(double t, const std::array<Eigen::Isometry3d, 2>& base_T_ee);
 
   /// Events since the last call (follower, arm and operating-state events), in order.
   std::vector<teleop::Event> take_events();

@@ -78,6 +78,10 @@ class SimulatedArm {
   void hold(double t);
   /// Advances to `t`.
   void step(double t, std::vector<teleop::Event>& events);
+  /// Advances to `t` with the wrist where a joint-level robot put it (the
+  /// simulated G1), instead of following servo_cp. Returns false, keeping
+  /// the last pose, when the instrument chain cannot take that wrist pose.
+  bool drive(const Eigen::Isometry3d& base_T_ee, double t, std::vector<teleop::Event>& events);
 
   [[nodiscard]] teleop::Arm arm() const { return arm_; }
   [[nodiscard]] const ArmOutput& output() const { return output_; }
@@ -92,6 +96,7 @@ class SimulatedArm {
   void report_refusal(double t, const std::string& what, const std::string& why,
                       std::vector<teleop::Event>& events);
   void record(const InstrumentPose& pose);
+  bool move_wrist(const Eigen::Isometry3d& proposal, double t, std::vector<teleop::Event>& events);
 
   teleop::Arm arm_;
   SimulatedInstrument instrument_;

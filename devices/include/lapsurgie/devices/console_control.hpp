@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "lapsurgie/common/expected.hpp"
@@ -25,6 +26,12 @@ struct LinkStatus {
   std::uint64_t deadline_missed = 0;  ///< measured_cp deadlines the transport reported
   std::uint64_t rejected_inputs = 0;  ///< messages that failed validation at the edge
   dds::RobotLinkStatistics link;
+};
+
+/// A bridge state and its arrival time on the loop clock (s).
+struct TimedBridgeState {
+  double received = 0.0;
+  dds::BridgeStateView state;
 };
 
 class ConsoleControl {
@@ -53,6 +60,15 @@ class ConsoleControl {
   [[nodiscard]] virtual const teleop::TeleopLoopThread::Telemetry& telemetry() const = 0;
   [[nodiscard]] virtual LinkStatus link_status() const = 0;
   [[nodiscard]] virtual const teleop::TeleopConfig& config() const = 0;
+
+  // ---- a Unitree G1 through lapsurgie-g1-bridge (docs/g1.md) ------------------
+  /// The bridge's newest state and when it arrived (loop clock, s); none
+  /// while no bridge reports (the task-space simulator, another robot).
+  [[nodiscard]] virtual std::optional<TimedBridgeState> bridge_state() const = 0;
+  /// Asks the bridge to "release" the arms to the robot's own controller
+  /// (which moves them: only with the instruments out of the trocars) or to
+  /// "takeover" again. The bridge decides (it refuses a release while an arm follows).
+  virtual void request_bridge(const std::string& request) = 0;
 };
 
 }  // namespace lapsurgie::devices

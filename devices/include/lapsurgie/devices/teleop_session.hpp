@@ -86,6 +86,8 @@ class TeleopSession final : public ConsoleControl {
   [[nodiscard]] const teleop::TeleopLoopThread::Telemetry& telemetry() const override;
   [[nodiscard]] LinkStatus link_status() const override;
   [[nodiscard]] const teleop::TeleopConfig& config() const override { return options_.config; }
+  [[nodiscard]] std::optional<TimedBridgeState> bridge_state() const override;
+  void request_bridge(const std::string& request) override;
   static constexpr std::size_t kKeptEvents = 20000;
   [[nodiscard]] const MasterInput& master() const { return *master_; }
   [[nodiscard]] dds::RobotLinkStatistics link_statistics() const;
@@ -117,6 +119,8 @@ class TeleopSession final : public ConsoleControl {
   std::array<std::atomic<double>, 2> measured_jaw_{};  ///< rad, latest from the robot
   mutable std::mutex measured_mutex_;
   std::array<std::optional<MeasuredWrist>, 2> measured_wrist_;
+  mutable std::mutex bridge_mutex_;
+  std::optional<TimedBridgeState> bridge_state_;
   mutable std::mutex rejected_mutex_;
   std::vector<std::string> rejected_;  ///< first few rejected messages, for the report
   std::atomic<std::uint64_t> rejected_total_{0};

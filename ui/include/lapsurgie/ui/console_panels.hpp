@@ -21,6 +21,7 @@ class KeyboardPedals;
 class LinkPanel;
 class MasterPad;
 class PlotsPanel;
+class RobotPanel;
 class SessionPump;
 
 class ConsolePanels : public QObject {
@@ -44,6 +45,8 @@ class ConsolePanels : public QObject {
   [[nodiscard]] EventsPanel* events() const { return events_; }
   [[nodiscard]] ControlsPanel* controls() const { return controls_; }
   [[nodiscard]] PlotsPanel* plots() const { return plots_; }
+  /// The G1 bridge's state and requests; says "NO ROBOT BRIDGE" without one.
+  [[nodiscard]] RobotPanel* robot() const { return robot_; }
   [[nodiscard]] MasterPad* master_pad() const { return master_pad_; }  ///< null without hands
   [[nodiscard]] SessionPump& pump() const { return *pump_; }
   [[nodiscard]] KeyboardPedals& keyboard_pedals() const { return *keyboard_pedals_; }
@@ -58,6 +61,7 @@ class ConsolePanels : public QObject {
   EventsPanel* events_;
   ControlsPanel* controls_;
   PlotsPanel* plots_;
+  RobotPanel* robot_;
   MasterPad* master_pad_ = nullptr;
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 // The console's main window. It only assembles: the operator's panels (the
-// video preview, the arms and the plots in the centre, controls, link, events and the master pad in
-// docks), the technician's instrument panel, menus, a notice line and the
+// video preview, the arms and the plots in the centre, controls, link, robot, events and the
+// master pad in docks), the technician's instrument panel, menus, a notice line and the
 // status bar. Panels and their controllers hold the logic; the layout is
 // kept in QSettings.
 

@@ -55,6 +55,8 @@ struct TopicNames {
   std::array<std::string, 2> jaw_measured_js;      ///< /lapsurgie/left/jaw/measured_js
   std::array<std::string, 2> tool_measured_cp;     ///< /lapsurgie/left/tool/measured_cp (simulated tip)
   std::string operating_state;                     ///< /lapsurgie/robot/operating_state
+  std::string bridge_state;                        ///< /lapsurgie/robot/bridge_state (G1 bridge)
+  std::string bridge_request;                      ///< /lapsurgie/robot/request (release, takeover)
 };
 TopicNames topic_names(const DdsSettings& settings);
 

@@ -4,6 +4,7 @@
 // two processes on one machine can measure latency between them.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -79,6 +80,29 @@ struct ConsoleStateView {
   bool clutch = false;
   std::string robot_state;
   std::string status_text;
+};
+
+/// One G1 arm as the robot bridge drives it (lapsurgie_msgs/BridgeArmState).
+struct BridgeArmView {
+  std::string mode;        ///< "following" | "holding"
+  std::string hold_cause;  ///< "none", "stale_command", … (docs/g1.md "Holds")
+  std::string message;
+  std::string ik_status;   ///< ok | limited | unreachable | "" (no solve)
+  double position_error = 0.0;  ///< m
+  double rotation_error = 0.0;  ///< rad
+  bool speed_limited = false;
+  std::vector<std::string> joint_names;  ///< URDF arm joints
+  std::vector<double> q_commanded, q_measured, lower, upper;  ///< rad, same length as joint_names
+};
+/// /lapsurgie/robot/bridge_state (lapsurgie_msgs/BridgeState).
+struct BridgeStateView {
+  double stamp = 0.0;
+  std::string phase;           ///< waiting_for_robot | taking_over | active | releasing | released
+  double weight = 0.0;         ///< rt/arm_sdk weight
+  double lowstate_age = -1.0;  ///< s; -1: no valid rt/lowstate yet
+  std::uint64_t lowstate_received = 0, lowstate_rejected = 0, lowstate_crc_failures = 0, commands = 0;
+  std::string robot_variant;
+  std::array<BridgeArmView, 2> arms;  ///< by teleop::index_of(arm)
 };
 
 /// What the patient side publishes for one arm each measurement cycle.

@@ -24,11 +24,25 @@
 
 namespace lapsurgie::devices::dds {
 
+/// Which of the patient side's topics a link serves. The simulator serves
+/// all; with a real G1 the robot bridge serves the arms (and its own state)
+/// and the servo finger's device (or the simulated G1) the jaws.
+struct PatientSideTopics {
+  /// servo_cp in; measured_cp, measured_js, operating_state out; console state in.
+  bool arms = true;
+  /// jaw/servo_jp in; jaw/measured_js and tool/measured_cp out.
+  bool jaws = true;
+  /// /lapsurgie/robot/bridge_state out, /lapsurgie/robot/request in (the G1 bridge).
+  bool bridge = false;
+};
+
 struct PatientSideCallbacks {
   std::function<void(teleop::Arm, const ServoCommand&)> on_servo_cp;
   /// Jaw opening command, rad, as received (stamp, value; may be out of range).
   std::function<void(teleop::Arm, double stamp, double jaw)> on_jaw;
   std::function<void(const ConsoleStateView&)> on_console_state;
+  /// An operator request to the bridge ("release", "takeover"), as sent (DDS thread).
+  std::function<void(const std::string& request)> on_bridge_request;
   /// A message that cannot be passed on at all (jaw without a position,
   /// console state with an unknown arm or state): topic and why.
   std::function<void(const std::string& topic, const std::string& problem)> on_rejected;
@@ -45,12 +59,17 @@ struct PatientSideStatistics {
 class PatientSideLink {
  public:
   static Expected<std::unique_ptr<PatientSideLink>> create(const DdsSettings& settings,
-                                                           PatientSideCallbacks callbacks);
+                                                           PatientSideCallbacks callbacks,
+                                                           PatientSideTopics topics = {});
   virtual ~PatientSideLink() = default;
 
-  /// measured_cp, tool/measured_cp, measured_js and jaw/measured_js of one arm.
+  /// measured_cp, tool/measured_cp, measured_js and jaw/measured_js of one
+  /// arm: those of the served topics (PatientSideTopics).
   virtual void publish_measured(teleop::Arm arm, const MeasuredArmOutput& measured) = 0;
+  /// Ignored unless the arms are served.
   virtual void publish_operating_state(const RobotOperatingReport& report) = 0;
+  /// Ignored unless the bridge's topics are served.
+  virtual void publish_bridge_state(const BridgeStateView& state) = 0;
   [[nodiscard]] virtual PatientSideStatistics statistics() const = 0;
 };
 

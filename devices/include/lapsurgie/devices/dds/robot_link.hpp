@@ -37,6 +37,8 @@ struct RobotLinkCallbacks {
   /// jaw/measured_js (one finite position, rad) of an arm (DDS thread).
   std::function<void(teleop::Arm, const MeasuredJoints&)> on_measured_joints;
   std::function<void(teleop::Arm, double stamp, double jaw)> on_measured_jaw;
+  /// A valid /lapsurgie/robot/bridge_state of the G1 bridge (DDS thread).
+  std::function<void(const BridgeStateView&)> on_bridge_state;
   /// No measured state within the deadline (DDS thread).
   std::function<void(teleop::Arm)> on_deadline_missed;
   /// A received message that failed validation: its topic (ROS name, e.g.
@@ -58,6 +60,8 @@ struct RobotLinkStatistics {
   std::uint64_t operating_state_rejected = 0;  ///< unknown state text
   std::uint64_t joints_received = 0;           ///< valid measured_js and jaw/measured_js
   std::uint64_t joints_rejected = 0;
+  std::uint64_t bridge_state_received = 0;
+  std::uint64_t bridge_state_rejected = 0;
 };
 
 class RobotLink {
@@ -73,6 +77,9 @@ class RobotLink {
   /// blocks on the network.
   virtual void publish_commands(const teleop::CycleResult& result) = 0;
   virtual void publish_console_state(const ConsoleStateView& state) = 0;
+  /// An operator request to the robot bridge: "release" or "takeover"
+  /// (lapsurgie_msgs/BridgeRequest, reliable). Any thread.
+  virtual void publish_bridge_request(const std::string& request) = 0;
   [[nodiscard]] virtual RobotLinkStatistics statistics() const = 0;
 };
 

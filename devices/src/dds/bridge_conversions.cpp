@@ -1,0 +1,92 @@
+#include "bridge_conversions.hpp"
+
+#include <cmath>
+
+#include "conversions.hpp"
+
+namespace lapsurgie::devices::dds {
+namespace {
+
+bool all_finite(const std::vector<double>& values) {
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+lapsurgie_msgs::msg::BridgeState to_bridge_state(const BridgeStateView& view) {
+  lapsurgie_msgs::msg::BridgeState msg;
+  msg.header().stamp(to_time(stamp_or_now(view.stamp)));
+  msg.phase(view.phase);
+  msg.weight(view.weight);
+  msg.lowstate_age(view.lowstate_age);
+  msg.lowstate_received(view.lowstate_received);
+  msg.lowstate_rejected(view.lowstate_rejected);
+  msg.lowstate_crc_failures(view.lowstate_crc_failures);
+  msg.commands(view.commands);
+  msg.robot_variant(view.robot_variant);
+  for (const teleop::Arm arm : teleop::kArms) {
+    const BridgeArmView& a = view.arms[teleop::index_of(arm)];
+    lapsurgie_msgs::msg::BridgeArmState state;
+    state.arm(std::string(teleop::to_string(arm)));
+    state.mode(a.mode);
+    state.hold_cause(a.hold_cause);
+    state.message(a.message);
+    state.ik_status(a.ik_status);
+    state.position_error(a.position_error);
+    state.rotation_error(a.rotation_error);
+    state.speed_limited(a.speed_limited);
+    state.joint_names(a.joint_names);
+    state.q_commanded(a.q_commanded);
+    state.q_measured(a.q_measured);
+    state.lower(a.lower);
+    state.upper(a.upper);
+    msg.arms().push_back(std::move(state));
+  }
+  return msg;
+}
+
+Expected<BridgeStateView> to_bridge_state_view(const lapsurgie_msgs::msg::BridgeState& msg) {
+  BridgeStateView view;
+  view.stamp = to_seconds(msg.header().stamp());
+  view.phase = msg.phase();
+  view.weight = msg.weight();
+  view.lowstate_age = msg.lowstate_age();
+  view.lowstate_received = msg.lowstate_received();
+  view.lowstate_rejected = msg.lowstate_rejected();
+  view.lowstate_crc_failures = msg.lowstate_crc_failures();
+  view.commands = msg.commands();
+  view.robot_variant = msg.robot_variant();
+  if (!std::isfinite(view.weight) || !std::isfinite(view.lowstate_age)) return Error{"weight or lowstate_age not finite"};
+  for (const auto& state : msg.arms()) {
+    const auto arm = teleop::arm_from_string(state.arm());
+    if (!arm) return Error{"unknown arm \"" + state.arm() + "\""};
+    const std::size_t n = state.joint_names().size();
+    if (state.q_commanded().size() != n || state.q_measured().size() != n || state.lower().size() != n ||
+        state.upper().size() != n) {
+      return Error{state.arm() + " arm: joint names and values differ in length"};
+    }
+    if (!all_finite(state.q_commanded()) || !all_finite(state.q_measured()) || !all_finite(state.lower()) ||
+        !all_finite(state.upper())) {
+      return Error{state.arm() + " arm: a joint value is not finite"};
+    }
+    BridgeArmView& a = view.arms[teleop::index_of(*arm)];
+    a.mode = state.mode();
+    a.hold_cause = state.hold_cause();
+    a.message = state.message();
+    a.ik_status = state.ik_status();
+    a.position_error = state.position_error();
+    a.rotation_error = state.rotation_error();
+    a.speed_limited = state.speed_limited();
+    a.joint_names = state.joint_names();
+    a.q_commanded = state.q_commanded();
+    a.q_measured = state.q_measured();
+    a.lower = state.lower();
+    a.upper = state.upper();
+  }
+  return view;
+}
+
+}  // namespace lapsurgie::devices::dds

@@ -1,0 +1,2 @@
+# tests/devices: the Unitree G1's own DDS topics, domains 180-189.
+target_sources(lapsurgie_devices_tests PRIVATE g1_link_test.cpp)
