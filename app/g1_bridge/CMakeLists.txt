@@ -6,6 +6,7 @@ add_executable(lapsurgie-g1-bridge
   bridge_loop.cpp
   bridge_report.cpp
   ../sim/shutdown_signal.cpp
+  ../common/loop_thread.cpp
 )
 target_link_libraries(lapsurgie-g1-bridge PRIVATE lapsurgie::devices Threads::Threads)
 lapsurgie_strict_warnings(lapsurgie-g1-bridge)

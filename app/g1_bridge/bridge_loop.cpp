@@ -1,10 +1,10 @@
 #include "bridge_loop.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "lapsurgie/devices/dds/messages.hpp"
-#include "lapsurgie/teleop/realtime.hpp"
 
 namespace lapsurgie::app {
 namespace {
@@ -28,8 +28,8 @@ BridgeLoop::BridgeLoop(robot::G1BridgeController& controller, const robot::G1Mod
       robot_(robot),
       mailbox_(mailbox),
       clock_(clock),
-      loop_(clock, controller.config().rate_hz),
-      aligner_(1.0 / controller.config().rate_hz) {
+      aligner_(1.0 / controller.config().rate_hz),
+      thread_(clock, controller.config().rate_hz) {
   state_view_.robot_variant = model.robot_name();
   for (Arm arm : teleop::kArms) {
     const std::size_t i = teleop::index_of(arm);
@@ -48,25 +48,12 @@ BridgeLoop::BridgeLoop(robot::G1BridgeController& controller, const robot::G1Mod
 BridgeLoop::~BridgeLoop() { stop(); }
 
 void BridgeLoop::start() {
-  if (thread_.joinable()) return;
-  stop_ = false;
-  thread_ = std::thread([this] {
-    realtime_ = teleop::make_current_thread_realtime();
-    loop_.run([this](const teleop::CycleTiming& timing) { run_cycle(timing); }, stop_);
-  });
+  thread_.start([this](const teleop::CycleTiming& timing) { run_cycle(timing); });
 }
 
-void BridgeLoop::stop() {
-  stop_ = true;
-  if (thread_.joinable()) thread_.join();
-}
+void BridgeLoop::stop() { thread_.stop(); }
 
-std::vector<teleop::Event> BridgeLoop::take_events() {
-  const std::lock_guard lock(events_mutex_);
-  std::vector<teleop::Event> taken(std::make_move_iterator(events_.begin()), std::make_move_iterator(events_.end()));
-  events_.clear();
-  return taken;
-}
+std::vector<teleop::Event> BridgeLoop::take_events() { return events_.take(); }
 
 void BridgeLoop::take_inbox(double t) {
   // Whatever a poster holds right now is taken next cycle.
@@ -94,7 +81,7 @@ void BridgeLoop::take_inbox(double t) {
       e.t = t;
       e.name = "request_refused";
       e.message = "unknown bridge request \"" + request + "\" (expected release or takeover)";
-      unsent_events_.push_back(std::move(e));
+      request_events_.push_back(std::move(e));
     }
   }
   requests_in_.clear();
@@ -175,8 +162,9 @@ void BridgeLoop::publish_bridge_state(const robot::BridgeOutput& out) {
     a.hold_cause = robot::to_string(status.cause);
     a.message = status.message;
     a.ik_status = status.ik_solved ? robot::to_string(status.ik_status) : "";
-    a.position_error = status.position_error;
-    a.rotation_error = status.rotation_error;
+    // -1: no residual to show (an IK that got no finite target)
+    a.position_error = std::isfinite(status.position_error) ? status.position_error : -1.0;
+    a.rotation_error = std::isfinite(status.rotation_error) ? status.rotation_error : -1.0;
     a.speed_limited = status.speed_limited;
     a.q_commanded = to_vector(status.q_command);
     a.q_measured = to_vector(status.q_measured);
@@ -185,29 +173,23 @@ void BridgeLoop::publish_bridge_state(const robot::BridgeOutput& out) {
   ++statistics_.bridge_state_published;
 }
 
-void BridgeLoop::hand_over_events() {
-  for (teleop::Event& event : controller_.take_events()) unsent_events_.push_back(std::move(event));
-  if (unsent_events_.empty()) return;
-  const std::unique_lock lock(events_mutex_, std::try_to_lock);
-  if (!lock.owns_lock()) return;  // the reader holds it: next cycle
-  for (teleop::Event& event : unsent_events_) events_.push_back(std::move(event));
-  unsent_events_.clear();
-}
-
 void BridgeLoop::run_cycle(const teleop::CycleTiming& timing) {
   const double t = timing.started;
   take_inbox(t);
-  if (newest_servo_) loop_.shift_phase(aligner_.correction(t, *newest_servo_));
+  if (newest_servo_) thread_.loop().shift_phase(aligner_.correction(t, *newest_servo_));
   if (shutdown_ && !shutdown_sent_) {
     controller_.request_release(t, true);
     shutdown_sent_ = true;
   }
   const robot::BridgeOutput& out = controller_.step(t);
   publish(out, t);
-  hand_over_events();
+  std::vector<teleop::Event> events = controller_.take_events();
+  for (teleop::Event& event : request_events_) events.push_back(std::move(event));
+  request_events_.clear();
+  events_.offer(std::move(events));
   if (shutdown_sent_ && out.phase == robot::BridgePhase::released) {
     finished_ = true;
-    stop_ = true;
+    thread_.request_stop();
   }
 }
 

@@ -9,11 +9,9 @@
 // are released.
 
 #include <atomic>
-#include <deque>
-#include <mutex>
-#include <thread>
 #include <vector>
 
+#include "../common/loop_thread.hpp"
 #include "bridge_mailbox.hpp"
 #include "lapsurgie/common/duration_histogram.hpp"
 #include "lapsurgie/devices/dds/g1_link.hpp"
@@ -59,16 +57,15 @@ class BridgeLoop {
 
   std::vector<teleop::Event> take_events();
   // Final after stop().
-  [[nodiscard]] const teleop::LoopStatistics& loop_statistics() const { return loop_.statistics(); }
+  [[nodiscard]] const teleop::LoopStatistics& loop_statistics() const { return thread_.statistics(); }
   [[nodiscard]] const BridgeLoopStatistics& statistics() const { return statistics_; }
-  [[nodiscard]] bool realtime() const { return realtime_; }
+  [[nodiscard]] bool realtime() const { return thread_.realtime(); }
 
  private:
   void run_cycle(const teleop::CycleTiming& timing);
   void take_inbox(double t);
   void publish(const robot::BridgeOutput& out, double t);
   void publish_bridge_state(const robot::BridgeOutput& out);
-  void hand_over_events();
 
   robot::G1BridgeController& controller_;
   const robot::G1Model& model_;
@@ -76,7 +73,6 @@ class BridgeLoop {
   devices::dds::G1CommandLink& robot_;
   BridgeMailbox& mailbox_;
   teleop::LoopClock& clock_;
-  teleop::FixedRateLoop loop_;
   /// Keeps each cycle just behind the console's servo_cp stream (a command
   /// then waits ~0.3 ms for its cycle instead of up to a period).
   teleop::PhaseAligner aligner_;
@@ -95,17 +91,14 @@ class BridgeLoop {
   std::optional<robot::BridgeOperatingState> last_operating_;
   robot::BridgePhase last_phase_ = robot::BridgePhase::waiting_for_robot;
   std::array<robot::HoldCause, 2> last_causes_{robot::HoldCause::not_active, robot::HoldCause::not_active};
-  std::vector<teleop::Event> unsent_events_;
+  std::vector<teleop::Event> request_events_;  ///< refused requests, for the next hand-over
   BridgeLoopStatistics statistics_;
 
-  std::mutex events_mutex_;
-  std::deque<teleop::Event> events_;
-  std::atomic<bool> stop_{false};
+  EventHandover events_;
   std::atomic<bool> shutdown_{false};
   std::atomic<bool> shutdown_sent_{false};
   std::atomic<bool> finished_{false};
-  std::atomic<bool> realtime_{false};
-  std::thread thread_;
+  LoopThread thread_;
 };
 
 }  // namespace lapsurgie::app

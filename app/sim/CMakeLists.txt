@@ -7,6 +7,7 @@ add_executable(lapsurgie-sim
   sim_loop.cpp
   sim_report.cpp
   shutdown_signal.cpp
+  ../common/loop_thread.cpp
   sim_setup.cpp
   g1_sim.cpp
   g1_sim_loop.cpp

@@ -1,6 +1,5 @@
 #include "g1_sim_loop.hpp"
 
-#include "lapsurgie/teleop/realtime.hpp"
 
 namespace lapsurgie::app {
 
@@ -12,7 +11,7 @@ G1SimLoop::G1SimLoop(sim::G1PatientSimulator& simulator, devices::dds::G1RobotLi
       jaws_(jaws),
       arm_sdk_(arm_sdk),
       jaw_commands_(jaw_commands),
-      loop_(clock, rate_hz) {
+      thread_(clock, rate_hz) {
   arm_sdk_in_.reserve(ArmSdkQueue::kCapacity);
   commands_.servo.reserve(CommandMailbox::kCapacity);
   commands_.jaw.reserve(CommandMailbox::kCapacity);
@@ -21,25 +20,12 @@ G1SimLoop::G1SimLoop(sim::G1PatientSimulator& simulator, devices::dds::G1RobotLi
 G1SimLoop::~G1SimLoop() { stop(); }
 
 void G1SimLoop::start() {
-  if (thread_.joinable()) return;
-  stop_ = false;
-  thread_ = std::thread([this] {
-    realtime_ = teleop::make_current_thread_realtime();
-    loop_.run([this](const teleop::CycleTiming& timing) { run_cycle(timing); }, stop_);
-  });
+  thread_.start([this](const teleop::CycleTiming& timing) { run_cycle(timing); });
 }
 
-void G1SimLoop::stop() {
-  stop_ = true;
-  if (thread_.joinable()) thread_.join();
-}
+void G1SimLoop::stop() { thread_.stop(); }
 
-std::vector<teleop::Event> G1SimLoop::take_events() {
-  const std::lock_guard lock(events_mutex_);
-  std::vector<teleop::Event> taken(std::make_move_iterator(events_.begin()), std::make_move_iterator(events_.end()));
-  events_.clear();
-  return taken;
-}
+std::vector<teleop::Event> G1SimLoop::take_events() { return events_.take(); }
 
 void G1SimLoop::take_commands(double t) {
   if (arm_sdk_.take(arm_sdk_in_)) {
@@ -55,22 +41,13 @@ void G1SimLoop::take_commands(double t) {
     event.name = "arm_sdk_ignored";
     event.message = std::to_string(refused - refusals_reported_) + " rt/arm_sdk sample(s) ignored (" +
                     std::to_string(refused) + " in all), the last: " + s.last_refusal;
-    unsent_events_.push_back(std::move(event));
+    refusal_events_.push_back(std::move(event));
     refusals_reported_ = refused;
     next_refusal_report_ = t + 1.0;
   }
   if (!jaw_commands_.take(commands_)) return;  // a poster holds it: next cycle
   for (const auto& [arm, command] : commands_.jaw) simulator_.submit_jaw(arm, command);
   commands_.clear();
-}
-
-void G1SimLoop::hand_over_events() {
-  for (teleop::Event& event : simulator_.take_events()) unsent_events_.push_back(std::move(event));
-  if (unsent_events_.empty()) return;
-  const std::unique_lock lock(events_mutex_, std::try_to_lock);
-  if (!lock.owns_lock()) return;
-  for (teleop::Event& event : unsent_events_) events_.push_back(std::move(event));
-  unsent_events_.clear();
 }
 
 void G1SimLoop::run_cycle(const teleop::CycleTiming& timing) {
@@ -89,7 +66,10 @@ void G1SimLoop::run_cycle(const teleop::CycleTiming& timing) {
     jaws_.publish_measured(arm, jaw);  // jaw/measured_js and tool/measured_cp only
   }
   scene_.offer(simulator_.scene());
-  hand_over_events();
+  std::vector<teleop::Event> events = simulator_.take_events();
+  for (teleop::Event& event : refusal_events_) events.push_back(std::move(event));
+  refusal_events_.clear();
+  events_.offer(std::move(events));
 }
 
 }  // namespace lapsurgie::app

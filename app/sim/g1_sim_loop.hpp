@@ -6,13 +6,10 @@
 // (console domain), offers the scene to the renderers and hands events over
 // with try_lock, never blocking on a reader.
 
-#include <atomic>
-#include <deque>
-#include <mutex>
-#include <thread>
 #include <vector>
 
 #include "../common/bounded_queue.hpp"
+#include "../common/loop_thread.hpp"
 #include "command_mailbox.hpp"
 #include "lapsurgie/devices/dds/g1_link.hpp"
 #include "lapsurgie/devices/dds/patient_side_link.hpp"
@@ -41,21 +38,19 @@ class G1SimLoop {
   void stop();
   std::vector<teleop::Event> take_events();
   [[nodiscard]] const sim::SceneMailbox& scene() const { return scene_; }
-  [[nodiscard]] const teleop::LoopStatistics& statistics() const { return loop_.statistics(); }
+  [[nodiscard]] const teleop::LoopStatistics& statistics() const { return thread_.statistics(); }
   [[nodiscard]] std::uint64_t lowstate_published() const { return lowstate_published_; }
-  [[nodiscard]] bool realtime() const { return realtime_; }
+  [[nodiscard]] bool realtime() const { return thread_.realtime(); }
 
  private:
   void run_cycle(const teleop::CycleTiming& timing);
   void take_commands(double t);
-  void hand_over_events();
 
   sim::G1PatientSimulator& simulator_;
   devices::dds::G1RobotLink& robot_;
   devices::dds::PatientSideLink& jaws_;
   ArmSdkQueue& arm_sdk_;
   CommandMailbox& jaw_commands_;
-  teleop::FixedRateLoop loop_;
 
   // Loop thread only.
   std::vector<ReceivedArmSdk> arm_sdk_in_;
@@ -63,15 +58,12 @@ class G1SimLoop {
   std::array<devices::dds::MeasuredArmOutput, 2> jaw_out_;
   std::uint64_t refusals_reported_ = 0;
   double next_refusal_report_ = 0.0;
-  std::vector<teleop::Event> unsent_events_;
+  std::vector<teleop::Event> refusal_events_;
   std::uint64_t lowstate_published_ = 0;
 
-  std::mutex events_mutex_;
-  std::deque<teleop::Event> events_;
+  EventHandover events_;
   sim::SceneMailbox scene_;
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> realtime_{false};
-  std::thread thread_;
+  LoopThread thread_;
 };
 
 }  // namespace lapsurgie::app

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "lapsurgie/teleop/realtime.hpp"
 
 namespace lapsurgie::app {
 
@@ -21,8 +20,8 @@ SimLoop::SimLoop(sim::PatientSimulator& simulator, devices::dds::PatientSideLink
     : simulator_(simulator),
       link_(link),
       mailbox_(mailbox),
-      loop_(clock, rate_hz),
-      last_published_state_(simulator.operating_state()) {
+      last_published_state_(simulator.operating_state()),
+      thread_(clock, rate_hz) {
   commands_.servo.reserve(CommandMailbox::kCapacity);
   commands_.jaw.reserve(CommandMailbox::kCapacity);
   for (auto& measured : measured_) {
@@ -35,26 +34,12 @@ SimLoop::SimLoop(sim::PatientSimulator& simulator, devices::dds::PatientSideLink
 SimLoop::~SimLoop() { stop(); }
 
 void SimLoop::start() {
-  if (thread_.joinable()) return;
-  stop_ = false;
-  thread_ = std::thread([this] {
-    realtime_ = teleop::make_current_thread_realtime();
-    loop_.run([this](const teleop::CycleTiming& timing) { run_cycle(timing); }, stop_);
-  });
+  thread_.start([this](const teleop::CycleTiming& timing) { run_cycle(timing); });
 }
 
-void SimLoop::stop() {
-  stop_ = true;
-  if (thread_.joinable()) thread_.join();
-}
+void SimLoop::stop() { thread_.stop(); }
 
-std::vector<teleop::Event> SimLoop::take_events() {
-  const std::lock_guard lock(events_mutex_);
-  std::vector<teleop::Event> taken(std::make_move_iterator(events_.begin()),
-                                   std::make_move_iterator(events_.end()));
-  events_.clear();
-  return taken;
-}
+std::vector<teleop::Event> SimLoop::take_events() { return events_.take(); }
 
 void SimLoop::take_commands() {
   if (!mailbox_.take(commands_)) return;  // a poster holds it: next cycle
@@ -90,21 +75,12 @@ void SimLoop::publish(double t) {
   }
 }
 
-void SimLoop::hand_over_events() {
-  for (teleop::Event& event : simulator_.take_events()) unsent_events_.push_back(std::move(event));
-  if (unsent_events_.empty()) return;
-  const std::unique_lock lock(events_mutex_, std::try_to_lock);
-  if (!lock.owns_lock()) return;  // the reader holds it: next cycle
-  for (teleop::Event& event : unsent_events_) events_.push_back(std::move(event));
-  unsent_events_.clear();
-}
-
 void SimLoop::run_cycle(const teleop::CycleTiming& timing) {
   take_commands();
   simulator_.step(timing.started);
   publish(timing.started);
   scene_.offer(simulator_.scene());
-  hand_over_events();
+  events_.offer(simulator_.take_events());
 }
 
 }  // namespace lapsurgie::app

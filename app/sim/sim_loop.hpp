@@ -8,13 +8,10 @@
 // over with try_lock and never blocks on a reader.
 
 #include <array>
-#include <atomic>
 #include <cstdint>
-#include <deque>
-#include <mutex>
-#include <thread>
 #include <vector>
 
+#include "../common/loop_thread.hpp"
 #include "command_mailbox.hpp"
 #include "lapsurgie/devices/dds/patient_side_link.hpp"
 #include "lapsurgie/sim/patient_simulator.hpp"
@@ -45,21 +42,19 @@ class SimLoop {
   [[nodiscard]] const sim::SceneMailbox& scene() const { return scene_; }
 
   // Final after stop().
-  [[nodiscard]] const teleop::LoopStatistics& statistics() const { return loop_.statistics(); }
+  [[nodiscard]] const teleop::LoopStatistics& statistics() const { return thread_.statistics(); }
   [[nodiscard]] std::uint64_t measured_published() const { return measured_published_; }
   [[nodiscard]] std::uint64_t operating_state_published() const { return state_published_; }
-  [[nodiscard]] bool realtime() const { return realtime_; }
+  [[nodiscard]] bool realtime() const { return thread_.realtime(); }
 
  private:
   void run_cycle(const teleop::CycleTiming& timing);
   void take_commands();
   void publish(double t);
-  void hand_over_events();
 
   sim::PatientSimulator& simulator_;
   devices::dds::PatientSideLink& link_;
   CommandMailbox& mailbox_;
-  teleop::FixedRateLoop loop_;
 
   // Loop thread only: reused every cycle so the loop does not allocate.
   MailboxContents commands_;
@@ -68,16 +63,12 @@ class SimLoop {
   teleop::RobotOperatingState last_published_state_;
   double next_state_publication_ = 0.0;
   bool state_published_once_ = false;
-  std::vector<teleop::Event> unsent_events_;
   std::uint64_t measured_published_ = 0;
   std::uint64_t state_published_ = 0;
 
-  std::mutex events_mutex_;
-  std::deque<teleop::Event> events_;
+  EventHandover events_;
   sim::SceneMailbox scene_;
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> realtime_{false};
-  std::thread thread_;
+  LoopThread thread_;
 };
 
 /// The operating-state message for a state ("ENABLED", homed, not busy).

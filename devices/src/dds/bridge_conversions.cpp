@@ -3,9 +3,26 @@
 #include <cmath>
 
 #include "conversions.hpp"
+#include "lapsurgie/robot/g1_bridge_types.hpp"
 
 namespace lapsurgie::devices::dds {
 namespace {
+
+bool known_phase(const std::string& phase) {
+  for (robot::BridgePhase p : {robot::BridgePhase::waiting_for_robot, robot::BridgePhase::taking_over,
+                               robot::BridgePhase::active, robot::BridgePhase::releasing,
+                               robot::BridgePhase::released}) {
+    if (phase == robot::to_string(p)) return true;
+  }
+  return false;
+}
+
+bool known_cause(const std::string& cause) {
+  for (std::size_t c = 0; c < robot::kHoldCauseCount; ++c) {
+    if (cause == robot::to_string(static_cast<robot::HoldCause>(c))) return true;
+  }
+  return false;
+}
 
 bool all_finite(const std::vector<double>& values) {
   for (double v : values) {
@@ -60,6 +77,7 @@ Expected<BridgeStateView> to_bridge_state_view(const lapsurgie_msgs::msg::Bridge
   view.commands = msg.commands();
   view.robot_variant = msg.robot_variant();
   if (!std::isfinite(view.weight) || !std::isfinite(view.lowstate_age)) return Error{"weight or lowstate_age not finite"};
+  if (!known_phase(view.phase)) return Error{"unknown phase \"" + view.phase + "\""};
   for (const auto& state : msg.arms()) {
     const auto arm = teleop::arm_from_string(state.arm());
     if (!arm) return Error{"unknown arm \"" + state.arm() + "\""};
@@ -71,6 +89,19 @@ Expected<BridgeStateView> to_bridge_state_view(const lapsurgie_msgs::msg::Bridge
     if (!all_finite(state.q_commanded()) || !all_finite(state.q_measured()) || !all_finite(state.lower()) ||
         !all_finite(state.upper())) {
       return Error{state.arm() + " arm: a joint value is not finite"};
+    }
+    if (state.mode() != "following" && state.mode() != "holding") {
+      return Error{state.arm() + " arm: unknown mode \"" + state.mode() + "\""};
+    }
+    if (!known_cause(state.hold_cause())) {
+      return Error{state.arm() + " arm: unknown hold cause \"" + state.hold_cause() + "\""};
+    }
+    const std::string& ik = state.ik_status();
+    if (!ik.empty() && ik != "ok" && ik != "limited" && ik != "unreachable") {
+      return Error{state.arm() + " arm: unknown IK status \"" + ik + "\""};
+    }
+    if (!std::isfinite(state.position_error()) || !std::isfinite(state.rotation_error())) {
+      return Error{state.arm() + " arm: a residual is not finite"};
     }
     BridgeArmView& a = view.arms[teleop::index_of(*arm)];
     a.mode = state.mode();
