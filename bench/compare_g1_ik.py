@@ -33,7 +33,6 @@ import os
 import queue
 import subprocess
 import sys
-import threading
 import time
 
 import numpy as np
@@ -43,10 +42,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(HERE, "reference"))
 import g1_kinematics as ref  # noqa: E402
+from kin_process import KinProcess  # noqa: E402
 
 CYCLE = 0.002
 MARGIN = 0.05
-LINE_TIMEOUT_S = 10.0
 
 
 def make_trajectory(rng, arm, length):
@@ -59,34 +58,6 @@ def make_trajectory(rng, arm, length):
     omega = 2 * math.pi * (0.2 + 0.5 * rng.uniform())
     qs = [centre + amplitude * np.sin(omega * k * CYCLE + phase) for k in range(length + 1)]
     return qs[0], [arm.fk(q) for q in qs[1:]]
-
-
-class KinProcess:
-    """`lapsurgie-kin g1 ik --time` driven one line at a time."""
-
-    def __init__(self, cmd):
-        self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                     stderr=subprocess.PIPE, text=True, bufsize=1)
-        self.lines = queue.Queue()
-        threading.Thread(target=self._pump, daemon=True).start()
-
-    def _pump(self):
-        for line in self.proc.stdout:
-            self.lines.put(line)
-        self.lines.put(None)
-
-    def ask(self, obj):
-        self.proc.stdin.write(json.dumps(obj) + "\n")
-        self.proc.stdin.flush()
-        line = self.lines.get(timeout=LINE_TIMEOUT_S)
-        if line is None:
-            raise RuntimeError("lapsurgie-kin exited early: " + self.proc.stderr.read()[-500:])
-        return json.loads(line)
-
-    def close(self):
-        self.proc.stdin.close()
-        if self.proc.wait(timeout=30) != 0:
-            raise RuntimeError("lapsurgie-kin exited with status %d" % self.proc.returncode)
 
 
 def scipy_solve(arm, method, target, q_last):

@@ -21,10 +21,8 @@ import argparse
 import json
 import math
 import os
-import queue
 import subprocess
 import sys
-import threading
 import time
 
 import numpy as np
@@ -35,10 +33,10 @@ sys.path.insert(0, os.path.join(HERE, "reference"))
 sys.path.insert(0, HERE)
 import lapsurgie_ref as ref  # noqa: E402
 from scipy_baseline import ScipySolver  # noqa: E402
+from kin_process import KinProcess  # noqa: E402
 
 DEG = math.pi / 180.0
 COST_SLACK = 1e-12
-LINE_TIMEOUT_S = 10.0
 
 # Per-step increments of the configuration (one step = one 500 Hz-1 kHz
 # cycle).  With the handle 0.17-0.30 m from the port they move the handle by
@@ -89,39 +87,6 @@ def make_trajectories(rng, prof, rcm, case, count, length):
         trajs.append(traj)
         n += m
     return trajs
-
-
-class KinProcess:
-    """`lapsurgie-kin ik --time` driven one line at a time (seed = last answer)."""
-
-    def __init__(self, cmd):
-        self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                     stderr=subprocess.PIPE, text=True, bufsize=1)
-        self.lines = queue.Queue()
-        threading.Thread(target=self._pump, daemon=True).start()
-
-    def _pump(self):
-        for line in self.proc.stdout:
-            self.lines.put(line)
-        self.lines.put(None)
-
-    def ask(self, obj):
-        self.proc.stdin.write(json.dumps(obj) + "\n")
-        self.proc.stdin.flush()
-        try:
-            line = self.lines.get(timeout=LINE_TIMEOUT_S)
-        except queue.Empty:
-            raise RuntimeError("no answer within %.0f s: does lapsurgie-kin flush stdout after "
-                               "each line? (use --batch)" % LINE_TIMEOUT_S)
-        if line is None:
-            raise RuntimeError("lapsurgie-kin exited early: " + self.proc.stderr.read()[-500:])
-        return json.loads(line)
-
-    def close(self):
-        self.proc.stdin.close()
-        rc = self.proc.wait(timeout=30)
-        if rc != 0:
-            raise RuntimeError("lapsurgie-kin exited with status %d" % rc)
 
 
 def ik_line(rcm, tip, seed):

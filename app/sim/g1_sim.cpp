@@ -1,11 +1,8 @@
 #include "g1_sim.hpp"
 
-#include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
-#include <thread>
 
 #include "g1_sim_loop.hpp"
 #include "lapsurgie/devices/dds/g1_link.hpp"
@@ -147,7 +144,6 @@ int run_g1(const SimOptions& options, const SimInputs& inputs) {
   if (video) video->start();
   if (calib) calib->start();
   bool video_failed = false;
-  std::string stop_reason = "run-for";
   const auto print_events = [&] {
     for (const auto& event : loop.take_events()) {
       if (!options.quiet) print_sim_event(event.t - t0, event.name, event.message);
@@ -163,15 +159,7 @@ int run_g1(const SimOptions& options, const SimInputs& inputs) {
       }
     }
   };
-  while (true) {
-    if (shutdown_requested()) {
-      stop_reason = shutdown_signal() == SIGTERM ? "SIGTERM" : "SIGINT";
-      break;
-    }
-    if (options.run_for && clock.now() - t0 >= *options.run_for) break;
-    print_events();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  const std::string stop_reason = wait_for_stop(options, clock, t0, print_events);
   if (video) video->stop();
   if (calib) calib->stop();
   loop.stop();

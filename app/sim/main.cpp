@@ -4,14 +4,11 @@
 // (--video-port), the calibration camera's stream (--calib-camera-port), the
 // offline calibration views (--write-calibration-views), and an orderly stop
 // on SIGINT/SIGTERM or --run-for.
-#include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
 
 #include "calibration_views_writer.hpp"
 #include "command_mailbox.hpp"
@@ -155,7 +152,6 @@ int run(const app::SimOptions& options) {
   if (calib) calib->start();
   bool video_failed = false;
 
-  std::string stop_reason = "run-for";
   const auto print_events = [&] {
     for (const auto& event : loop.take_events()) {
       if (!options.quiet) app::print_sim_event(event.t - t0, event.name, event.message);
@@ -172,15 +168,7 @@ int run(const app::SimOptions& options) {
       }
     }
   };
-  while (true) {
-    if (app::shutdown_requested()) {
-      stop_reason = app::shutdown_signal() == SIGTERM ? "SIGTERM" : "SIGINT";
-      break;
-    }
-    if (options.run_for && clock.now() - t0 >= *options.run_for) break;
-    print_events();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  const std::string stop_reason = app::wait_for_stop(options, clock, t0, print_events);
 
   if (video) video->stop();
   if (calib) calib->stop();

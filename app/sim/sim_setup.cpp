@@ -1,7 +1,12 @@
 #include "sim_setup.hpp"
 
+#include <chrono>
+#include <csignal>
 #include <iostream>
 #include <sstream>
+#include <thread>
+
+#include "shutdown_signal.hpp"
 
 namespace lapsurgie::app {
 
@@ -95,6 +100,16 @@ Expected<std::unique_ptr<VideoStream>> endoscope_stream(const SimOptions& option
   stream.camera_source = inputs.camera_source;
   stream.content.tip_target = options.calibration_targets;
   return VideoStream::create(stream, scenes);
+}
+
+std::string wait_for_stop(const SimOptions& options, const teleop::LoopClock& clock, double t0,
+                          const std::function<void()>& each) {
+  while (true) {
+    if (shutdown_requested()) return shutdown_signal() == SIGTERM ? "SIGTERM" : "SIGINT";
+    if (options.run_for && clock.now() - t0 >= *options.run_for) return "run-for";
+    each();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 }  // namespace lapsurgie::app

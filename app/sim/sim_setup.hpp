@@ -3,6 +3,7 @@
 // inputs (trainer box, instrument profile, stereo camera), the rendered
 // streams (endoscope, calibration camera) and the event lines on stderr.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +13,7 @@
 #include "lapsurgie/sim/scene_snapshot.hpp"
 #include "lapsurgie/sim/stereo_camera.hpp"
 #include "lapsurgie/sim/trainer_box.hpp"
+#include "lapsurgie/teleop/loop_clock.hpp"
 #include "sim_options.hpp"
 #include "video_stream.hpp"
 
@@ -42,5 +44,11 @@ Expected<std::unique_ptr<VideoStream>> endoscope_stream(const SimOptions& option
 /// The calibration camera's stream (--calib-camera-port), likewise.
 Expected<std::unique_ptr<VideoStream>> calib_camera_stream(const SimOptions& options, const sim::TrainerBox& box,
                                                             const sim::SceneMailbox& scenes);
+
+/// Calls `each` every 20 ms until SIGINT/SIGTERM (the handlers must be
+/// installed) or --run-for after `t0` on `clock`; returns why it stopped
+/// ("SIGINT", "SIGTERM", "run-for").
+std::string wait_for_stop(const SimOptions& options, const teleop::LoopClock& clock, double t0,
+                          const std::function<void()>& each);
 
 }  // namespace lapsurgie::app

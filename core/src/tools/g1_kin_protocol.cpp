@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+
+#include "json_lines.hpp"
 #include <optional>
 
 #include "lapsurgie/io/pose_json.hpp"
@@ -11,20 +13,13 @@
 namespace lapsurgie::tools {
 namespace {
 
+using detail::InvalidLine;
+using detail::invalid_line;
+using detail::parse_object;
+using detail::start_output;
+
 using nlohmann::json;
 using nlohmann::ordered_json;
-
-// Thrown inside a line's processing; becomes an "invalid" output line.
-struct InvalidLine {
-  std::string message;
-};
-
-json parse_object(std::string_view line) {
-  json document = json::parse(line, nullptr, /*allow_exceptions=*/false);
-  if (document.is_discarded()) throw InvalidLine{"line is not valid JSON"};
-  if (!document.is_object()) throw InvalidLine{"line must be a JSON object"};
-  return document;
-}
 
 // The waist's default: upright (yaw, roll, pitch 0).
 const robot::WaistVector kUprightWaist = robot::WaistVector::Zero();
@@ -60,20 +55,6 @@ teleop::Arm read_arm(const json& input) {
   const auto arm = teleop::arm_from_string(input.at("arm").get<std::string>());
   if (!arm) throw InvalidLine{"key 'arm': must be \"left\" or \"right\""};
   return *arm;
-}
-
-ordered_json start_output(const json& input, const char* status) {
-  ordered_json output;
-  if (input.is_object() && input.contains("id")) output["id"] = input.at("id");
-  output["status"] = status;
-  return output;
-}
-
-std::string invalid_line(std::string_view line, const std::string& message) {
-  const json input = json::parse(line, nullptr, false);
-  ordered_json output = start_output(input, "invalid");
-  output["error"] = message;
-  return output.dump();
 }
 
 template <int N>

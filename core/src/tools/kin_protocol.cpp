@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <nlohmann/json.hpp>
+
+#include "json_lines.hpp"
 #include <optional>
 
 #include "lapsurgie/io/pose_json.hpp"
@@ -10,42 +12,19 @@
 namespace lapsurgie::tools {
 namespace {
 
+using detail::InvalidLine;
+using detail::invalid_line;
+using detail::parse_object;
+using detail::value_or_invalid;
+
 using nlohmann::json;
 using nlohmann::ordered_json;
 using kinematics::Status;
 
-// Thrown inside a line's processing; becomes an "invalid" output line.
-struct InvalidLine {
-  std::string message;
-};
-
-json parse_object(std::string_view line) {
-  json document = json::parse(line, nullptr, /*allow_exceptions=*/false);
-  if (document.is_discarded()) throw InvalidLine{"line is not valid JSON"};
-  if (!document.is_object()) throw InvalidLine{"line must be a JSON object"};
-  return document;
-}
-
-template <typename T>
-T value_or_invalid(Expected<T> expected) {
-  if (!expected) throw InvalidLine{expected.error().message};
-  return std::move(expected).value();
-}
-
-// Echoes the caller's "id" so outputs can be matched to inputs.
 ordered_json start_output(const json& input, Status status) {
-  ordered_json output;
-  if (input.is_object() && input.contains("id")) output["id"] = input.at("id");
-  output["status"] = std::string(kinematics::to_string(status));
-  return output;
+  return detail::start_output(input, kinematics::to_string(status));
 }
 
-std::string invalid_line(std::string_view line, const std::string& message) {
-  const json input = json::parse(line, nullptr, false);
-  ordered_json output = start_output(input, Status::invalid);
-  output["error"] = message;
-  return output.dump();
-}
 
 }  // namespace
 
