@@ -56,6 +56,23 @@ TEST(G1BridgeConfigFile, EveryKeyIsOptionalAndOverridesOnlyItself) {
   EXPECT_TRUE(parse("{}")) << "an empty document is the shipped configuration";
 }
 
+TEST(G1BridgeConfigFile, SoftLimitsKeepTheArmsFromTheirSingularPoses) {
+  const G1BridgeConfig& c = default_bridge_config();
+  EXPECT_NEAR(c.soft_upper[3], math::deg_to_rad(75.0), 1e-12) << "the elbow short of straight (about 83°)";
+  EXPECT_EQ(c.soft_lower[3], kNoLimit(-1));
+  EXPECT_NEAR(c.soft_lower[5], math::deg_to_rad(-75.0), 1e-12);
+  EXPECT_NEAR(c.soft_upper[1], math::deg_to_rad(80.0), 1e-12);
+  auto parsed = parse(R"({"soft_limits_deg": {"wrist_yaw": [-30, null]}})");
+  ASSERT_TRUE(parsed) << parsed.error().message;
+  EXPECT_NEAR(parsed.value().soft_lower[6], math::deg_to_rad(-30.0), 1e-12);
+  EXPECT_EQ(parsed.value().soft_upper[6], kNoLimit(1));
+  EXPECT_EQ(parsed.value().soft_upper[3], default_bridge_config().soft_upper[3]) << "other joints keep theirs";
+  EXPECT_NE(refusal(R"({"soft_limits_deg": {"knee": [0, 1]}})").find("key 'soft_limits_deg.knee'"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"({"soft_limits_deg": {"elbow": [10, 5]}})").find("key 'soft_limits_deg.elbow'"),
+            std::string::npos);
+}
+
 TEST(G1BridgeConfigFile, RefusesWithTheFileTheKeyAndTheRule) {
   EXPECT_EQ(refusal(R"({"rate": 500})"), "bridge.json: key 'rate': is not a key of this object");
   EXPECT_NE(refusal(R"({"release_ramp_s": 1.0})").find("key 'release_ramp_s': must be a number in [2, 60] s"),

@@ -4,9 +4,11 @@
 // unreachable targets, a joint at its limit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "lapsurgie/math/rotations.hpp"
 #include "robot_bridge_fixtures.hpp"
 
 namespace lapsurgie::robot {
@@ -135,6 +137,26 @@ TEST(G1BridgeHolds, AnUnreachableTargetHoldsWithTheIkStatus) {
   EXPECT_TRUE(out.arms[0].ik_solved);
   EXPECT_GT(out.arms[0].position_error, 0.1);
   expect_held(rig, from);
+}
+
+TEST(G1BridgeHolds, ReachingOutTheElbowStopsAtItsSoftLimitShortOfTheStraightArm) {
+  BridgeRig rig = following_rig();
+  const double soft = default_bridge_config().soft_upper[3];
+  const Eigen::Isometry3d start = test::ee_target(rig.bridge(), Arm::left, rig.robot().arm(Arm::left));
+  double highest = -10.0;
+  // The target moves forward 0.3 m in 3 s (100 mm/s), far beyond the arm's reach.
+  for (int k = 1; k <= 1500; ++k) {
+    Eigen::Isometry3d target = start;
+    target.translation().x() += 0.3 * k / 1500.0;
+    rig.send(Arm::left, target);
+    rig.cycle();
+    highest = std::max(highest, test::commanded(rig.commands().back(), Arm::left)[3]);
+  }
+  EXPECT_LE(highest, soft + 1e-9) << "the elbow went past its soft limit towards straight";
+  EXPECT_GT(highest, soft - math::deg_to_rad(10.0)) << "the arm reached out to the soft limit first";
+  const HoldCause cause = rig.bridge().output().arms[0].cause;
+  EXPECT_TRUE(cause == HoldCause::ik_limited || cause == HoldCause::ik_unreachable || cause == HoldCause::target_jump)
+      << to_string(cause);
 }
 
 TEST(G1BridgeHolds, AMeasuredJointAtItsLimitHolds) {

@@ -115,6 +115,12 @@ std::optional<std::string> find_ik_option_violation(const IkOptions& options) {
     return describe("posture_gain", "must be in [0, 1]", options.posture_gain);
   }
   if (!options.posture.allFinite()) return std::string("posture: must be finite");
+  for (int i = 0; i < 7; ++i) {
+    if (std::isnan(options.soft_lower(i)) || std::isnan(options.soft_upper(i)) ||
+        !(options.soft_lower(i) < options.soft_upper(i))) {
+      return describe("soft limits", "each lower must be below its upper", static_cast<double>(i));
+    }
+  }
   return std::nullopt;
 }
 
@@ -129,8 +135,8 @@ G1ArmIk::G1ArmIk(G1ArmChain chain, IkOptions options)
   }
   for (int i = 0; i < 7; ++i) {
     const JointLimit& limit = chain_.limits()[static_cast<std::size_t>(i)];
-    lower_(i) = limit.lower + options_.limit_margin;
-    upper_(i) = limit.upper - options_.limit_margin;
+    lower_(i) = std::max(limit.lower + options_.limit_margin, options_.soft_lower(i));
+    upper_(i) = std::min(limit.upper - options_.limit_margin, options_.soft_upper(i));
     if (!(lower_(i) < upper_(i))) {
       throw std::invalid_argument("G1ArmIk: limit_margin " + std::to_string(options_.limit_margin) +
                                   " rad leaves no range for " +

@@ -20,7 +20,7 @@ constexpr const char* kTopKeys[] = {
     "note", "urdf", "console_domain", "robot_domain", "loopback_only", "rate_hz", "base_T_pelvis",
     "mount", "gains", "servo_timeout_ms", "lowstate_timeout_ms", "takeover_ramp_s", "release_ramp_s",
     "joint_limit_margin_deg", "joint_at_limit_deg", "max_joint_speed_deg_s", "max_target_offset_mm",
-    "max_target_offset_deg", "posture_gain", "state_rate_hz", "max_ik_residual_mm", "max_ik_residual_deg"};
+    "max_target_offset_deg", "posture_gain", "state_rate_hz", "max_ik_residual_mm", "max_ik_residual_deg", "soft_limits_deg"};
 
 // Every key optional; any other key is refused (a typo must not pass as a default).
 template <typename Keys>
@@ -44,6 +44,30 @@ void read_gains(const json& object, const std::string& path, const char* key, Jo
   check_known(object.at(key), here, std::array{"kp", "kd"});
   read_number(object.at(key), here, "kp", 0.0, 1000.0, false, "N·m/rad", 1.0, out.kp);
   read_number(object.at(key), here, "kd", 0.0, 100.0, false, "N·m·s/rad", 1.0, out.kd);
+}
+
+// {"elbow": [low, high], …} in degrees; each side may be null (no soft limit).
+void read_soft_limits(const json& doc, G1BridgeConfig& config) {
+  if (!doc.contains("soft_limits_deg")) return;
+  const json& limits = doc.at("soft_limits_deg");
+  check_known(limits, "soft_limits_deg", kArmJointKeys);
+  for (std::size_t j = 0; j < kArmJointKeys.size(); ++j) {
+    const char* key = kArmJointKeys[j];
+    if (!limits.contains(key)) continue;
+    const std::string path = rules::join("soft_limits_deg", key);
+    const json& pair = limits.at(key);
+    const std::string rule = "must be [low, high] in deg, each a finite number or null, low < high";
+    if (!pair.is_array() || pair.size() != 2) rules::refuse(path, rule);
+    double bounds[2] = {kNoLimit(-1), kNoLimit(1)};
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (pair[k].is_null()) continue;
+      if (!pair[k].is_number() || !std::isfinite(pair[k].get<double>())) rules::refuse(path, rule);
+      bounds[k] = math::deg_to_rad(pair[k].get<double>());
+    }
+    if (!(bounds[0] < bounds[1])) rules::refuse(path, rule);
+    config.soft_lower[j] = bounds[0];
+    config.soft_upper[j] = bounds[1];
+  }
 }
 
 G1BridgeConfig parse_into(const json& doc, G1BridgeConfig config, const std::filesystem::path& base_dir) {
@@ -94,6 +118,7 @@ G1BridgeConfig parse_into(const json& doc, G1BridgeConfig config, const std::fil
   read_number(doc, "", "max_ik_residual_mm", 0.0, 10.0, true, "mm", 1e-3, config.max_ik_position_error);
   read_number(doc, "", "max_ik_residual_deg", 0.0, 5.0, true, "deg", deg, config.max_ik_rotation_error);
   read_number(doc, "", "state_rate_hz", 1.0, 200.0, false, "Hz", 1.0, config.state_rate_hz);
+  read_soft_limits(doc, config);
   if (!(config.joint_at_limit < config.joint_limit_margin) && config.joint_limit_margin > 0.0) {
     rules::refuse("joint_at_limit_deg", "must be below joint_limit_margin_deg (the IK keeps its commands "
                                         "inside the margin; a measured joint closer than this to its limit holds)");

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "bridge_text.hpp"
 #include "lapsurgie/math/rotations.hpp"
@@ -23,6 +24,10 @@ IkOptions ik_options(const G1BridgeConfig& config, const ArmVector& posture) {
   options.max_joint_speed = config.max_joint_speed;
   options.posture_gain = config.posture_gain;
   options.posture = posture;
+  for (int j = 0; j < 7; ++j) {
+    options.soft_lower(j) = config.soft_lower[static_cast<std::size_t>(j)];
+    options.soft_upper(j) = config.soft_upper[static_cast<std::size_t>(j)];
+  }
   return options;
 }
 
@@ -46,7 +51,11 @@ Expected<G1BridgeController> G1BridgeController::create(const G1BridgeConfig& co
   if (!(config.rate_hz > 0.0) || !(config.release_ramp >= 2.0) || !(config.takeover_ramp > 0.0)) {
     return Error{config.source + ": rate_hz must be > 0, takeover_ramp_s > 0 and release_ramp_s >= 2"};
   }
-  return G1BridgeController(config, model, *mode_machine);
+  try {
+    return G1BridgeController(config, model, *mode_machine);
+  } catch (const std::invalid_argument& error) {  // the IK refuses limits that leave a joint no range
+    return Error{config.source + ": " + error.what()};
+  }
 }
 
 G1BridgeController::G1BridgeController(const G1BridgeConfig& config, const G1Model& model,

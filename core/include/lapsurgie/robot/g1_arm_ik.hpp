@@ -17,6 +17,9 @@
 //     safe answer, with a status and the residual.
 
 #include <Eigen/Geometry>
+#include <limits>
+#include <optional>
+#include <string>
 #include <optional>
 #include <string>
 
@@ -51,6 +54,10 @@ struct IkOptions {
   /// of each joint's speed limit × dt, so it never slows the wrist down.
   double posture_gain = 0.05;
   ArmVector posture = ArmVector::Zero();  ///< rad: the preferred arm configuration
+  /// rad: tighter bounds than the URDF's (∓ margin) where they are inside
+  /// them, e.g. to keep the elbow from its straight (singular) pose; ±inf: none.
+  ArmVector soft_lower = ArmVector::Constant(-std::numeric_limits<double>::infinity());
+  ArmVector soft_upper = ArmVector::Constant(std::numeric_limits<double>::infinity());
 };
 
 /// The first option out of range as "<name>: rule (got value)", or nothing.

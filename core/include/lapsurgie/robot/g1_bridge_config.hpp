@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -28,6 +29,13 @@ struct G1BridgeGains {
   JointGains wrist{40.0, 1.5};     ///< wrist roll, pitch, yaw
   JointGains waist{300.0, 3.0};    ///< held at the q measured at takeover
 };
+
+/// ±infinity: no soft limit on that side.
+constexpr double kNoLimit(int sign) { return sign * std::numeric_limits<double>::infinity(); }
+
+/// Short names of the 7 arm joints, in order (the keys of "soft_limits_deg").
+inline constexpr std::array<const char*, 7> kArmJointKeys{"shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow",
+                                                          "wrist_roll", "wrist_pitch", "wrist_yaw"};
 
 struct G1BridgeConfig {
   std::string source;           ///< the file it came from, or "shipped"
@@ -56,6 +64,14 @@ struct G1BridgeConfig {
   double max_ik_position_error = 0.001;   ///< m (1 mm)
   double max_ik_rotation_error = 0.008727;  ///< rad (0.5°)
   double state_rate_hz = 50.0;      ///< /lapsurgie/robot/bridge_state
+  /// rad: bounds for the IK tighter than the URDF's, per arm joint (shoulder
+  /// pitch … wrist yaw, both arms), that keep the arm from its singular
+  /// poses: the straight elbow, wrist pitch ±90° (roll and yaw axes aligned),
+  /// shoulder roll ±90° (pitch and yaw axes aligned). ±inf: none.
+  std::array<double, 7> soft_lower{kNoLimit(-1), kNoLimit(-1), kNoLimit(-1), kNoLimit(-1),
+                                   kNoLimit(-1), kNoLimit(-1), kNoLimit(-1)};
+  std::array<double, 7> soft_upper{kNoLimit(1), kNoLimit(1), kNoLimit(1), kNoLimit(1),
+                                   kNoLimit(1), kNoLimit(1), kNoLimit(1)};
 
   [[nodiscard]] const Eigen::Isometry3d& mount(teleop::Arm arm) const {
     return wrist_T_ee[teleop::index_of(arm)];
