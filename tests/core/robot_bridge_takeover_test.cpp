@@ -45,7 +45,11 @@ TEST(G1BridgeTakeover, RampsTheWeightAtTheMeasuredQSoNothingMoves) {
       EXPECT_EQ(command.motor_cmd[m].q, static_cast<float>(before[m])) << "motor " << m;
       EXPECT_EQ(command.motor_cmd[m].dq, 0.0F);
     }
-    for (std::size_t m = 0; m < 12; ++m) EXPECT_EQ(command.motor_cmd[m].mode, 0) << "legs are not ours";
+    for (std::size_t m = 0; m < 12; ++m) {
+      EXPECT_EQ(command.motor_cmd[m].mode, 0) << "legs are not ours";
+      EXPECT_EQ(command.motor_cmd[m].kp, 0.0F) << "legs are not ours";
+      EXPECT_EQ(command.motor_cmd[m].q, static_cast<float>(before[m])) << "legs: the measured q";
+    }
   }
   EXPECT_EQ(weight, 1.0);
   for (std::size_t m = 12; m <= 28; ++m) EXPECT_NEAR(rig.robot().q()[m], before[m], 1e-6) << "motor " << m;

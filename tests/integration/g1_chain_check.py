@@ -53,10 +53,15 @@ def run_chain(args):
         console1 = harness.console("demo", label="console1", run_for=60)
         if not wait_for(lambda: engaged(console1), console1):
             raise RuntimeError("the first console never engaged both arms")
-        time.sleep(4.0)  # sequencing, not an assertion: the peg transfer is under way
+        # Sequencing, not an assertion: killed in the first move, tips at full
+        # speed about 10 mm from where they engaged. The new console's script
+        # starts over from there; killed later (plunged, 20 mm over) the repeated
+        # transfer reaches the edge of the G1 arms' reach (ik_limited, seen in a run).
+        time.sleep(1.5)
         console1.kill()  # a crash, mid-motion
         if not dp.wait_for_log(bridge, "hold_stale_command", timeout=10):
             raise RuntimeError("the bridge did not hold when the console died")
+        time.sleep(1.0)  # sequencing, as link_loss: the dead console's DDS resources go first
         console2 = harness.console("demo", label="console2", run_for=12)
         if console2.wait(timeout=90) != 0:
             raise RuntimeError("the second console failed:\n" + console2.log()[-3000:])
@@ -65,7 +70,9 @@ def run_chain(args):
         if sim.stop() != 0:
             raise RuntimeError("the simulator did not stop cleanly:\n" + sim.log()[-3000:])
         reports = bridge.read_report(), sim.read_report(), console2.read_report()
-        stalled = "master_stale" in console1.log() + console2.log()
+        # A new console that never found the robot (Fast DDS discovery after a
+        # participant on this host was SIGKILLed, seen once in CI) is retried too.
+        stalled = "master_stale" in console1.log() + console2.log() or "engaged:" not in console2.log()
     except Exception as error:
         harness.dump_logs()
         harness.cleanup()
@@ -146,7 +153,8 @@ def main():
             dp.fail(NAME, "; ".join(found) + f" (logs and reports in {harness.workdir})")
         # A machine stall (this VM stops threads for tens of ms now and then)
         # makes a console fault on a stale master; not what this test is about.
-        print(f"{NAME}: attempt {attempt}: {found[0]}, after a machine stall (master_stale): repeating the run")
+        print(f"{NAME}: attempt {attempt}: {found[0]}, after a machine stall (master_stale) or a new console "
+              f"that never found the robot: repeating the run")
 
 
 if __name__ == "__main__":

@@ -209,6 +209,12 @@ void G1BridgeController::write_command(double t) {
   g1::LowCmd command;
   command.mode_pr = 0;
   command.mode_machine = lowstate_ ? lowstate_->mode_machine : mode_machine_;
+  // The motors that are not ours (legs, spare slots) stay disabled (mode 0, no
+  // gains): the robot's controller keeps them. Their q is the measured one, so
+  // nothing in the command names a pose the robot is not in.
+  if (lowstate_) {
+    for (std::size_t m = 0; m < g1::kMotorCount; ++m) command.motor_cmd[m].q = lowstate_->motor_state[m].q;
+  }
   for (std::size_t j = 0; j < g1::kWaistJointCount; ++j) {
     g1::MotorCmd& motor = command.motor_cmd[g1::kWaistFirstMotor + j];
     motor.mode = g1::kMotorEnabled;
