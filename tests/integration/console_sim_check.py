@@ -113,8 +113,14 @@ def main():
     # The console went through the whole sequence on both arms.
     for arm in ("left", "right"):
         visited = console_report["arms"][arm]["states_visited"]
-        if visited[:4] != ["disabled", "ready", "engaged", "clutched"]:
-            dp.fail(NAME, f"{arm} states visited {visited}, expected disabled, ready, engaged, clutched")
+        # An arm whose measured state arrived before the loop's first cycle
+        # starts ready: disabled is seen only when the link came up later (CI
+        # saw both orders).
+        if visited[:1] == ["disabled"]:
+            visited = visited[1:]
+        if visited[:3] != ["ready", "engaged", "clutched"]:
+            dp.fail(NAME, f"{arm} states visited {console_report['arms'][arm]['states_visited']}, "
+                          f"expected (disabled,) ready, engaged, clutched")
         for name in ("engaged", "clutch_pressed", "clutch_released"):
             if not dp.events(console_report, name, arm):
                 dp.fail(NAME, f"no '{name}' event for the {arm} arm")
