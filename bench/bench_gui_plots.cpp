@@ -39,6 +39,9 @@ class BenchControl final : public devices::ConsoleControl {
   Expected<bool> set_scale(double) override { return true; }
   void set_absolute_orientation(bool) override {}
   void set_keyboard_pedals(const teleop::Pedals&) override {}
+  void frame_presented() override {}
+  void report_internal_error(const std::string&) override {}
+  [[nodiscard]] bool keyboard_pedals_count() const override { return true; }
   void set_rcm_calibration(teleop::Arm, const teleop::RcmCalibration&) override {}
   void set_base_T_cam(const Eigen::Isometry3d&) override {}
   void poll(const std::function<void(const teleop::Event&)>&) override {}

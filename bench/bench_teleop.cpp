@@ -55,6 +55,7 @@ void bench_cycle(std::size_t cycles, double tilt, const char* label) {
       cycle.on_measured_state(arm, t);
       if (k == 10) cycle.request_engage(arm, true);
     }
+    cycle.note_frame_presented(t);  // the surgeon sees the picture (video_lost stays quiet)
     const auto start = std::chrono::steady_clock::now();
     const CycleResult result = cycle.step(t);
     const auto stop = std::chrono::steady_clock::now();

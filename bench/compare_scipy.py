@@ -2,7 +2,7 @@
 """C++ `lapsurgie-kin ik` vs the paper's SciPy solver, same seeded targets.
 
     /usr/bin/python3 bench/compare_scipy.py [--kin PATH] [--seed N] [--count N]
-                                            [--profile FILE] [--json OUT]
+                                            [--profile FILE] [--json OUT] [--check-optimum]
 
 Two cases, each a set of short smooth trajectories of handle poses mapped
 through the reference forward map to tip targets (port at the origin):
@@ -16,6 +16,10 @@ Each solve is warm-started like a control loop: SciPy from its own solution
 of the previous target, C++ with "seed" = its previous "handle" output.
 Times: C++ `solve_ns` (inside the process), SciPy perf_counter around
 least_squares.  Costs ½|r|² are computed for both with the Python residual.
+
+--check-optimum: exit 1 if any C++ "limited" answer's cost is above SciPy's
+on the same target by more than OPTIMUM_ABS + OPTIMUM_REL * SciPy's cost,
+and print how many were checked, below, equal (within that) and above.
 """
 import argparse
 import json
@@ -37,6 +41,18 @@ from kin_process import KinProcess  # noqa: E402
 
 DEG = math.pi / 180.0
 COST_SLACK = 1e-12
+# --check-optimum tolerance on (C++ cost - SciPy cost).  Relative 1e-9:
+# in the same minimum, the C++ cost can be above SciPy's only by how far the
+# C++ solver stops short of that minimum, about 1e-10 of the cost (its stop:
+# a cost change below 1e-10 of the start cost; SciPy's TRF stops at
+# ftol = 1e-8, so it is the one that is usually above), and 1e-9 is ten times
+# that; an answer in a worse basin, or an unconverged one, is off by orders
+# of magnitude more.  Absolute 1e-12: for costs near zero, where a
+# relative tolerance means nothing (in-limit answers: 1e-31 vs 1e-20); it is
+# a residual of 1.4e-6 (1.4 um at w_t = 10/m, 1.4 urad), far below anything
+# the instrument resolves.
+OPTIMUM_ABS = 1e-12
+OPTIMUM_REL = 1e-9
 
 # Per-step increments of the configuration (one step = one 500 Hz-1 kHz
 # cycle).  With the handle 0.17-0.30 m from the port they move the handle by
@@ -153,19 +169,22 @@ def pctl(x, q):
 def evaluate(prof, rcm, trajs, expected, sp, lines, answers):
     tips = [tip for traj in trajs for _, tip in traj]
     bad, cpp_cost, cpp_t, iters = [], [], [], []
+    optimum = {"checked": 0, "below": 0, "equal": 0, "above": 0, "worst_rel": None, "examples": []}
     for i, (tip, a) in enumerate(zip(tips, answers)):
         try:
             if a.get("status") != expected:
                 raise ValueError("status %r (error %r)" % (a.get("status"), a.get("error")))
             h = ref.Pose.from_json(a["handle"])
             cpp_cost.append(ref.cost(prof, h, rcm, tip))
+            if a["status"] == "limited":
+                count_optimum(optimum, cpp_cost[-1], sp[i]["cost"], i, lines[i])
             cpp_t.append(float(a["solve_ns"]) * 1e-3)
             iters.append(float(a.get("iterations", float("nan"))))
         except (KeyError, ValueError, TypeError) as e:
             bad.append((i, str(e), lines[i], a))
     sp_cost = [r["cost"] for r in sp]
     sp_t = [r["t"] * 1e6 for r in sp]
-    fig = {"N": len(tips), "bad": len(bad),
+    fig = {"N": len(tips), "bad": len(bad), "optimum": optimum,
            "scipy_median_us": pctl(sp_t, 50), "scipy_p99_us": pctl(sp_t, 99),
            "scipy_cost_median": pctl(sp_cost, 50), "scipy_cost_max": max(sp_cost),
            "scipy_nfev_median": pctl([r["nfev"] for r in sp], 50)}
@@ -180,6 +199,23 @@ def evaluate(prof, rcm, trajs, expected, sp, lines, answers):
         fig["worst_cost_excess"] = {"index": worst, "cpp": cpp_cost[worst],
                                     "scipy": sp_cost[worst], "input": lines[worst]}
     return fig, bad
+
+
+def count_optimum(optimum, cpp, scipy, index, line):
+    """Sorts one limited answer into below / equal / above SciPy's cost (see OPTIMUM_*)."""
+    slack = OPTIMUM_ABS + OPTIMUM_REL * abs(scipy)
+    optimum["checked"] += 1
+    if cpp > scipy + slack:
+        optimum["above"] += 1
+        if len(optimum["examples"]) < 5:
+            optimum["examples"].append({"index": index, "cpp": cpp, "scipy": scipy, "input": line})
+    elif cpp < scipy - slack:
+        optimum["below"] += 1
+    else:
+        optimum["equal"] += 1
+    rel = (cpp - scipy) / max(abs(scipy), OPTIMUM_ABS)
+    if optimum["worst_rel"] is None or rel > optimum["worst_rel"]:
+        optimum["worst_rel"] = rel
 
 
 def step_sizes(trajs):
@@ -202,6 +238,9 @@ def main():
     ap.add_argument("--batch", action="store_true",
                     help="one pipe per case; C++ seed = previous SciPy solution")
     ap.add_argument("--json", dest="json_out", default=None)
+    ap.add_argument("--check-optimum", action="store_true",
+                    help="exit 1 if a C++ limited answer's cost is above SciPy's by more than "
+                    "%g + %g x SciPy's cost" % (OPTIMUM_ABS, OPTIMUM_REL))
     args = ap.parse_args()
 
     if args.profile is None:
@@ -263,6 +302,22 @@ def main():
             print("  largest C++ cost excess: target %d, C++ %.6e vs SciPy %.6e, input %s"
                   % (w["index"], w["cpp"], w["scipy"], json.dumps(w["input"])))
     print("total %.1f s" % (time.perf_counter() - t_start))
+    above = 0
+    if args.check_optimum:
+        print("\noptimum check (C++ limited answers vs SciPy TRF, tolerance %g + %g x SciPy cost):"
+              % (OPTIMUM_ABS, OPTIMUM_REL))
+        for case, f in results.items():
+            o = f["optimum"]
+            if not o["checked"]:
+                print("  %-9s no limited answers" % case)
+                continue
+            print("  %-9s checked %d: below SciPy %d, equal %d, above %d; largest (C++ - SciPy) / "
+                  "SciPy %.3g" % (case, o["checked"], o["below"], o["equal"], o["above"],
+                                  o["worst_rel"]))
+            for e in o["examples"]:
+                print("    above: target %d, C++ %.12e vs SciPy %.12e, input %s"
+                      % (e["index"], e["cpp"], e["scipy"], json.dumps(e["input"])))
+            above += o["above"]
     if args.json_out:
         with open(args.json_out, "w", encoding="utf-8") as f:
             json.dump({"seed": args.seed, "profile": args.profile, "batch": args.batch,
@@ -273,6 +328,10 @@ def main():
         for case, i, msg, line, a in failures[:5]:
             print("  [%s #%d] %s\n    in:  %s\n    out: %s" % (case, i, msg, json.dumps(line),
                                                          json.dumps(a)), file=sys.stderr)
+        return 1
+    if above:
+        print("\nFAIL: %d C++ limited answers above SciPy's cost beyond the tolerance" % above,
+              file=sys.stderr)
         return 1
     return 0
 

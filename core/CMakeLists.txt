@@ -16,6 +16,7 @@ add_library(lapsurgie_core STATIC
   src/kinematics/forward_map.cpp
   src/kinematics/closed_form.cpp
   src/kinematics/soft_limit_solver.cpp
+  src/kinematics/soft_limit_search.cpp
   src/kinematics/inverse_map.cpp
   src/tools/kin_protocol.cpp
   src/teleop/types.cpp
@@ -25,6 +26,7 @@ add_library(lapsurgie_core STATIC
   src/teleop/speed_limiter.cpp
   src/teleop/supervisor.cpp
   src/teleop/supervisor_validation.cpp
+  src/teleop/supervisor_checks.cpp
   src/teleop/supervisor_reports.cpp
   src/teleop/loop_clock.cpp
   src/teleop/fixed_rate_loop.cpp
@@ -58,6 +60,7 @@ include(calibration.cmake)
 include(calibration_files.cmake)
 include(robot.cmake)
 include(robot_bridge.cmake)
+include(safe_io.cmake)
 target_include_directories(lapsurgie_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(lapsurgie_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

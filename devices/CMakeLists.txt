@@ -10,6 +10,7 @@ add_subdirectory(idl)
 
 add_library(lapsurgie_devices STATIC
   src/runtime_info.cpp
+  src/common/internal_error.cpp
   # DDS link (interfaces.md)
   src/dds/dds_settings.cpp
   src/dds/messages.cpp
@@ -21,6 +22,7 @@ add_library(lapsurgie_devices STATIC
   src/dds/robot_link.cpp
   src/dds/patient_side_link.cpp
   src/dds/dvrk_master.cpp
+  src/dds/raw_bool_type.cpp
   # the Unitree G1's own topics (docs/g1.md)
   src/dds/g1_conversions.cpp
   src/dds/g1_link.cpp

@@ -6,6 +6,7 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts)
 add_library(lapsurgie_ui STATIC
   include/lapsurgie/ui/about_dialog.hpp
   include/lapsurgie/ui/console_panels.hpp
+  include/lapsurgie/ui/guarded_call.hpp
   include/lapsurgie/ui/instrument_panel.hpp
   include/lapsurgie/ui/instrument_panel_controller.hpp
   include/lapsurgie/ui/inverse_result_view.hpp
@@ -16,6 +17,9 @@ add_library(lapsurgie_ui STATIC
   include/lapsurgie/ui/tip_target_editor.hpp
   src/about_dialog.cpp
   src/console_panels.cpp
+  src/guarded_call.cpp
+  src/guarded_control.cpp
+  src/guarded_control.hpp
   src/display_format.hpp
   src/instrument_panel.cpp
   src/instrument_panel_controller.cpp

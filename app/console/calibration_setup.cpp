@@ -26,7 +26,16 @@ std::filesystem::path user_data_directory() {
 }
 
 bool same(const teleop::RcmCalibration& a, const teleop::RcmCalibration& b) {
-  return a.valid == b.valid && a.reason == b.reason && (!a.valid || a.base_p_rcm == b.base_p_rcm);
+  const bool has_port = a.valid || a.expired;
+  return a.valid == b.valid && a.expired == b.expired && a.reason == b.reason &&
+         (!has_port || a.base_p_rcm == b.base_p_rcm);
+}
+
+// Age alone never takes the port away from a procedure under way: the arm
+// stays engaged (the supervisor warns) and the next engage is refused.
+teleop::RcmCalibration expire(const teleop::RcmCalibration& rcm, const std::string& reason) {
+  if (!rcm.valid) return rcm;  // expired already, or not valid for another reason: that one stands
+  return teleop::RcmCalibration{false, rcm.base_p_rcm, reason, true};
 }
 
 bool same_pose(const std::optional<Eigen::Isometry3d>& a, const std::optional<Eigen::Isometry3d>& b) {
@@ -69,9 +78,16 @@ CalibrationOutcome judge_calibration(const std::filesystem::path& directory, dou
   CalibrationOutcome out;
   out.set = calibration::load_calibration_set(directory, now, max_age_s);
   for (teleop::Arm arm : teleop::kArms) {
-    out.rcm[teleop::index_of(arm)] = calibration::rcm_calibration_for(out.set, arm);
+    out.rcm[teleop::index_of(arm)] = calibration::expired_rcm_calibration(out.set, arm)
+                                         .value_or(calibration::rcm_calibration_for(out.set, arm));
   }
-  if (out.set.registration_present && !out.set.registration_status.valid) {
+  if (out.set.registration_present && out.set.registration_status.expired && out.set.expired_registration) {
+    // The view mapping in use stays (a new one would disengage the arms).
+    for (teleop::RcmCalibration& rcm : out.rcm) {
+      rcm = expire(rcm, "endoscope registration expired: " + out.set.registration_status.reason);
+    }
+    out.base_T_cam = out.set.expired_registration->base_T_cam;
+  } else if (out.set.registration_present && !out.set.registration_status.valid) {
     for (teleop::RcmCalibration& rcm : out.rcm) {
       rcm.valid = false;
       rcm.reason = "endoscope registration refused: " + out.set.registration_status.reason +
@@ -126,11 +142,11 @@ nlohmann::json calibration_report(const CalibrationWatcher& watcher, const std::
     const teleop::RcmCalibration& rcm = watcher.outcome().rcm[teleop::index_of(arm)];
     nlohmann::json& entry = block[std::string(teleop::to_string(arm))];
     entry["valid"] = rcm.valid;
-    if (rcm.valid) {
+    if (rcm.valid || rcm.expired) {
       entry["rcm_m"] = {rcm.base_p_rcm.x(), rcm.base_p_rcm.y(), rcm.base_p_rcm.z()};
-    } else {
-      entry["reason"] = rcm.reason;
     }
+    if (!rcm.valid) entry["reason"] = rcm.reason;
+    if (rcm.expired) entry["expired"] = true;
   }
   block["registered"] = watcher.outcome().base_T_cam.has_value();
   if (!demo_rcm_outcome.empty()) block["demo_rcm"] = demo_rcm_outcome;
@@ -153,6 +169,7 @@ std::string millimetres(const Eigen::Vector3d& base_p) {
 std::string describe(const CalibrationOutcome& outcome, teleop::Arm arm) {
   const teleop::RcmCalibration& rcm = outcome.rcm[teleop::index_of(arm)];
   const std::string name(teleop::to_string(arm));
+  if (rcm.expired) return name + ": " + rcm.reason + " (an engaged arm stays engaged; the next engage is refused)";
   if (!rcm.valid) return name + ": " + rcm.reason;
   return name + ": RCM " + millimetres(rcm.base_p_rcm) + " from " + outcome.set.rcm_status.source + " (" +
          calibration::format_utc(outcome.set.rcm_status.time) + ")";

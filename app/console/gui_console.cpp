@@ -5,6 +5,7 @@
 #include <QScreen>
 #include <QFile>
 #include <QFileInfo>
+#include <QLabel>
 #include <QMessageBox>
 #include <QSettings>
 #include <QStatusBar>
@@ -18,6 +19,7 @@
 
 #include "lapsurgie/devices/session_report.hpp"
 #include "lapsurgie/devices/teleop_session.hpp"
+#include "lapsurgie/io/atomic_file.hpp"
 #include "lapsurgie/io/text_file.hpp"
 #include "lapsurgie/teleop/config_file.hpp"
 #include "lapsurgie/teleop/shipped_config.hpp"
@@ -26,6 +28,7 @@
 #include "lapsurgie/ui/main_window.hpp"
 #include "lapsurgie/ui/preferences.hpp"
 #include "lapsurgie/ui/settings_dialog.hpp"
+#include "console_application.hpp"
 #include "gui_calibration.hpp"
 #include "gui_video.hpp"
 #include "session_setup.hpp"
@@ -82,18 +85,25 @@ ConfigurationSource load_configuration(const GuiOptions& options) {
   return source;
 }
 
-void write_report(const std::string& file, const devices::SessionReport& report, double gui_cpu_s, double wall_s,
-                  nlohmann::json video, nlohmann::json calibration, nlohmann::json robot_bridge) {
+/// False (with the reason printed) when the report could not be written.
+bool write_report(const std::string& file, const devices::SessionReport& report, double gui_cpu_s, double wall_s,
+                  nlohmann::json video, nlohmann::json calibration, nlohmann::json robot_bridge,
+                  nlohmann::json video_supervision) {
   nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
   document["robot_bridge"] = std::move(robot_bridge);
+  document["video_supervision"] = std::move(video_supervision);
   if (!video.is_null()) document["video"] = std::move(video);
   if (!calibration.is_null()) document["calibration"] = std::move(calibration);
   document["gui"] = {{"thread_cpu_s", gui_cpu_s},
                      {"wall_s", wall_s},
                      {"thread_cpu_share_of_core", wall_s > 0.0 ? gui_cpu_s / wall_s : 0.0}};
-  std::ofstream out(file);
-  out << document.dump(2) << "\n";
-  if (!out) std::cerr << "lapsurgie-console: cannot write the report to " << file << "\n";
+  // replace: peer text is sanitised at the devices edge; this is the last line of defence.
+  const std::string text = document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  if (const auto written = io::write_file_atomically(file, text); !written) {
+    std::cerr << "lapsurgie-console: report not written: " << written.error().message << "\n";
+    return false;
+  }
+  return true;
 }
 
 /// File → Settings…: edit, validate with the loader's rules, save to the
@@ -145,12 +155,16 @@ int run_gui(const GuiOptions& options) {
     return 2;
   }
   ui::ConsolePanels* panels = nullptr;
+  std::optional<VideoSupervision> video_supervision;  // with a session
   if (source.config) {
     devices::SessionOptions session_options = session_options_for(*source.config, options.session);
     // The demo plays the operator too: an arm the supervisor disengaged (a
-    // stale master on a busy machine) is asked to engage again once ready,
-    // as the headless console does. Faults still wait for Acknowledge.
-    session_options.auto_engage = options.session.demo;
+    // stale master on a busy machine) is asked to engage again once it
+    // could, as the headless demo does. Faults still wait for Acknowledge.
+    // Otherwise the person at the console asks (buttons, dVRK's teleop enable).
+    session_options.engage_policy =
+        options.session.demo ? devices::EngagePolicy::whenever_ready : devices::EngagePolicy::on_request;
+    video_supervision = supervise_video(*video_plan, session_options);
     auto prepared = GuiCalibration::prepare(options.session, *source.config);
     if (!prepared) {
       std::cerr << "lapsurgie-console: " << prepared.error().message << "\n";
@@ -158,8 +172,7 @@ int run_gui(const GuiOptions& options) {
     }
     calibration = std::move(prepared).value();
     calibration->apply_to(session_options);
-    const std::string master_spec = options.session.master.value_or(options.session.demo ? "demo" : "dvrk");
-    auto master = make_master(master_spec, session_options.config, session_options.dds, true);
+    auto master = make_master(master_spec(options.session), session_options.config, session_options.dds, true);
     if (!master) {
       std::cerr << "lapsurgie-console: " << master.error().message << "\n";
       return 1;
@@ -187,6 +200,30 @@ int run_gui(const GuiOptions& options) {
     }
     if (const auto warning = realtime_warning(*session)) std::cerr << "lapsurgie-console: " << *warning << "\n";
     panels = new ui::ConsolePanels(*session, preferences, chosen.hands, &window);
+    QObject::connect(panels, &ui::ConsolePanels::internalError, &window, [&window](const QString& text) {
+      window.show_notice(QObject::tr("Internal error, both arms hold (acknowledge faults to resume): %1").arg(text),
+                         true);
+    });
+    if (ConsoleApplication* application = console_application()) {
+      // The last boundary (notify): whatever escaped a handler.
+      application->set_on_exception([&window, target = session.get()](const std::string& what) {
+        target->report_internal_error(what);
+        window.show_notice(QObject::tr("Internal error, both arms hold (acknowledge faults to resume): %1")
+                               .arg(QString::fromStdString(what)),
+                           true);
+      });
+    }
+    if (const std::string warning = video_supervision_warning(*video_supervision); !warning.empty()) {
+      std::cerr << "lapsurgie-console: " << warning << "\n";
+      auto* banner = new QLabel(QObject::tr("VIDEO SUPERVISION OFF: %1 — the instruments do not hold when the "
+                                            "picture stops.")
+                                    .arg(QString::fromStdString(video_supervision->why)),
+                                &window);
+      banner->setObjectName(QStringLiteral("videoSupervisionOffBanner"));
+      banner->setStyleSheet(QStringLiteral("QLabel { background: #b00020; color: white; font-weight: bold; "
+                                           "padding: 4px; }"));
+      window.statusBar()->addPermanentWidget(banner);
+    }
     window.attach_console(*panels);
     panels->start();
     const devices::LinkStatus status = session->link_status();
@@ -257,9 +294,11 @@ int run_gui(const GuiOptions& options) {
   const double cpu_start = thread_cpu_seconds();
   const auto wall_start = std::chrono::steady_clock::now();
   const int exit_code = QApplication::exec();
+  if (ConsoleApplication* application = console_application()) application->set_on_exception({});
   const double gui_cpu_s = thread_cpu_seconds() - cpu_start;
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
+  bool report_written = true;
   if (session) {
     session->stop();
     const devices::SessionReport report = session->report();
@@ -268,12 +307,13 @@ int run_gui(const GuiOptions& options) {
               << " commands published, " << report.events.size() << " events; GUI thread "
               << 100.0 * gui_cpu_s / std::max(wall_s, 1e-9) << " % of a core over " << wall_s << " s\n";
     if (options.session.report_file) {
-      write_report(*options.session.report_file, report, gui_cpu_s, wall_s, video.report(),
-                   calibration ? calibration->report() : nlohmann::json(), robot_bridge_json(session->bridge_state()));
+      report_written = write_report(*options.session.report_file, report, gui_cpu_s, wall_s, video.report(),
+                   calibration ? calibration->report() : nlohmann::json(), robot_bridge_json(session->bridge_state()),
+                   video_supervision ? video_supervision_json(*video_supervision) : nlohmann::json());
     }
   }
   simulator.stop();
-  return exit_code;
+  return exit_code == 0 && !report_written ? 1 : exit_code;
 }
 
 }  // namespace lapsurgie::app

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "lapsurgie/devices/teleop_session.hpp"
+#include "lapsurgie/io/atomic_file.hpp"
 #include "lapsurgie/teleop/config_file.hpp"
 #include "calibration_setup.hpp"
 #include "demo_calibration.hpp"
@@ -53,7 +54,8 @@ int run_headless(const HeadlessOptions& options) {
     return 1;
   }
   devices::SessionOptions session_options = session_options_for(config.value(), arguments);
-  session_options.auto_engage = options.auto_engage;
+  const std::string master_name = master_spec(arguments);
+  session_options.engage_policy = engage_policy_for(master_name, options.auto_engage);
   session_options.align_to_master = options.align_to_master;
 
   DemoCalibrationDirectory demo_directory;
@@ -69,8 +71,7 @@ int run_headless(const HeadlessOptions& options) {
   apply_to_options(calibration, session_options);
   print_calibration(directory.value(), calibration);
 
-  auto master = make_master(arguments.master.value_or(arguments.demo ? "demo" : "dvrk"), session_options.config,
-                            session_options.dds, false);
+  auto master = make_master(master_name, session_options.config, session_options.dds, false);
   if (!master) {
     std::cerr << "lapsurgie-console: " << master.error().message << "\n";
     return 1;
@@ -80,6 +81,7 @@ int run_headless(const HeadlessOptions& options) {
     std::cerr << "lapsurgie-console: " << video_plan.error().message << "\n";
     return 1;
   }
+  const VideoSupervision video_supervision = supervise_video(*video_plan, session_options);
   DemoPatientSide simulator;  // before the session: it outlives it
   std::unique_ptr<DemoRcmCalibration> demo_rcm;
   if (arguments.demo) {
@@ -105,9 +107,17 @@ int run_headless(const HeadlessOptions& options) {
     std::cerr << "lapsurgie-console: demo: calibrating the RCMs from the simulator's calibration camera (UDP "
               << calibration_camera->port << ")\n";
   }
+  auto created = devices::TeleopSession::create(std::move(session_options), std::move(std::move(master).value().input));
+  if (!created) {
+    std::cerr << "lapsurgie-console: " << created.error().message << "\n";
+    return 1;
+  }
+  devices::TeleopSession& session = *created.value();
+  // After the session, so that it goes first: each decoded frame is its
+  // video heartbeat (headless, decoded is presented: there is no screen).
   std::unique_ptr<VideoMonitor> video;
   if (video_plan->enabled) {
-    auto started = VideoMonitor::start(*video_plan, !options.quiet);
+    auto started = VideoMonitor::start(*video_plan, !options.quiet, [&session] { session.frame_presented(); });
     if (!started) {
       std::cerr << "lapsurgie-console: video (" << video_plan->describe() << "): " << started.error().message << "\n";
       return 1;
@@ -115,12 +125,10 @@ int run_headless(const HeadlessOptions& options) {
     video = std::move(started).value();
     std::cerr << "lapsurgie-console: video: " << video_plan->describe() << "\n";
   }
-  auto created = devices::TeleopSession::create(std::move(session_options), std::move(std::move(master).value().input));
-  if (!created) {
-    std::cerr << "lapsurgie-console: " << created.error().message << "\n";
-    return 1;
+  if (const std::string warning = video_supervision_warning(video_supervision); !warning.empty()) {
+    std::cerr << "lapsurgie-console: " << warning << "\n";
   }
-  devices::TeleopSession& session = *created.value();
+  std::cerr << "lapsurgie-console: " << describe_operator_inputs(session.options()) << "\n";
   install_signal_handlers();
   if (auto started = session.start(); !started) {
     std::cerr << "lapsurgie-console: " << started.error().message << "\n";
@@ -179,12 +187,13 @@ int run_headless(const HeadlessOptions& options) {
   if (arguments.report_file) {
     nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
     if (video) document["video"] = video->report();
+    document["video_supervision"] = video_supervision_json(video_supervision);
     document["calibration"] = calibration_report(watcher, demo_rcm_outcome);
     document["robot_bridge"] = robot_bridge_json(session.bridge_state());
-    std::ofstream out(*arguments.report_file);
-    out << document.dump(2) << "\n";
-    if (!out) {
-      std::cerr << "lapsurgie-console: cannot write the report to " << *arguments.report_file << "\n";
+    // replace: peer text is sanitised at the devices edge; this is the last line of defence.
+    const std::string text = document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+    if (const auto written = io::write_file_atomically(*arguments.report_file, text); !written) {
+      std::cerr << "lapsurgie-console: report not written: " << written.error().message << "\n";
       return 1;
     }
   }

@@ -13,7 +13,9 @@ namespace lapsurgie::app {
 struct HeadlessOptions {
   SessionArguments session;  ///< master "dvrk", "script:FILE" or "demo"; config default: the shipped one
   std::optional<double> run_for_s;  ///< default: until SIGINT/SIGTERM
-  bool auto_engage = true;
+  /// --auto-engage (true) / --no-auto-engage (false); default: the master's
+  /// (a script plays the operator; a dVRK console waits for its request).
+  std::optional<bool> auto_engage;
   bool align_to_master = true;
   bool quiet = false;
 };

@@ -13,9 +13,11 @@
 #include <sstream>
 #include <variant>
 
+#include "console_application.hpp"
 #include "gui_console.hpp"
 #include "headless.hpp"
 #include "lapsurgie/build_info.hpp"
+#include "lapsurgie/io/atomic_file.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
 #include "lapsurgie/ui/about_dialog.hpp"
 #include "lapsurgie/ui/instrument_panel_controller.hpp"
@@ -60,11 +62,20 @@ const QCommandLineOption kRunForOption(QStringLiteral("run-for"),
                                        QStringLiteral("Headless: stop after SECONDS (default: on SIGINT/SIGTERM)."),
                                        QStringLiteral("SECONDS"));
 const QCommandLineOption kReportOption(QStringLiteral("report"),
-                                       QStringLiteral("Write the session report (JSON) to FILE at exit (with a window: plus the GUI thread's CPU share)."),
+                                       QStringLiteral("Write the session report (JSON) to FILE at exit (with a window: plus the GUI thread's CPU "
+                                                      "share), atomically: whole or not at all. A link, a device or a file in "
+                                                      "/dev is refused at start; a failed write exits 1."),
                                        QStringLiteral("FILE"));
 const QCommandLineOption kNoAutoEngageOption(
     QStringLiteral("no-auto-engage"),
-    QStringLiteral("Headless: never request engage (by default each arm is asked to engage when ready)."));
+    QStringLiteral("Headless, with a scripted or demo master: never request engage (by default the script plays the "
+                   "operator and each arm is asked to engage whenever it can)."));
+const QCommandLineOption kAutoEngageOption(
+    QStringLiteral("auto-engage"),
+    QStringLiteral("Headless, with --master dvrk: request engage once per arm, the first time it could engage. "
+                   "HAZARD: engages as soon as the arms are ready, without a person at the pedals asking for it "
+                   "(only the operator-present pedal is checked). Without it a dVRK console engages only on "
+                   "/console/teleop/enable."));
 const QCommandLineOption kFreeRunningOption(
     QStringLiteral("free-running-loop"),
     QStringLiteral("Headless: do not align the loop's phase to the master stream (for comparisons)."));
@@ -117,8 +128,8 @@ void add_options(QCommandLineParser& parser) {
   parser.addOption(kQuitAfterOption);
   for (const QCommandLineOption* option :
        {&kHeadlessOption, &kDemoOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
-        &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kFreeRunningOption, &kQuietOption, &kVideoOption,
-        &kHmdOption, &kCalibrationDirOption, &kCalibrateOption, &kRobotOption}) {
+        &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kAutoEngageOption, &kFreeRunningOption, &kQuietOption,
+        &kVideoOption, &kHmdOption, &kCalibrationDirOption, &kCalibrateOption, &kRobotOption}) {
     parser.addOption(*option);
   }
 }
@@ -150,6 +161,13 @@ bool session_arguments(const QCommandLineParser& parser, SessionArguments& out) 
   out.report_file = file_option(parser, kReportOption);
   out.calibration_dir = file_option(parser, kCalibrationDirOption);
   bool bad = false;
+  // Refused now, not after the session: a report that cannot be written would be lost at the end.
+  if (out.report_file) {
+    if (const auto target = lapsurgie::io::check_atomic_target(*out.report_file); !target) {
+      std::cerr << "lapsurgie-console: --report: " << target.error().message << "\n";
+      bad = true;
+    }
+  }
   if (const auto domain = number_option(parser, kDomainOption, 0, 232, bad)) {
     if (*domain != std::floor(*domain)) {
       std::cerr << "lapsurgie-console: --domain: must be an integer in [0, 232]\n";
@@ -178,7 +196,12 @@ int run_headless(const QCommandLineParser& parser) {
   bool bad = !session_arguments(parser, options.session);
   options.run_for_s = number_option(parser, kRunForOption, 0, 1e7, bad);
   if (bad) return kUsageError;
-  options.auto_engage = !parser.isSet(kNoAutoEngageOption);
+  if (parser.isSet(kAutoEngageOption) && parser.isSet(kNoAutoEngageOption)) {
+    std::cerr << "lapsurgie-console: --auto-engage and --no-auto-engage: give one of them\n";
+    return kUsageError;
+  }
+  if (parser.isSet(kAutoEngageOption)) options.auto_engage = true;
+  if (parser.isSet(kNoAutoEngageOption)) options.auto_engage = false;
   options.quiet = parser.isSet(kQuietOption);
   options.align_to_master = !parser.isSet(kFreeRunningOption);
   return lapsurgie::app::run_headless(options);
@@ -282,7 +305,7 @@ int main(int argc, char** argv) {
     }
   }
 
-  QApplication app(argc, argv);
+  lapsurgie::app::ConsoleApplication app(argc, argv);
   if (!launch) {
     if (!parser.parse(QCoreApplication::arguments())) return usage_error(parser);
     if (parser.isSet(QStringLiteral("help-all"))) parser.process(app);  // prints, exits 0

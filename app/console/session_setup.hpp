@@ -3,6 +3,7 @@
 // domain and the master input from its spec.
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "lapsurgie/devices/master_input.hpp"
 #include "lapsurgie/devices/scripted_master.hpp"
 #include "lapsurgie/teleop/config.hpp"
+#include "video_setup.hpp"
 
 namespace lapsurgie::app {
 
@@ -22,9 +24,37 @@ namespace lapsurgie::app {
 inline constexpr int kDemoDomainCount = 66;
 int demo_domain();
 
+/// The master the arguments name: --master, else "demo" with --demo, else "dvrk".
+std::string master_spec(const SessionArguments& arguments);
+
 /// The session the arguments ask for on `config`: the overrides, the demo's
-/// private domain on this machine only, the DDS settings.
+/// private domain on this machine only, the DDS settings, whether the
+/// keyboard pedals count (with a dVRK master only if `pedals` allows).
 devices::SessionOptions session_options_for(const teleop::TeleopConfig& config, const SessionArguments& arguments);
+
+/// Who requests engage besides the operator (teleop_session.hpp). With a
+/// dVRK master: only --auto-engage (`auto_engage` true) asks, once per arm;
+/// a scripted or demo master plays the operator unless told not to
+/// (`auto_engage` false: --no-auto-engage).
+devices::EngagePolicy engage_policy_for(const std::string& master, std::optional<bool> auto_engage);
+
+/// For people: who asks to engage and whether the keyboard pedals count.
+std::string describe_operator_inputs(const devices::SessionOptions& options);
+
+/// Whether the loop holds the instruments when the picture stops
+/// (video_lost), and if not why; said on stderr, in the window and the report.
+struct VideoSupervision {
+  bool enabled = false;
+  double hold_after = 0.0;  ///< s, when enabled
+  std::string why;          ///< when not enabled
+};
+/// Applies the video plan to the session's configuration (no video shown:
+/// config.video.enabled false, so the loop does not wait for frames).
+VideoSupervision supervise_video(const VideoPlan& plan, devices::SessionOptions& options);
+/// "video_supervision": {"enabled": true, "hold_after_ms": 250} or {"enabled": false, "why": "…"}.
+nlohmann::json video_supervision_json(const VideoSupervision& supervision);
+/// For people: "video supervision off: <why>; …" (empty when on).
+std::string video_supervision_warning(const VideoSupervision& supervision);
 
 /// A master input and, for the interactive one, the hands its pad moves.
 struct MasterChoice {

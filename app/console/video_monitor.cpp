@@ -22,10 +22,12 @@ constexpr std::size_t kEventsKept = 1000;
 
 }  // namespace
 
-Expected<std::unique_ptr<VideoMonitor>> VideoMonitor::start(const VideoPlan& plan, bool print_events) {
+Expected<std::unique_ptr<VideoMonitor>> VideoMonitor::start(const VideoPlan& plan, bool print_events,
+                                                            std::function<void()> on_decoded) {
   auto source = devices::video::make_stereo_source(plan.source);
   if (!source) return source.error();
-  std::unique_ptr<VideoMonitor> monitor(new VideoMonitor(plan, std::move(source).value(), print_events));
+  std::unique_ptr<VideoMonitor> monitor(
+      new VideoMonitor(plan, std::move(source).value(), print_events, std::move(on_decoded)));
   VideoMonitor* self = monitor.get();
   auto started = monitor->source_->start({[self](const devices::video::StereoFrame& frame) { self->on_frame(frame); },
                                           [self](const devices::video::SourceEvent& event) { self->on_event(event); }});
@@ -34,10 +36,11 @@ Expected<std::unique_ptr<VideoMonitor>> VideoMonitor::start(const VideoPlan& pla
 }
 
 VideoMonitor::VideoMonitor(const VideoPlan& plan, std::unique_ptr<devices::video::StereoSource> source,
-                           bool print_events)
+                           bool print_events, std::function<void()> on_decoded)
     : plan_(plan),
       source_(std::move(source)),
       print_events_(print_events),
+      on_decoded_(std::move(on_decoded)),
       start_steady_ns_(steady_ns()),
       stats_(std::max(3.0 / plan.source.fps, 0.1)) {}
 
@@ -48,9 +51,12 @@ void VideoMonitor::stop() {
 }
 
 void VideoMonitor::on_frame(const devices::video::StereoFrame& frame) {
-  const std::lock_guard lock(mutex_);
-  stats_.on_received(frame.stamp, frame.delivered_steady_ns);
-  stats_.on_presented(frame.stamp, frame.first_packet_steady_ns, steady_ns(), realtime_ns());
+  {
+    const std::lock_guard lock(mutex_);
+    stats_.on_received(frame.stamp, frame.delivered_steady_ns);
+    stats_.on_presented(frame.stamp, frame.first_packet_steady_ns, steady_ns(), realtime_ns());
+  }
+  if (on_decoded_) on_decoded_();
 }
 
 void VideoMonitor::on_event(const devices::video::SourceEvent& event) {

@@ -3,6 +3,7 @@
 // as it is decoded (there is no screen), so the report shows the stream's
 // rate, drops and latency up to the console's hands. Plain C++ (no Qt).
 
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -17,8 +18,11 @@ namespace lapsurgie::app {
 
 class VideoMonitor {
  public:
-  /// Builds and starts the plan's source; `print_events` writes its events to stderr.
-  static Expected<std::unique_ptr<VideoMonitor>> start(const VideoPlan& plan, bool print_events);
+  /// Builds and starts the plan's source; `print_events` writes its events
+  /// to stderr; `on_decoded` (the source's thread, must not block) hears
+  /// each frame: the session's video heartbeat. It must outlive the monitor.
+  static Expected<std::unique_ptr<VideoMonitor>> start(const VideoPlan& plan, bool print_events,
+                                                       std::function<void()> on_decoded = {});
   ~VideoMonitor();
   VideoMonitor(const VideoMonitor&) = delete;
   VideoMonitor& operator=(const VideoMonitor&) = delete;
@@ -27,13 +31,15 @@ class VideoMonitor {
   [[nodiscard]] nlohmann::json report() const;
 
  private:
-  VideoMonitor(const VideoPlan& plan, std::unique_ptr<devices::video::StereoSource> source, bool print_events);
+  VideoMonitor(const VideoPlan& plan, std::unique_ptr<devices::video::StereoSource> source, bool print_events,
+               std::function<void()> on_decoded);
   void on_frame(const devices::video::StereoFrame& frame);
   void on_event(const devices::video::SourceEvent& event);
 
   VideoPlan plan_;
   std::unique_ptr<devices::video::StereoSource> source_;
   bool print_events_;
+  std::function<void()> on_decoded_;
   std::int64_t start_steady_ns_;
   mutable std::mutex mutex_;
   video::VideoStats stats_;

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "lapsurgie/io/atomic_file.hpp"
+
 namespace lapsurgie::app {
 namespace {
 
@@ -28,6 +30,8 @@ constexpr std::string_view kUsage =
     "  --run-for SECONDS      release and stop after this long (default: until SIGINT/SIGTERM)\n"
     "  --report FILE          write a JSON report at exit: cycles, commands, IK statuses and solve\n"
     "                         times, holds with causes, rt/lowstate age and CRC failures, latency\n"
+    "                         (written atomically; a link, a device or a file in /dev is\n"
+    "                         refused at start; a failed write exits 1)\n"
     "  --loopback-only        DDS on this machine only (UDP 127.0.0.1, shared memory)\n"
     "  --quiet                no event lines on stderr (errors are still printed)\n"
     "  --version              print versions and exit\n"
@@ -80,6 +84,12 @@ Expected<BridgeCommand> parse_bridge_arguments(int argc, const char* const* argv
       if (!text) return text.error();
       if (**text == '\0') return Error{std::string(arg) + ": needs a file name"};
       (arg == "--config" ? o.config_file : arg == "--urdf" ? o.urdf : o.report_file) = std::filesystem::path(*text);
+      if (arg == "--report") {
+        // Refused now, not after the run: the report would be lost at the end.
+        if (auto target = io::check_atomic_target(*o.report_file); !target) {
+          return Error{"--report: " + target.error().message};
+        }
+      }
     } else if (arg == "--console-domain" || arg == "--robot-domain") {
       auto text = value();
       if (!text) return text.error();

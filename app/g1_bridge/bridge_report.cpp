@@ -1,6 +1,6 @@
 #include "bridge_report.hpp"
 
-#include <fstream>
+#include "lapsurgie/io/atomic_file.hpp"
 
 namespace lapsurgie::app {
 namespace {
@@ -124,9 +124,9 @@ ordered_json make_bridge_report(const BridgeRun& run) {
 }
 
 Expected<bool> write_bridge_report(const ordered_json& report, const std::filesystem::path& file) {
-  std::ofstream out(file);
-  out << report.dump(2) << "\n";
-  if (!out) return Error{"cannot write the report to " + file.string()};
+  // replace: the last line of defence should a peer's text reach the report unsanitised.
+  const std::string text = report.dump(2, ' ', false, ordered_json::error_handler_t::replace) + "\n";
+  if (auto written = io::write_file_atomically(file, text); !written) return written.error();
   return true;
 }
 

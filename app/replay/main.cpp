@@ -16,7 +16,12 @@ constexpr std::string_view kUsage =
     "          \"operator_present\"?, \"camera\"?, \"robot_link\"?, \"engage\"?, \"acknowledge\"?}\n"
     "  output {\"t\", \"arm\", \"state\", \"published\", \"tip\"?, \"ee\"?, \"jaw\"?, \"theta1\"?,\n"
     "          \"theta2\"?, \"ik_status\"?, \"events\":[..], \"event_messages\":[..]}\n"
+    "  t      s from the start of the recording: finite, in [0, 1e6], not earlier than the\n"
+    "         previous line and at most 60 s after it (a longer pause is a new recording)\n"
+    "  a line that breaks a rule runs no cycle and answers {\"status\":\"invalid\", \"line\", \"error\"}\n"
     "  --config FILE  console configuration (default: the shipped one, matching lapsurgie-sim)\n";
+static_assert(lapsurgie::tools::kMaxReplayTime == 1e6 && lapsurgie::tools::kMaxReplayGap == 60.0,
+              "the usage text states these bounds");
 
 }  // namespace
 

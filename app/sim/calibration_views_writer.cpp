@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -10,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "lapsurgie/io/atomic_file.hpp"
 #include "lapsurgie/io/pose_json.hpp"
 #include "lapsurgie/sim/calibration_targets.hpp"
 #include "lapsurgie/sim/calibration_views.hpp"
@@ -28,12 +28,8 @@ constexpr std::uint32_t kRcmSeed = 7001;
 constexpr std::uint32_t kRegistrationSeed = 7101;
 constexpr std::uint32_t kIntrinsicsSeed = 7201;
 
-Expected<bool> write_text(const fs::path& file, const std::string& text) {
-  std::ofstream stream(file);
-  if (!stream) return Error{file.string() + ": cannot be opened for writing"};
-  stream << text;
-  stream.close();
-  if (!stream) return Error{file.string() + ": could not be written"};
+Expected<bool> write_text(const fs::path& file, std::string_view text) {
+  if (auto written = io::write_file_atomically(file, text); !written) return written.error();
   return true;
 }
 
@@ -60,8 +56,10 @@ class ViewWriter {
     rng.fill(noise, cv::RNG::NORMAL, 0.0, kCalibrationViewNoiseSigma);
     noisy += noise;
     noisy.convertTo(noisy, CV_8U);  // rounds and saturates
-    if (!cv::imwrite(file.string(), noisy)) return Error{file.string() + ": could not be written"};
-    return true;
+    // Encoded here and written like the JSON files: whole or not at all.
+    std::vector<unsigned char> png;
+    if (!cv::imencode(".png", noisy, png)) return Error{file.string() + ": could not be encoded as PNG"};
+    return write_text(file, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
   }
   [[nodiscard]] double last_render_ms() const { return render_ms_; }
 

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "lapsurgie/io/atomic_file.hpp"
+
 namespace lapsurgie::app {
 namespace {
 
@@ -47,7 +49,9 @@ constexpr std::string_view kUsage =
     "                           frames rendered/pushed/dropped by the sender, render time\n"
     "                           p50/p99 (\"video\"; null without video), the same for the\n"
     "                           calibration camera (\"calibration_camera_video\")\n"
-    "  --quiet                  no event lines on stderr (errors are still printed)\n"
+    "                           Written atomically (whole or not at all); a FILE that is a\n"
+    "                           link, a device or in /dev is refused at start; a failed write\n"
+    "                           exits 1\n"    "  --quiet                  no event lines on stderr (errors are still printed)\n"
     "  --video-port N           stream the rendered stereo endoscope (both eyes side by side,\n"
     "                           each frame's render time stamped in its top rows) as RTP/H.264\n"
     "                           over UDP to this port, 0-65535 (default 0: no video)\n"
@@ -149,6 +153,8 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
     } else if (arg == "--profile") {
       o.profile_file = value;
     } else if (arg == "--report") {
+      // Refused now, not after the run: the report would be lost at the end.
+      if (auto target = io::check_atomic_target(value); !target) return Error{"--report: " + target.error().message};
       o.report_file = value;
     } else if (arg == "--domain") {
       parsed = number(arg, value, 0.0, 232.0, false, false);

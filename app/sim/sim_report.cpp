@@ -1,7 +1,6 @@
 #include "sim_report.hpp"
 
-#include <fstream>
-
+#include "lapsurgie/io/atomic_file.hpp"
 #include "lapsurgie/io/pose_json.hpp"
 
 namespace lapsurgie::app {
@@ -135,11 +134,9 @@ ordered_json make_sim_report(const sim::PatientSimulator& simulator, const RunSu
 }
 
 Expected<bool> write_sim_report(const ordered_json& report, const std::filesystem::path& file) {
-  std::ofstream stream(file);
-  if (!stream) return Error{file.string() + ": cannot be opened for writing"};
-  stream << report.dump(2) << '\n';
-  stream.close();
-  if (!stream) return Error{file.string() + ": could not be written"};
+  // replace: the last line of defence should a peer's text reach the report unsanitised.
+  const std::string text = report.dump(2, ' ', false, ordered_json::error_handler_t::replace) + '\n';
+  if (auto written = io::write_file_atomically(file, text); !written) return written.error();
   return true;
 }
 

@@ -5,6 +5,7 @@
 set(LAPSURGIE_IDL_FILES
   builtin_interfaces/msg/Time
   std_msgs/msg/Header
+  std_msgs/msg/Bool
   geometry_msgs/msg/Point
   geometry_msgs/msg/Quaternion
   geometry_msgs/msg/Pose

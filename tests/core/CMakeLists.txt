@@ -14,6 +14,8 @@ add_executable(lapsurgie_core_tests
   teleop_grasper_speed_test.cpp
   teleop_supervisor_test.cpp
   teleop_supervisor_property_test.cpp
+  teleop_safety_test.cpp
+  teleop_loop_safety_test.cpp
   teleop_loop_test.cpp
   teleop_replay_test.cpp
   teleop_cycle_test.cpp
@@ -32,10 +34,13 @@ include(calibration.cmake)
 include(calibration_files.cmake)
 include(robot.cmake)
 include(robot_bridge.cmake)
+include(kinematics.cmake)
+include(safe_io.cmake)
 target_link_libraries(lapsurgie_core_tests PRIVATE lapsurgie::core GTest::gtest_main)
 target_compile_definitions(lapsurgie_core_tests PRIVATE
   LAPSURGIE_SHIPPED_PROFILE_FILE="${LAPSURGIE_DEFAULT_PROFILE}"
-  LAPSURGIE_REPLAY_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/../fixtures/replay")
+  LAPSURGIE_REPLAY_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/../fixtures/replay"
+  LAPSURGIE_TELEOP_DOC="${PROJECT_SOURCE_DIR}/docs/teleop.md")
 lapsurgie_strict_warnings(lapsurgie_core_tests)
 # GoogleTest's EXPECT_* macros expand to if/else: "if (c) EXPECT_..." is idiomatic.
 target_compile_options(lapsurgie_core_tests PRIVATE -Wno-dangling-else)

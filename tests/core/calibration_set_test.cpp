@@ -92,6 +92,52 @@ TEST_F(CalibrationSetTest, OldOrFutureFilesAreNotValid) {
   EXPECT_FALSE(load_calibration_set(directory_, kSampleTime, 0.0).rcm_status.valid);
 }
 
+// Age alone must not take the port from a procedure under way: the file's
+// port comes with expired=true (the supervisor keeps an engaged arm and
+// refuses the next engage); any other problem is not an expiry.
+TEST_F(CalibrationSetTest, AFileTooOldButOtherwiseGoodIsExpiredWithItsPort) {
+  write(rcm_file(directory_), rcm_to_json(sample_rcm()));
+  write(registration_file(directory_), registration_to_json(sample_registration()));
+  const CalibrationSet old = load_calibration_set(directory_, kSampleTime + 25 * kHour, kDay);
+  EXPECT_FALSE(old.rcm_status.valid);
+  EXPECT_TRUE(old.rcm_status.expired);
+  EXPECT_FALSE(old.rcm);  // not valid: never used as such
+  ASSERT_TRUE(old.expired_rcm);
+  EXPECT_TRUE(old.registration_status.expired);
+  EXPECT_TRUE(old.expired_registration);
+  for (teleop::Arm arm : teleop::kArms) {
+    const auto expired = expired_rcm_calibration(old, arm);
+    ASSERT_TRUE(expired) << teleop::to_string(arm);
+    EXPECT_FALSE(expired->valid);
+    EXPECT_TRUE(expired->expired);
+    // The port the file holds (as a fresh load of it reads it).
+    const CalibrationSet same_file = load_calibration_set(directory_, kSampleTime, kDay);
+    ASSERT_TRUE(same_file.rcm);
+    EXPECT_EQ(expired->base_p_rcm, same_file.rcm->base_p_rcm[teleop::index_of(arm)]);
+    EXPECT_LT((expired->base_p_rcm - sample_rcm().base_p_rcm[teleop::index_of(arm)]).norm(), 1e-6);
+    EXPECT_NE(expired->reason.find("older than the 24.0 h allowed"), std::string::npos) << expired->reason;
+  }
+
+  const CalibrationSet fresh = load_calibration_set(directory_, kSampleTime + kHour, kDay);
+  EXPECT_TRUE(fresh.rcm_status.valid);
+  EXPECT_FALSE(fresh.rcm_status.expired);
+  EXPECT_FALSE(expired_rcm_calibration(fresh, teleop::Arm::left));
+
+  // From the future (a clock that disagrees) is not an expiry.
+  const CalibrationSet future = load_calibration_set(directory_, kSampleTime - 1, kDay);
+  EXPECT_FALSE(future.rcm_status.expired);
+  EXPECT_FALSE(expired_rcm_calibration(future, teleop::Arm::left));
+
+  // Old and over its rules: refused for its rules too, not merely expired.
+  RcmResult spread = sample_rcm();
+  spread.port_spread[0] = 0.0012;
+  write(rcm_file(directory_), rcm_to_json(spread));
+  const CalibrationSet bad = load_calibration_set(directory_, kSampleTime + 25 * kHour, kDay);
+  EXPECT_FALSE(bad.rcm_status.valid);
+  EXPECT_FALSE(bad.rcm_status.expired);
+  EXPECT_FALSE(expired_rcm_calibration(bad, teleop::Arm::right));
+}
+
 TEST_F(CalibrationSetTest, ResidualsOverTheRulesAreNotValid) {
   RcmResult rcm = sample_rcm();
   rcm.port_spread[1] = 0.0012;

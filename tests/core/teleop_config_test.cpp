@@ -398,4 +398,45 @@ TEST(TeleopConfig, TheDdsSectionIsOptionalAndEachNameIsChecked) {
 }
 
 }  // namespace
+// The safety keys: optional, SI inside, each refused with its key and rule.
+TEST(TeleopConfig, SafetyKeysPedalsAndVideoHoldAreReadAndChecked) {
+  json document = reference_document();
+  document["pedals"] = "both";
+  document["limits"]["tracking_error_mm"] = 12.0;
+  document["limits"]["engage_request_timeout_s"] = 1.5;
+  document["limits"]["wrist_step_speed_m_s"] = 0.8;
+  document["video"]["hold_after_ms"] = 300;
+  document["video"]["hold_when_lost"] = false;
+  const auto parsed = parse_config(document.dump(), "ok.json", resources_dir());
+  ASSERT_TRUE(parsed) << parsed.error().message;
+  EXPECT_EQ(parsed->pedals, PedalSource::both);
+  EXPECT_DOUBLE_EQ(parsed->limits.tracking_error_position, 0.012);
+  EXPECT_DOUBLE_EQ(parsed->limits.engage_request_timeout, 1.5);
+  EXPECT_DOUBLE_EQ(parsed->limits.wrist_step_speed, 0.8);
+  EXPECT_DOUBLE_EQ(parsed->video.hold_after, 0.3);
+  EXPECT_FALSE(parsed->video.hold_when_lost);
+  const TeleopConfig& shipped = default_config();
+  EXPECT_EQ(shipped.pedals, PedalSource::dvrk);
+  EXPECT_TRUE(shipped.video.hold_when_lost);
+  EXPECT_DOUBLE_EQ(shipped.video.hold_after, 0.25);
+
+  json bad = reference_document();
+  bad["pedals"] = "mouse";
+  EXPECT_TRUE(has(refusal(bad), "'pedals': must be \"dvrk\", \"keyboard\" or \"both\""));
+  bad = reference_document();
+  bad["video"]["hold_after_ms"] = 10;
+  EXPECT_TRUE(has(refusal(bad), "video.hold_after_ms")) << refusal(bad);
+  bad = reference_document();
+  bad["limits"]["tracking_error_mm"] = -1;
+  EXPECT_TRUE(has(refusal(bad), "limits.tracking_error_mm")) << refusal(bad);
+}
+
+TEST(TeleopConfig, APortTwentyMetresAwayIsRefusedWithItsKeyAndRule) {
+  json document = reference_document();
+  document["arms"]["left"]["rcm"] = {20.0, 0.0, 0.0};
+  const std::string message = refusal(document);
+  EXPECT_TRUE(has(message, "arms.left.rcm")) << message;
+  EXPECT_TRUE(has(message, "the robot base")) << message;
+}
+
 }  // namespace lapsurgie::teleop

@@ -166,5 +166,41 @@ TEST(TeleopReplay, BadLinesAreReportedAndTheReplayGoesOn) {
   EXPECT_GE(out.size() - 5, 2u * 5u) << "cycles ran between t = 0 and 0.01 s at 500 Hz";
 }
 
+// Absurd times answer "invalid" at once: no cycles are stepped for them, and
+// the replay goes on from the last good line.
+TEST(TeleopReplay, AbsurdTimesAreInvalidAndStepNoCycles) {
+  std::vector<json> out;
+  ReplaySession session(teleop::default_config(), [&](const std::string& l) { out.push_back(json::parse(l)); });
+  const auto errors_of = [&](const std::string& line) {
+    const std::size_t before = out.size();
+    session.feed(line);
+    std::vector<std::string> errors;
+    for (std::size_t k = before; k < out.size(); ++k) {
+      if (out[k].value("status", "") == "invalid") errors.push_back(out[k].at("error").get<std::string>());
+    }
+    return errors;
+  };
+  const auto refused_with = [&](const std::string& line, const std::string& rule) {
+    const std::size_t before = out.size();
+    const auto errors = errors_of(line);
+    EXPECT_EQ(out.size() - before, 1u) << line << ": one invalid line, no cycles";
+    ASSERT_EQ(errors.size(), 1u) << line;
+    EXPECT_NE(errors[0].find("key 't'"), std::string::npos) << errors[0];
+    EXPECT_NE(errors[0].find(rule), std::string::npos) << errors[0];
+  };
+  refused_with(R"({"t":1e20,"operator_present":true})", "outside [0, 1e+06] s");
+  refused_with(R"({"t":-1,"operator_present":true})", "outside");
+  const auto overflow = errors_of(R"({"t":1e400,"operator_present":true})");  // nlohmann: not a number
+  EXPECT_EQ(overflow.size(), 1u);
+  EXPECT_TRUE(errors_of(R"({"t":10,"operator_present":true})").empty());
+  refused_with(R"({"t":9.5,"operator_present":true})", "earlier than the previous line");
+  refused_with(R"({"t":71,"operator_present":true})", "more than the 60 s");
+  refused_with(R"({"t":1e6,"operator_present":true})", "more than the 60 s");
+  const std::size_t cycles_before = session.cycles();
+  EXPECT_TRUE(errors_of(R"({"t":70,"operator_present":true})").empty()) << "60 s is still accepted";
+  EXPECT_EQ(session.cycles() - cycles_before, 30'000u) << "60 s at 500 Hz";
+  EXPECT_TRUE(errors_of(R"({"t":70,"operator_present":false})").empty()) << "the same time again is in order";
+}
+
 }  // namespace
 }  // namespace lapsurgie::tools

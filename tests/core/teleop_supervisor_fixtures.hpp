@@ -58,6 +58,9 @@ inline long count_events(const std::vector<teleop::Event>& events, std::string_v
                        [&](const teleop::Event& e) { return e.name == name; });
 }
 
+inline const Eigen::Isometry3d kGood = pose_at(Eigen::Vector3d(0.0, 0.0, 0.1));
+inline const Eigen::Isometry3d kOther = pose_at(Eigen::Vector3d(0.001, 0.0, 0.1));  // within one step
+
 /// A console with both arms connected, calibrated, the robot ENABLED, the
 /// operator present and both masters streaming at 500 Hz.
 struct Bench {
@@ -67,6 +70,8 @@ struct Bench {
   std::array<Eigen::Vector3d, 2> master{Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(-0.1, 0, 0)};
   std::array<bool, 2> link_up{true, true};
   std::array<bool, 2> streaming{true, true};
+  /// The robot's measured wrist: a perfect robot, where it was last sent.
+  std::array<Eigen::Isometry3d, 2> measured{kGood, kGood};
   std::vector<teleop::Event> events;
 
   Bench() {
@@ -90,7 +95,7 @@ struct Bench {
     t += kDt;
     sup.set_pedals(pedals);
     for (teleop::Arm arm : teleop::kArms) {
-      if (link_up[index_of(arm)]) sup.note_measured_state(arm, t);
+      if (link_up[index_of(arm)]) sup.note_measured_state(arm, t, measured[index_of(arm)]);
       if (streaming[index_of(arm)]) send(arm, sample(arm));
     }
     teleop::CycleEdges edges = sup.update(t);
@@ -100,6 +105,7 @@ struct Bench {
   teleop::PublishDecision decide(teleop::Arm arm, const kinematics::InverseResult& result,
                                  bool clamped = false) {
     teleop::PublishDecision d = sup.decide(arm, result, clamped, t);
+    if (d.publish) measured[index_of(arm)] = d.base_T_ee;
     collect();
     return d;
   }
@@ -109,7 +115,5 @@ struct Bench {
   }
 };
 
-inline const Eigen::Isometry3d kGood = pose_at(Eigen::Vector3d(0.0, 0.0, 0.1));
-inline const Eigen::Isometry3d kOther = pose_at(Eigen::Vector3d(0.01, 0.0, 0.1));
 
 }  // namespace lapsurgie::test

@@ -10,12 +10,16 @@ add_executable(lapsurgie_devices_tests
   robot_link_test.cpp
   robot_link_validation_test.cpp
   dvrk_master_test.cpp
+  dvrk_master_safety_test.cpp
+  fake_dvrk.hpp
+  internal_error_test.cpp
   dds_participant_test.cpp
   scripted_master_test.cpp
   interactive_master_test.cpp
 )
 include(video.cmake)
 include(g1.cmake)
+include(peer_text.cmake)
 # lapsurgie_dds_types and Fast DDS directly: the tests play the other side
 # (dVRK, a robot bridge, ros2 topic echo) with plain generated types.
 target_link_libraries(lapsurgie_devices_tests PRIVATE

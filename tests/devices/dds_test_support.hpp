@@ -108,17 +108,30 @@ class RawPeer final : public fdds::DomainParticipantListener {
   RawPeer(const RawPeer&) = delete;
   RawPeer& operator=(const RawPeer&) = delete;
 
-  /// `deadline` > 0 offers a Deadline (s): needed to match a reader that requests one.
-  template <typename PubSubType>
-  fdds::DataWriter* writer(const std::string& ros_name, double deadline = 0.0) {
+  /// ROS 2's default writer QoS: reliable, volatile, keep last 10.
+  static fdds::DataWriterQos ros_default_writer_qos() {
     fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
-    if (deadline > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(deadline);
     qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
     qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
     qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = 10;
     qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    return qos;
+  }
+  /// `deadline` > 0 offers a Deadline (s): needed to match a reader that requests one.
+  template <typename PubSubType>
+  fdds::DataWriter* writer(const std::string& ros_name, double deadline = 0.0) {
+    fdds::DataWriterQos qos = ros_default_writer_qos();
+    if (deadline > 0.0) qos.deadline().period = eprosima::fastrtps::Duration_t(deadline);
     return publisher_->create_datawriter(topic<PubSubType>(ros_name), qos);
+  }
+  template <typename PubSubType>
+  fdds::DataWriter* writer_with(const std::string& ros_name, const fdds::DataWriterQos& qos) {
+    return publisher_->create_datawriter(topic<PubSubType>(ros_name), qos);
+  }
+  /// Deletes one writer of this peer (its readers see it unmatched).
+  bool delete_writer(fdds::DataWriter* writer) {
+    return publisher_->delete_datawriter(writer) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
   template <typename PubSubType>
   fdds::DataReader* reader(const std::string& ros_name) {

@@ -4,95 +4,18 @@
 
 #include <atomic>
 
-#include "dds_test_support.hpp"
-#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "fake_dvrk.hpp"
 #include "lapsurgie/devices/dds/dvrk_master.hpp"
 #include "lapsurgie/math/validation.hpp"
-#include "sensor_msgs/msg/JointStatePubSubTypes.h"
-#include "sensor_msgs/msg/JoyPubSubTypes.h"
 
 namespace lapsurgie::devices::dds {
 namespace {
 
-using testing::Locked;
-using testing::RawPeer;
+using testing::FakeDvrk;
+using testing::Recorder;
 using testing::settings_for;
 using testing::wait_until;
 using teleop::Arm;
-
-struct Delivered {
-  Arm arm;
-  teleop::MasterSample sample;
-};
-
-/// Records what the master delivers (DDS threads).
-struct Recorder {
-  Locked<std::vector<Delivered>> samples;
-  Locked<std::vector<teleop::Pedals>> pedals;
-  Locked<std::vector<std::pair<std::string, std::string>>> rejected;
-  MasterSink sink() {
-    MasterSink s;
-    s.sample = [this](Arm arm, const teleop::MasterSample& m) {
-      samples.with([&](auto& all) { all.push_back({arm, m}); });
-    };
-    s.pedals = [this](const teleop::Pedals& p) { pedals.with([&](auto& all) { all.push_back(p); }); };
-    return s;
-  }
-  auto on_rejected() {
-    return [this](const std::string& topic, const std::string& problem) {
-      rejected.with([&](auto& all) { all.emplace_back(topic, problem); });
-    };
-  }
-  std::optional<Delivered> last_of(Arm arm) {
-    return samples.with([&](auto& all) -> std::optional<Delivered> {
-      for (auto it = all.rbegin(); it != all.rend(); ++it) {
-        if (it->arm == arm) return *it;
-      }
-      return std::nullopt;
-    });
-  }
-};
-
-/// dVRK's side: the five topics of interfaces.md "Master side".
-struct FakeDvrk {
-  explicit FakeDvrk(const DdsSettings& settings)
-      : peer(settings.domain_id), names(topic_names(settings)) {
-    for (std::size_t i = 0; i < 2; ++i) {
-      pose[i] = peer.writer<geometry_msgs::msg::PoseStampedPubSubType>(names.master_measured_cp[i]);
-      gripper[i] = peer.writer<sensor_msgs::msg::JointStatePubSubType>(names.master_gripper[i]);
-    }
-    clutch = peer.writer<sensor_msgs::msg::JoyPubSubType>(names.clutch);
-    operator_present = peer.writer<sensor_msgs::msg::JoyPubSubType>(names.operator_present);
-    camera = peer.writer<sensor_msgs::msg::JoyPubSubType>(names.camera);
-  }
-  static geometry_msgs::msg::PoseStamped pose_msg(double x, const Eigen::Vector4d& q_xyzw, int sec,
-                                                  unsigned nanosec) {
-    geometry_msgs::msg::PoseStamped msg;
-    msg.header().stamp().sec(sec);
-    msg.header().stamp().nanosec(nanosec);
-    msg.header().frame_id("MTML_base");
-    msg.pose().position().x(x);
-    msg.pose().position().y(-0.02);
-    msg.pose().position().z(0.05);
-    msg.pose().orientation().x(q_xyzw[0]);
-    msg.pose().orientation().y(q_xyzw[1]);
-    msg.pose().orientation().z(q_xyzw[2]);
-    msg.pose().orientation().w(q_xyzw[3]);
-    return msg;
-  }
-  static sensor_msgs::msg::Joy joy(std::vector<int32_t> buttons) {
-    sensor_msgs::msg::Joy msg;
-    msg.buttons(std::move(buttons));
-    return msg;
-  }
-  RawPeer peer;
-  TopicNames names;
-  std::array<eprosima::fastdds::dds::DataWriter*, 2> pose{};
-  std::array<eprosima::fastdds::dds::DataWriter*, 2> gripper{};
-  eprosima::fastdds::dds::DataWriter* clutch = nullptr;
-  eprosima::fastdds::dds::DataWriter* operator_present = nullptr;
-  eprosima::fastdds::dds::DataWriter* camera = nullptr;
-};
 
 TEST(DvrkMaster, DeliversPoseWithGripperAndCombinedPedals) {
   const DdsSettings settings = settings_for(10);
@@ -119,13 +42,14 @@ TEST(DvrkMaster, DeliversPoseWithGripperAndCombinedPedals) {
   EXPECT_TRUE(left.master_T_m.translation().isApprox(Eigen::Vector3d(0.1, -0.02, 0.05), 1e-12));
   EXPECT_TRUE(left.master_T_m.linear().isApprox(q.toRotationMatrix(), 1e-12));
 
-  // MTMR is the right arm; no gripper sample yet: gripper 0.
+  // MTMR is the right arm; no gripper sample yet: no valid gripper.
   auto right_pose = FakeDvrk::pose_msg(-0.1, q.coeffs(), 5, 0);
   ASSERT_TRUE(wait_until([&] {
     dvrk.pose[1]->write(&right_pose);
     return rec.last_of(Arm::right).has_value();
   }));
   EXPECT_EQ(rec.last_of(Arm::right)->sample.gripper, 0.0);
+  EXPECT_FALSE(rec.last_of(Arm::right)->sample.gripper_valid);
   EXPECT_DOUBLE_EQ(rec.last_of(Arm::right)->sample.master_T_m.translation().x(), -0.1);
 
   // Pedals: each change emits the whole state; repeats of a level emit nothing.

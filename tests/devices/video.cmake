@@ -6,6 +6,7 @@ target_sources(lapsurgie_devices_tests PRIVATE
   video_source_test.cpp
   video_rtp_test.cpp
   video_source_health_test.cpp
+  video_callback_boundary_test.cpp
 )
 # The health model is private to devices: its test reads the header there.
 find_package(PkgConfig REQUIRED)

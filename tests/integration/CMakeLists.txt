@@ -63,6 +63,12 @@ add_test(NAME integration.video_sim_restart
          COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/video_check.py
                  ${lapsurgie_dds_programs} --domain 67)
 list(APPEND lapsurgie_dds_tests integration.video_sim_restart)
+# No engage without a picture; decoded frames are the headless heartbeat.
+add_test(NAME integration.video_hold
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/video_hold_check.py
+                 ${lapsurgie_dds_programs} --domain 69
+                 --script ${PROJECT_SOURCE_DIR}/tests/fixtures/master/drive.jsonl)
+list(APPEND lapsurgie_dds_tests integration.video_hold)
 # Without SCHED_FIFO (rtprio 0, no CAP_SYS_NICE) the console warns at start.
 add_test(NAME integration.console_not_realtime
          COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/realtime_check.py

@@ -91,6 +91,14 @@ def main():
         refused = subprocess.run([args.console, "--headless", *extra], capture_output=True, timeout=30)
         if refused.returncode != code or text not in refused.stderr.decode():
             dp.fail(NAME, f"{extra}: exit {refused.returncode}, stderr {refused.stderr.decode()!r}")
+    # A report that cannot be written whole (a device, a link) is refused at
+    # start, before a session whose report would be lost.
+    for program, extra in ((args.console, ["--headless", "--run-for", "0.1"]),
+                           (args.sim, ["--run-for", "0.1", "--domain", str(args.domain)])):
+        refused = subprocess.run([program, *extra, "--report", "/dev/full"], capture_output=True, timeout=30)
+        message = refused.stderr.decode()
+        if refused.returncode == 0 or "--report" not in message or "/dev/full" not in message:
+            dp.fail(NAME, f"{program} --report /dev/full: exit {refused.returncode}, stderr {message!r}")
 
     # The tips' end positions are exact unless the master stream went stale
     # during a stroke: a stalled machine (this VM pauses every thread now and

@@ -78,9 +78,14 @@ class Harness:
         return self._start(label, [self.args.sim, "--domain", str(self.args.domain), "--quiet", *extra])
 
     def console(self, master, label="console", run_for=None, extra=(), wrapper=()):
-        """wrapper: a command the console runs under (prlimit, setpriv)."""
+        """wrapper: a command the console runs under (prlimit, setpriv).
+        Without a --video of its own the console shows none (--video none):
+        lapsurgie-sim streams only when asked, and a console waiting for
+        frames that never come holds every arm (video_lost)."""
         command = [*wrapper, self.args.console, "--headless", "--domain", str(self.args.domain), "--master", master,
                    "--calibration-dir", self.args.calibration_dir]
+        if "--video" not in extra:
+            command += ["--video", "none"]
         if run_for is not None:
             command += ["--run-for", str(run_for)]
         return self._start(label, command + list(extra))

@@ -15,6 +15,28 @@ NAME = "interop_check"
 STROKE_M = 0.040  # the peer's drive scenario: MTMR +40 mm along master x
 
 
+MAX_ATTEMPTS = 3
+
+
+def run_once(args):
+    """The simulator, the console (--master dvrk --auto-engage) and the peer's drive; their reports."""
+    harness = dp.Harness(NAME, args)
+    try:
+        sim = harness.sim()
+        # --auto-engage: the peer plays dVRK's arms and pedals, not its teleop enable.
+        console = harness.console("dvrk", run_for=14, extra=["--auto-engage"])
+        peer = harness.peer("drive", run_for=8)
+        if peer.wait(timeout=60) != 0:
+            raise RuntimeError("the peer failed:\n" + peer.log())
+        console.stop()
+        sim.stop()
+        return peer.read_report(), console.read_report()
+    except Exception as error:
+        harness.dump_logs()
+        harness.cleanup()
+        dp.fail(NAME, str(error))
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--sim", required=True)
@@ -26,21 +48,18 @@ def main():
     args = parser.parse_args()
     with open(args.config) as f:
         scale = json.load(f)["scale"]
-    harness = dp.Harness(NAME, args)
-    try:
-        sim = harness.sim()
-        console = harness.console("dvrk", run_for=14)
-        peer = harness.peer("drive", run_for=8)
-        if peer.wait(timeout=60) != 0:
-            raise RuntimeError("the peer failed:\n" + peer.log())
-        console.stop()
-        sim.stop()
-        report = peer.read_report()
-        console_report = console.read_report()
-    except Exception as error:
-        harness.dump_logs()
-        harness.cleanup()
-        dp.fail(NAME, str(error))
+    # --auto-engage asks once per arm and never again: a machine
+    # stall that makes the master stale disengages for good. Such a run is
+    # repeated and said so; one without a stall counts as it is.
+    for attempt in range(1, MAX_ATTEMPTS + 1):
+        report, console_report = run_once(args)
+        stalls = dp.events(console_report, "master_stale") + dp.events(console_report, "engage_expired")
+        if not stalls or min(report["arms"][a]["servo_cp"]["received"] for a in ("left", "right")) >= 500:
+            break
+        print(f"{NAME}: attempt {attempt}: {[(e['name'], e['arm'], round(e['t'], 3)) for e in stalls][:4]}: "
+              "the machine stalled, repeating the run")
+    else:
+        dp.fail(NAME, f"every one of {MAX_ATTEMPTS} runs stalled: this machine is too busy")
 
     if not report["match"]["console_matched"]:
         dp.fail(NAME, "the console's readers and writers never matched the CycloneDDS peer")
@@ -71,6 +90,29 @@ def main():
         dp.fail(NAME, f"console state: {state}")
     if console_report["master_samples"] < 1000:
         dp.fail(NAME, f"the console took only {console_report['master_samples']} master samples")
+
+    # Without --auto-engage a dVRK console engages only when asked
+    # (/console/teleop/enable, which this peer never sends): the same drive
+    # with the operator present moves nothing.
+    harness = dp.Harness(NAME + "-no-request", args)
+    try:
+        sim = harness.sim()
+        console = harness.console("dvrk", run_for=10)
+        peer = harness.peer("drive", run_for=6)
+        if peer.wait(timeout=60) != 0:
+            raise RuntimeError("the peer failed:\n" + peer.log())
+        console.stop()
+        sim.stop()
+        unasked = console.read_report()
+    except Exception as error:
+        harness.dump_logs()
+        harness.cleanup()
+        dp.fail(NAME, str(error))
+    if unasked["master_samples"] < 500:
+        dp.fail(NAME, f"without --auto-engage the console took only {unasked['master_samples']} master samples")
+    if dp.events(unasked, "engaged"):
+        dp.fail(NAME, f"a dVRK console engaged without a request: {dp.events(unasked, 'engaged')}")
+    print(f"{NAME}: without --auto-engage or a teleop enable: nothing engaged")
     print(f"{NAME}: PASS")
 
 

@@ -3,8 +3,9 @@
 An independent CycloneDDS peer plays dVRK's masters; the headless console
 (--master dvrk) drives lapsurgie-sim. Scenarios (the peer's):
 
-  stale          MTML pauses 0.5 s → left disengages (master_stale, no fault),
-                 engages again once samples resume; right untouched
+  stale          MTML pauses 0.5 s → left disengages (master_stale, no fault)
+                 and stays disengaged when samples resume: a stale master
+                 is never re-engaged without a new request; right untouched
   bad_quaternion one MTML sample with q = (0,0,0,2) → left faults, latched
                  (master_invalid_sample); right untouched
   nan            one MTMR sample with a NaN position → right faults, latched
@@ -36,7 +37,9 @@ def main():
     harness = dp.Harness(f"{NAME}-{args.scenario}", args)
     try:
         sim = harness.sim()
-        console = harness.console("dvrk", run_for=14)
+        # --auto-engage: one engage request per arm, as a person would make
+        # at the start (a dVRK console otherwise waits for /console/teleop/enable).
+        console = harness.console("dvrk", run_for=14, extra=["--auto-engage"])
         peer = harness.peer(args.scenario, run_for=7)
         if peer.wait(timeout=60) != 0:
             raise RuntimeError("the peer failed:\n" + peer.log())
@@ -68,8 +71,8 @@ def main():
     else:
         if "fault" in visited:
             dp.fail(name, f"a stale master must disengage, not fault: {visited}")
-        if not engaged_after:
-            dp.fail(name, f"the {hit} arm should engage again when samples resume")
+        if engaged_after:
+            dp.fail(name, f"the {hit} arm engaged again after a stale master without a new request: {engaged_after}")
     if "fault" in report["arms"][other]["states_visited"] or not dp.events(report, "engaged", other):
         dp.fail(name, f"the {other} arm must engage and never fault: {report['arms'][other]['states_visited']}")
     print(f"{name}: PASS")

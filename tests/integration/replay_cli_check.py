@@ -21,6 +21,31 @@ def run(replay, fixture, config=None):
         return subprocess.run(command, stdin=stdin, capture_output=True, timeout=120)
 
 
+def check_absurd_times(replay):
+    """Absurd times answer "invalid" lines at once instead of stepping
+    billions of cycles (the rule is in lapsurgie-replay --help)."""
+    absurd = [1e20, "NaN", "Infinity", "1e400", -1.0, 5.0, 0.5, 200.0]
+    lines = ['{"t": 1.0, "operator_present": true}']
+    for t in absurd:
+        lines.append('{"t": %s, "operator_present": true}' % (t if isinstance(t, str) else repr(t)))
+    lines.append('{"t": 1.01, "operator_present": false}')
+    text = ("\n".join(lines) + "\n").encode()
+    result = subprocess.run([replay], input=text, capture_output=True, timeout=60)
+    if result.returncode != 0:
+        fail(f"absurd times: exit {result.returncode}: {result.stderr.decode()}")
+    out = [json.loads(line) for line in result.stdout.decode().splitlines()]
+    invalid = [line for line in out if line.get("status") == "invalid"]
+    # 5.0 is a valid 4 s step; 0.5 is then earlier, 200 more than 60 s later, 1.01 earlier.
+    expected_invalid = 8
+    not_json = {3, 4, 5}  # NaN and Infinity are not JSON; nlohmann refuses 1e400 (overflow)
+    if len(invalid) != expected_invalid or any("key 't'" not in line["error"]
+                                               for line in invalid if line["line"] not in not_json):
+        fail(f"absurd times: {len(invalid)} invalid lines, expected {expected_invalid}: {invalid}")
+    cycles = (len(out) - len(invalid)) // 2
+    if cycles > 3000:  # 1 s .. 5 s at 500 Hz, and nothing for the refused lines
+        fail(f"absurd times: {cycles} cycles stepped")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--replay", required=True)
@@ -59,6 +84,7 @@ def main():
         if refused.returncode == 0 or "limits.master_staleness_ms" not in message or bad not in message:
             fail(f"a bad configuration must be refused naming file and key; got exit "
                  f"{refused.returncode}: {message!r}")
+    check_absurd_times(args.replay)
     print(f"replay_cli_check: all checks passed ({len(lines) // 2} cycles)")
 
 

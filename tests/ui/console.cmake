@@ -5,3 +5,7 @@ lapsurgie_gui_test(NAME gui.console_window CLASS ConsoleWindowTest LABELS integr
 # The window's video (preview, HMD window, HUD) with a real test-pattern source.
 target_sources(lapsurgie_gui_tests PRIVATE test_console_video.cpp)
 lapsurgie_gui_test(NAME gui.console_video CLASS ConsoleVideoTest)
+# What reaches the loop on the operator's behalf: keyboard pedals by the
+# configuration's "pedals", their heartbeat, the exception boundary.
+target_sources(lapsurgie_gui_tests PRIVATE test_operator_inputs.cpp)
+lapsurgie_gui_test(NAME gui.operator_inputs CLASS OperatorInputsTest LABELS integration)

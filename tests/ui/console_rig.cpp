@@ -12,7 +12,7 @@ using teleop::Arm;
 
 }  // namespace
 
-ConsoleRig::ConsoleRig(int domain_id) {
+ConsoleRig::ConsoleRig(int domain_id, const std::function<void(devices::SessionOptions&)>& adjust) {
   const teleop::TeleopConfig& config = teleop::default_config();
   for (Arm arm : teleop::kArms) {
     // Until the first command the robot stands at the neutral wrist.
@@ -30,6 +30,8 @@ ConsoleRig::ConsoleRig(int domain_id) {
   for (Arm arm : teleop::kArms) {  // the rig's robot is where the configuration says
     options.rcm_calibration[teleop::index_of(arm)] = {true, config.arm(arm).base_p_rcm, {}};
   }
+  options.config.video.enabled = false;  // no endoscope here: nothing to wait for
+  if (adjust) adjust(options);
   auto master = devices::make_interactive_master(hands_);
   if (!master) {
     problem_ = master.error().message;

@@ -5,6 +5,7 @@
 // command as the measured pose — a perfect robot — until told to go quiet.
 #include <array>
 #include <atomic>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <memory>
@@ -18,8 +19,10 @@ namespace lapsurgie::gui_test {
 
 class ConsoleRig {
  public:
-  /// Own DDS domain per test class (170 + n), loopback only.
-  explicit ConsoleRig(int domain_id);
+  /// Own DDS domain per test class (170 + n), loopback only. The rig has no
+  /// video: the session's video supervision is off unless `adjust` (called
+  /// on the session's options before it is created) turns it on.
+  explicit ConsoleRig(int domain_id, const std::function<void(devices::SessionOptions&)>& adjust = {});
   ~ConsoleRig();
 
   [[nodiscard]] devices::TeleopSession& session() const { return *session_; }

@@ -1,6 +1,7 @@
 #include "recording_control.hpp"
 
 #include <sstream>
+#include <stdexcept>
 
 namespace lapsurgie::gui_test {
 
@@ -8,6 +9,7 @@ RecordingControl::RecordingControl(teleop::TeleopConfig config)
     : config_(std::move(config)), ring_(std::make_unique<teleop::TeleopLoopThread::Telemetry>()) {}
 
 void RecordingControl::request_engage(teleop::Arm arm, bool engage) {
+  if (throw_on_engage) throw std::runtime_error("the session refused to take the request");
   actions.push_back(std::string(engage ? "engage " : "disengage ") + std::string(teleop::to_string(arm)));
 }
 
@@ -26,9 +28,13 @@ void RecordingControl::set_absolute_orientation(bool requested) {
 }
 
 void RecordingControl::set_keyboard_pedals(const teleop::Pedals& pedals) {
+  ++keyboard_posts;
   std::ostringstream text;
   text << "pedals clutch=" << pedals.clutch << " operator=" << pedals.operator_present
        << " camera=" << pedals.camera;
+  // The heartbeat re-sends the same state every 50 ms: recorded once per change.
+  if (text.str() == last_pedals_) return;
+  last_pedals_ = text.str();
   actions.push_back(text.str());
 }
 

@@ -75,6 +75,11 @@ class ConsoleVideoTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(video->feed().summary().presented >= 5, kStreamTimeoutMs);
     QTRY_VERIFY(video->preview()->statsText().contains(QStringLiteral("presented")));
     QCOMPARE(video->feed().summary().unstamped, 0u);
+    // Each new frame on screen is the session's video heartbeat, once per
+    // frame (a frame drawn again, or by a second view, is not new).
+    QTRY_VERIFY(control.frames_presented >= 5);
+    video->feed().refreshSummary();
+    QVERIFY(control.frames_presented <= video->feed().summary().presented);
 
     // The operator opens the HMD window from the preview.
     QVERIFY(!video->hmd());

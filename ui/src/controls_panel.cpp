@@ -103,7 +103,9 @@ ControlsPanel::ControlsPanel(devices::ConsoleControl& control, const Preferences
 
   // ---- pedals ----------------------------------------------------------------
   auto* pedals_box = new QGroupBox(tr("Pedals (as the loop sees them)"), this);
-  auto* pedals_row = new QHBoxLayout(pedals_box);
+  auto* pedals_outer = new QVBoxLayout(pedals_box);
+  auto* pedals_row = new QHBoxLayout();
+  pedals_outer->addLayout(pedals_row);
   for (Pedal pedal : kPedals) {
     auto* indicator = new QLabel(pedals_box);
     indicator->setAlignment(Qt::AlignCenter);
@@ -114,6 +116,16 @@ ControlsPanel::ControlsPanel(devices::ConsoleControl& control, const Preferences
   pedal_indicators_[1]->setObjectName(QStringLiteral("operatorPresentIndicator"));
   pedal_indicators_[2]->setObjectName(QStringLiteral("cameraIndicator"));
   show_pedals(teleop::Pedals{});
+  // A surgeon at a dVRK console uses its pedals: say that the keys do nothing.
+  auto* keyboard_note = new QLabel(control_.keyboard_pedals_count()
+                                       ? tr("The pedal keys stand in for the pedals (held keys are let go when "
+                                            "this window stops responding).")
+                                       : tr("The pedal keys do not count: only the dVRK's pedals do (the "
+                                            "configuration's \"pedals\" is \"dvrk\")."),
+                                   pedals_box);
+  keyboard_note->setObjectName(QStringLiteral("keyboardPedalsNote"));
+  keyboard_note->setWordWrap(true);
+  pedals_outer->addWidget(keyboard_note);
 
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(engage_box);

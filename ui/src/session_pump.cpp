@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lapsurgie/ui/guarded_call.hpp"
+
 namespace lapsurgie::ui {
 
 SessionPump::SessionPump(devices::ConsoleControl& control, QObject* parent)
@@ -19,11 +21,15 @@ void SessionPump::start(double rate_hz) {
 void SessionPump::stop() { timer_.stop(); }
 
 void SessionPump::pumpOnce() {
-  control_.poll([this](const teleop::Event& event) { emit eventArrived(event); });
-  batch_.records.clear();
-  batch_.lost = control_.telemetry().read_since(cursor_, batch_.records);
-  if (!batch_.records.empty()) batch_.latest = batch_.records.back();
-  emit telemetryArrived(batch_);
+  // A timer's slot: nothing may be thrown back into Qt's event loop.
+  const auto failure = guarded_call(control_, "session display", [this] {
+    control_.poll([this](const teleop::Event& event) { emit eventArrived(event); });
+    batch_.records.clear();
+    batch_.lost = control_.telemetry().read_since(cursor_, batch_.records);
+    if (!batch_.records.empty()) batch_.latest = batch_.records.back();
+    emit telemetryArrived(batch_);
+  });
+  if (failure) emit failed(*failure);
 }
 
 }  // namespace lapsurgie::ui

@@ -171,7 +171,8 @@ TrainerBoardSpec trainer_from_json(const Json& document) {
   check_object(ports, "ports_mm", {"left", "right"});
   for (teleop::Arm arm : teleop::kArms) {
     const std::string name(teleop::to_string(arm));
-    out.board_p_port[teleop::index_of(arm)] = file_rules::point_mm(ports, "ports_mm", name.c_str());
+    out.board_p_port[teleop::index_of(arm)] = file_rules::point_mm(ports, "ports_mm", name.c_str(),
+                                                                   file_rules::kBoardFrameBound, "the board");
   }
   return out;
 }

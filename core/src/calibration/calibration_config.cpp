@@ -19,7 +19,6 @@ using io::rules::got;
 using io::rules::integer;
 using io::rules::join;
 using io::rules::number_in;
-using io::rules::pose;
 using io::rules::refuse;
 using io::rules::text;
 
@@ -112,7 +111,8 @@ CalibrationConfig read_calibration_config(const json& object, const std::string&
   const std::string camera_path = join(path, "calibration_camera");
   const json& camera = object.at("calibration_camera");
   check_object(camera, camera_path, {"base_T_cam", "video_port", "intrinsics"});
-  out.base_T_calibration_camera = pose(camera, camera_path, "base_T_cam");
+  out.base_T_calibration_camera =
+      io::rules::bounded_pose(camera, camera_path, "base_T_cam", io::rules::kBaseFrameBound, "the robot base");
   out.calibration_camera_port = integer(camera, camera_path, "video_port", 1, 65535);
   out.calibration_camera_intrinsics =
       read_intrinsics(camera.at("intrinsics"), join(camera_path, "intrinsics"));

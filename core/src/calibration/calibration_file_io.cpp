@@ -1,44 +1,15 @@
 // Where the calibration files live and how they are written (calibration_files.hpp).
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <system_error>
 
 #include "lapsurgie/calibration/calibration_files.hpp"
+#include "lapsurgie/io/atomic_file.hpp"
 
 namespace lapsurgie::calibration {
 namespace {
 
 Error write_error(const std::filesystem::path& file, const std::string& why) {
   return Error{file.string() + ": cannot be written: " + why};
-}
-
-// Writes all of `text` to a new file and flushes it to the disk, so that the
-// rename publishes a complete document even across a power cut.
-std::string write_and_sync(const std::filesystem::path& file, const std::string& text) {
-  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return std::strerror(errno);
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      return why;
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    const std::string why = std::strerror(errno);
-    ::close(fd);
-    return why;
-  }
-  if (::close(fd) != 0) return std::strerror(errno);
-  return {};
 }
 
 }  // namespace
@@ -51,19 +22,9 @@ Expected<std::filesystem::path> write_calibration_file(const std::filesystem::pa
   std::error_code error;
   std::filesystem::create_directories(directory, error);
   if (error) return write_error(file, "cannot create " + directory.string() + ": " + error.message());
-  const std::filesystem::path temporary =
-      directory / ("." + file.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  if (const std::string why = write_and_sync(temporary, json_text); !why.empty()) {
-    std::filesystem::remove(temporary, error);
-    return write_error(file, why);
-  }
-  std::filesystem::rename(temporary, file, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    return write_error(file, error.message());
-  }
-  return file;
+  // Same rules as the reports: O_EXCL | O_NOFOLLOW temporary, fsync, rename,
+  // directory fsync (lapsurgie/io/atomic_file.hpp).
+  return io::write_file_atomically(file, json_text);
 }
 
 std::filesystem::path intrinsics_file(const std::filesystem::path& directory, std::string_view camera) {

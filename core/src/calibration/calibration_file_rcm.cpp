@@ -15,6 +15,10 @@ using file_rules::OrderedJson;
 using file_rules::rounded;
 using io::rules::check_object;
 
+// The ports, the board and the camera are all in the robot base frame.
+constexpr double kBaseBound = io::rules::kBaseFrameBound;
+constexpr const char* kBase = "the robot base";
+
 RcmResult rcm_from_json(const Json& document) {
   file_rules::check_kind_and_version(document, kRcmKind);
   check_object(document, "",
@@ -34,7 +38,8 @@ RcmResult rcm_from_json(const Json& document) {
   check_object(spread, "residuals.port_spread_mm", {"left", "right"});
   for (teleop::Arm arm : teleop::kArms) {
     const std::string name(teleop::to_string(arm));
-    out.base_p_rcm[teleop::index_of(arm)] = file_rules::point_mm(rcm, "rcm_mm", name.c_str());
+    out.base_p_rcm[teleop::index_of(arm)] =
+        file_rules::point_mm(rcm, "rcm_mm", name.c_str(), kBaseBound, kBase);
     out.port_spread[teleop::index_of(arm)] =
         file_rules::non_negative(spread, "residuals.port_spread_mm", name.c_str(), "mm") / 1000.0;
   }
@@ -46,8 +51,8 @@ RcmResult rcm_from_json(const Json& document) {
   out.frames_used = file_rules::integer(residuals, "residuals", "frames_used", 1, 1000000);
   out.frames_rejected = file_rules::integer(residuals, "residuals", "frames_rejected", 0, 1000000);
   out.markers_used = file_rules::integer(residuals, "residuals", "markers_used", 1, 100000);
-  out.base_T_board = file_rules::pose_mm(document, "", "base_T_board");
-  out.base_T_camera = file_rules::pose_mm(document, "", "base_T_camera");
+  out.base_T_board = file_rules::pose_mm(document, "", "base_T_board", kBaseBound, kBase);
+  out.base_T_camera = file_rules::pose_mm(document, "", "base_T_camera", kBaseBound, kBase);
   out.intrinsics = file_rules::intrinsics(document, "", "intrinsics");
   out.board = file_rules::text(document, "", "board");
   out.inputs = file_rules::texts(document, "", "inputs");

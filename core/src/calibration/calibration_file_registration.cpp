@@ -26,8 +26,10 @@ RegistrationResult registration_from_json(const Json& document) {
   io::rules::optional_string(document, "", "note");
   RegistrationResult out;
   out.time = file_rules::time_utc(document);
-  out.base_T_cam = file_rules::pose_mm(document, "", "base_T_cam");
-  out.gripper_T_target = file_rules::pose_mm(document, "", "gripper_T_target");
+  out.base_T_cam = file_rules::pose_mm(document, "", "base_T_cam", io::rules::kBaseFrameBound,
+                                     "the robot base");
+  out.gripper_T_target = file_rules::pose_mm(document, "", "gripper_T_target",
+                                           file_rules::kGripperFrameBound, "the gripper");
   const Json& residuals = document.at("residuals");
   check_object(residuals, "residuals",
                {"rotation_spread_deg", "translation_spread_mm", "rms_reprojection_px",

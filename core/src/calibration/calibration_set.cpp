@@ -28,16 +28,24 @@ std::string describe_duration(double seconds) {
   return fixed(seconds / 3600.0, 1) + " h";
 }
 
-// Whether a file made at `time` may be used at `now`; empty when it may.
-std::string age_problem(UnixMillis time, UnixMillis now, double max_age_s) {
+// Why a file made at `time` may not be used at `now` (empty when it may),
+// and whether only its age is the matter (not a clock that disagrees).
+struct AgeProblem {
+  std::string text;
+  bool too_old = false;
+};
+
+AgeProblem age_problem(UnixMillis time, UnixMillis now, double max_age_s) {
   if (time > now) {
-    return "made at " + format_utc(time) + ", after now (" + format_utc(now) +
-           "): check the clock, then calibrate again";
+    return {"made at " + format_utc(time) + ", after now (" + format_utc(now) +
+                "): check the clock, then calibrate again",
+            false};
   }
   const double age_s = static_cast<double>(now - time) / 1000.0;
   if (age_s > max_age_s) {
-    return "made at " + format_utc(time) + ", " + describe_duration(age_s) +
-           " ago: older than the " + describe_duration(max_age_s) + " allowed; calibrate again";
+    return {"made at " + format_utc(time) + ", " + describe_duration(age_s) + " ago: older than the " +
+                describe_duration(max_age_s) + " allowed; calibrate again",
+            true};
   }
   return {};
 }
@@ -62,10 +70,11 @@ ReadFile read_if_present(const std::filesystem::path& file) {
   return out;
 }
 
+// `expired`: the result when age is the file's only problem.
 template <typename Result, typename Parse, typename Judge>
 CalibrationStatus judge_file(const std::filesystem::path& file, const ReadFile& read, UnixMillis now,
                              double max_age_s, Parse parse, Judge judge_residuals,
-                             std::optional<Result>* result) {
+                             std::optional<Result>* result, std::optional<Result>* expired) {
   CalibrationStatus status;
   status.source = file.string();
   if (!read.problem.empty()) {
@@ -82,8 +91,12 @@ CalibrationStatus judge_file(const std::filesystem::path& file, const ReadFile& 
     status.reason = file.string() + ": no maximum age given (must be > 0 s)";
     return status;
   }
-  if (std::string problem = age_problem(parsed->time, now, max_age_s); !problem.empty()) {
-    status.reason = file.string() + ": " + problem;
+  if (const AgeProblem age = age_problem(parsed->time, now, max_age_s); !age.text.empty()) {
+    status.reason = file.string() + ": " + age.text;
+    if (age.too_old && judge_residuals(*parsed).empty()) {
+      status.expired = true;
+      *expired = std::move(parsed).value();
+    }
     return status;
   }
   if (std::string problem = judge_residuals(*parsed); !problem.empty()) {
@@ -136,7 +149,7 @@ CalibrationSet load_calibration_set(const std::filesystem::path& directory, Unix
                             (directory_exists ? " (rcm.json missing)" : " (no such directory)");
   } else {
     set.rcm_status = judge_file<RcmResult>(rcm_path, rcm, now, max_age_s, parse_rcm_file,
-                                           rcm_residual_problem, &set.rcm);
+                                           rcm_residual_problem, &set.rcm, &set.expired_rcm);
   }
 
   const std::filesystem::path registration_path = registration_file(directory);
@@ -147,9 +160,21 @@ CalibrationSet load_calibration_set(const std::filesystem::path& directory, Unix
   } else {
     set.registration_status = judge_file<RegistrationResult>(
         registration_path, registration, now, max_age_s, parse_registration_file,
-        registration_residual_problem, &set.registration);
+        registration_residual_problem, &set.registration, &set.expired_registration);
   }
   return set;
+}
+
+std::optional<teleop::RcmCalibration> expired_rcm_calibration(const CalibrationSet& set, teleop::Arm arm) {
+  if (!set.rcm_status.expired || !set.expired_rcm) return std::nullopt;
+  const Eigen::Vector3d& port = set.expired_rcm->base_p_rcm[teleop::index_of(arm)];
+  if (!port.allFinite()) return std::nullopt;
+  teleop::RcmCalibration out;
+  out.valid = false;
+  out.base_p_rcm = port;
+  out.reason = "RCM calibration expired: " + set.rcm_status.reason;
+  out.expired = true;
+  return out;
 }
 
 }  // namespace lapsurgie::calibration

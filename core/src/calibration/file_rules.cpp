@@ -132,9 +132,12 @@ UnixMillis time_utc(const Json& document) {
   return *time;
 }
 
-Eigen::Vector3d point_mm(const Json& object, const std::string& path, const char* key) {
+Eigen::Vector3d point_mm(const Json& object, const std::string& path, const char* key, double bound,
+                         const char* frame) {
   const std::vector<double> mm = numbers(object, path, key, 3, "mm");
-  return Eigen::Vector3d(mm[0], mm[1], mm[2]) / 1000.0;
+  const Eigen::Vector3d p = Eigen::Vector3d(mm[0], mm[1], mm[2]) / 1000.0;
+  io::rules::check_bounded(p, join(path, key), bound, frame, "mm", 1000.0);
+  return p;
 }
 
 OrderedJson point_mm_json(const Eigen::Vector3d& point) {
@@ -143,11 +146,12 @@ OrderedJson point_mm_json(const Eigen::Vector3d& point) {
   return out;
 }
 
-Eigen::Isometry3d pose_mm(const Json& object, const std::string& path, const char* key) {
+Eigen::Isometry3d pose_mm(const Json& object, const std::string& path, const char* key, double bound,
+                          const char* frame) {
   const std::string here = join(path, key);
   io::rules::check_object(object.at(key), here, {"p_mm", "q"});
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = point_mm(object.at(key), here, "p_mm");
+  out.translation() = point_mm(object.at(key), here, "p_mm", bound, frame);
   out.linear() = io::rules::quaternion(object.at(key), here, "q").toRotationMatrix();
   return out;
 }

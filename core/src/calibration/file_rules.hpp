@@ -52,12 +52,21 @@ void check_kind_and_version(const Json& document, std::string_view kind);
 /// "time_utc" through parse_utc.
 UnixMillis time_utc(const Json& document);
 
-/// {"p_mm": [x, y, z], "q": [x, y, z, w]} → a pose in m.
-Eigen::Isometry3d pose_mm(const Json& object, const std::string& path, const char* key);
+// m, per coordinate, for positions in each frame (io::rules::kBaseFrameBound
+// for the robot base): a trainer board is under 0.5 m across, a target on
+// the gripper within a hand's width of it.
+inline constexpr double kBoardFrameBound = 1.0;
+inline constexpr double kGripperFrameBound = 0.5;
+
+/// {"p_mm": [x, y, z], "q": [x, y, z, w]} → a pose in m, p within ±`bound`
+/// m of the origin of `frame` (named in the refusal).
+Eigen::Isometry3d pose_mm(const Json& object, const std::string& path, const char* key, double bound,
+                          const char* frame);
 OrderedJson pose_mm_json(const Eigen::Isometry3d& a_T_b);
 
-/// [x, y, z] in mm → m.
-Eigen::Vector3d point_mm(const Json& object, const std::string& path, const char* key);
+/// [x, y, z] in mm → m, within ±`bound` m of the origin of `frame`.
+Eigen::Vector3d point_mm(const Json& object, const std::string& path, const char* key, double bound,
+                         const char* frame);
 OrderedJson point_mm_json(const Eigen::Vector3d& point);
 
 /// {"image_size_px", "focal_length_px", "principal_point_px", "distortion"}.

@@ -100,6 +100,21 @@ Eigen::Vector3d point(const json& object, const std::string& path, const char* k
   return numbers<3>(object, path, key, "must be an array of 3 finite numbers in m");
 }
 
+void check_bounded(const Eigen::Vector3d& p, const std::string& path, double bound, const char* frame,
+                   const char* unit, double unit_per_m) {
+  if ((p.array().abs() <= bound).all()) return;  // false for NaN too
+  const Eigen::Vector3d shown = p * unit_per_m;
+  refuse(path, "each coordinate must be within ±" + describe(bound * unit_per_m) + " " + unit + " of " + frame +
+                   " (got [" + describe(shown.x()) + ", " + describe(shown.y()) + ", " + describe(shown.z()) + "])");
+}
+
+Eigen::Vector3d bounded_point(const json& object, const std::string& path, const char* key, double bound,
+                              const char* frame) {
+  const Eigen::Vector3d p = point(object, path, key);
+  check_bounded(p, join(path, key), bound, frame);
+  return p;
+}
+
 Eigen::Vector3d positive_size(const json& object, const std::string& path, const char* key) {
   const Eigen::Vector3d size =
       numbers<3>(object, path, key, "must be an array of 3 positive numbers in m");
@@ -137,6 +152,13 @@ Eigen::Isometry3d pose(const json& object, const std::string& path, const char* 
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   out.translation() = point(object.at(key), here, "p");
   out.linear() = quaternion(object.at(key), here, "q").toRotationMatrix();
+  return out;
+}
+
+Eigen::Isometry3d bounded_pose(const json& object, const std::string& path, const char* key, double bound,
+                               const char* frame) {
+  const Eigen::Isometry3d out = pose(object, path, key);
+  check_bounded(out.translation(), join(join(path, key), "p"), bound, frame);
   return out;
 }
 

@@ -42,6 +42,22 @@ double positive_number(const nlohmann::json& object, const std::string& path, co
 /// [x, y, z], finite, metres.
 Eigen::Vector3d point(const nlohmann::json& object, const std::string& path, const char* key);
 
+/// m: how far from the robot base a position in its frame may be, per
+/// coordinate (ports, RCMs, cameras, the trainer box): a G1 arm reaches about
+/// 0.6 m; a value beyond this is a typo or a unit error (mm as m), never a
+/// setup.
+inline constexpr double kBaseFrameBound = 2.0;
+
+/// [x, y, z], finite, metres, every coordinate within ±`bound` m of the
+/// origin of the frame that `frame` names in the rule ("the robot base").
+Eigen::Vector3d bounded_point(const nlohmann::json& object, const std::string& path, const char* key,
+                              double bound, const char* frame);
+
+/// Refuses `p` (read by the caller as `path`) unless every coordinate is
+/// within ±`bound`, stated in `unit` = metres × `unit_per_m` ("mm", 1000).
+void check_bounded(const Eigen::Vector3d& p, const std::string& path, double bound, const char* frame,
+                   const char* unit = "m", double unit_per_m = 1.0);
+
 /// [x, y, z], finite, every component > 0, metres.
 Eigen::Vector3d positive_size(const nlohmann::json& object, const std::string& path,
                               const char* key);
@@ -54,6 +70,10 @@ Eigen::Quaterniond quaternion(const nlohmann::json& object, const std::string& p
 
 /// {"p": [x, y, z], "q": [x, y, z, w]}, q unit within 1e-6 (then normalised).
 Eigen::Isometry3d pose(const nlohmann::json& object, const std::string& path, const char* key);
+
+/// pose() whose "p" is a bounded_point (key "<key>.p" in the refusal).
+Eigen::Isometry3d bounded_pose(const nlohmann::json& object, const std::string& path, const char* key,
+                               double bound, const char* frame);
 
 /// A JSON array (any length, elements checked by the caller).
 const nlohmann::json& array(const nlohmann::json& object, const std::string& path,

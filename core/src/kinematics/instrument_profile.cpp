@@ -29,6 +29,19 @@ std::optional<std::string> positive_finite(const char* key, double value, const 
   return std::string("key '") + key + "': must be " + what + " (got " + describe(value) + ")";
 }
 
+// m: a laparoscopic instrument's handle spacing and shaft are well under
+// these; a larger value is a unit error (mm as m), and the solver would
+// accept it and place the tip where no port is.
+constexpr double kMaxHandleSpacing = 0.5;   // l12
+constexpr double kMaxShaftLength = 1.0;     // l1
+constexpr double kMaxWristOffset = 0.5;     // each coordinate of t_offset
+
+std::optional<std::string> length_up_to(const char* key, double value, double max) {
+  if (std::isfinite(value) && value > 0.0 && value <= max) return std::nullopt;
+  return std::string("key '") + key + "': must be a positive length in m, at most " + describe(max) +
+         " (got " + describe(value) + ")";
+}
+
 std::optional<std::string> angle_in(const char* key, double radians, double low_deg,
                                     double high_deg, bool high_inclusive) {
   const double degrees = math::rad_to_deg(radians);
@@ -96,8 +109,8 @@ InstrumentProfile profile_from_json(const json& document) {
 
 std::optional<std::string> find_profile_violation(const InstrumentProfile& p) {
   if (p.name.empty()) return "key 'name': must not be empty";
-  if (auto v = positive_finite("l12", p.l12, "a positive length in m")) return v;
-  if (auto v = positive_finite("l1", p.l1, "a positive length in m")) return v;
+  if (auto v = length_up_to("l12", p.l12, kMaxHandleSpacing)) return v;
+  if (auto v = length_up_to("l1", p.l1, kMaxShaftLength)) return v;
   if (!(p.l1 > p.l12)) {
     return "key 'l1': must be longer than l12 (" + describe(p.l12) +
            " m), or no configuration is valid (got " + describe(p.l1) + ")";
@@ -111,6 +124,11 @@ std::optional<std::string> find_profile_violation(const InstrumentProfile& p) {
            "(got " + describe(math::rad_to_deg(p.k * p.theta_max)) + ")";
   }
   if (!p.t_offset.allFinite()) return "key 't_offset': must be finite";
+  if (!(p.t_offset.array().abs() <= kMaxWristOffset).all()) {
+    return "key 't_offset': each coordinate must be within ±" + describe(kMaxWristOffset) +
+           " m of handle 1 (got [" + describe(p.t_offset.x()) + ", " + describe(p.t_offset.y()) + ", " +
+           describe(p.t_offset.z()) + "])";
+  }
   if (auto v = positive_finite("w_t", p.w_t, "a positive weight in 1/m")) return v;
   if (auto v = positive_finite("w_a", p.w_a, "a positive weight in 1/rad")) return v;
   if (auto v = angle_in("jaw_max_deg", p.jaw_max, 0.0, 90.0, true)) return v;

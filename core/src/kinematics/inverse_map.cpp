@@ -11,13 +11,10 @@
 #include "lapsurgie/kinematics/forward_map.hpp"
 #include "lapsurgie/math/rotations.hpp"
 #include "lapsurgie/math/validation.hpp"
-#include "soft_limit_solver.hpp"
+#include "soft_limit_search.hpp"
 
 namespace lapsurgie::kinematics {
 namespace {
-
-// How far past θmax (rad) the soft-limit starts are clipped.
-constexpr double kSoftLimitStartMargin = 0.005;
 
 InverseResult failure(Status status, std::string message) {
   InverseResult result;
@@ -34,56 +31,6 @@ std::string format_degrees(double radians) {
 }
 
 bool within(double theta, double limit) { return std::abs(theta) <= limit + 1e-12; }
-
-// Where limits bind, the soft-limit cost has one basin per Euler branch (for
-// k = 2: θ1 clipped, or θ2 clipped after ψ+π); the lower of the start costs
-// does not tell which basin holds the lower minimum, so each valid start is
-// minimised and the lowest final cost wins. `iterations` counts them all.
-std::optional<detail::SoftLimitSolution> minimise_from_every_start(
-    const InstrumentProfile& profile, const detail::ShaftGeometry& shaft,
-    const std::array<detail::ExactAngles, 2>& branches, const Eigen::Isometry3d& base_T_tt_target,
-    const Eigen::Vector3d& base_p_rcm, const std::optional<detail::ShaftState>& seed) {
-  std::optional<detail::SoftLimitSolution> best;
-  int iterations = 0;
-  // A valid chain: the tip past the port (0 < depth < l1) and l0 cos θ1 > l12,
-  // l0 = l1 − depth. Starts and answers must both be; an answer that is not
-  // (e.g. the mirror image through the port, depth < 0) is discarded.
-  const auto valid_chain = [&](const detail::ShaftState& state) {
-    return state.depth > 0.0 && state.depth < profile.l1 &&
-           (profile.l1 - state.depth) * std::cos(state.theta1) > profile.l12;
-  };
-  auto minimise_from = [&](const detail::ShaftState& start) {
-    if (!valid_chain(start)) return;
-    const detail::SoftLimitResidual problem(start.base_R_shaft, base_p_rcm, base_T_tt_target,
-                                            profile.k, profile.theta_max, profile.w_t, profile.w_a);
-    detail::SoftLimitSolution solution = detail::minimise_soft_limit(problem, start);
-    iterations += solution.iterations;
-    if (!valid_chain(solution.state)) return;
-    if (!best || solution.final_cost < best->final_cost) best = solution;
-  };
-  // Each branch starts clipped just past θmax: there the limit residual already
-  // has a gradient, where exactly at θmax its hinge stalls Levenberg-Marquardt
-  // (measured: half the iterations). A valid seed (the last cycle's answer)
-  // replaces the start of the branch it lies in, so both basins are still
-  // searched but one of them from next to its minimum.
-  const double start_edge = profile.theta_max + kSoftLimitStartMargin;
-  std::array<detail::ShaftState, 2> starts;
-  for (std::size_t i = 0; i < branches.size(); ++i) {
-    detail::ExactAngles clipped = branches[i];
-    clipped.theta1 = std::clamp(branches[i].theta1, -start_edge, start_edge);
-    clipped.theta2 = std::clamp(branches[i].theta2, -start_edge, start_edge);
-    starts[i] = detail::shaft_state(profile, shaft, clipped);
-  }
-  if (seed) {
-    const auto distance = [&](const detail::ShaftState& start) {
-      return std::abs(start.theta1 - seed->theta1) + std::abs(start.theta2 - seed->theta2);
-    };
-    starts[distance(starts[0]) <= distance(starts[1]) ? 0 : 1] = *seed;
-  }
-  for (const detail::ShaftState& start : starts) minimise_from(start);
-  if (best) best->iterations = iterations;
-  return best;
-}
 
 }  // namespace
 
@@ -162,9 +109,10 @@ InverseResult InverseMap::solve_checked(
                                     math::rot_y(seed_chain->theta1),
                                 seed_chain->insertion, seed_chain->theta1, seed_chain->theta2};
     }
-    const std::array<detail::ExactAngles, 2> branches{exact, detail::other_branch(profile_, exact)};
-    const auto solution = minimise_from_every_start(profile_, shaft, branches, base_T_tt_target,
-                                                    base_p_rcm, seed);
+    const detail::SoftLimitProblem problem{profile_, shaft,
+                                           {exact, detail::other_branch(profile_, exact)},
+                                           base_T_tt_target, base_p_rcm};
+    const auto solution = detail::search_soft_limit(problem, seed);
     if (!solution) {
       return failure(Status::unreachable,
                      "no valid chain within the limits reaches this target (l0 cos(theta1) <= l12)");

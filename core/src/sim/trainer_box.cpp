@@ -17,6 +17,10 @@ using io::rules::element;
 using io::rules::join;
 using nlohmann::json;
 
+// Every position is in the robot base frame: beyond this it is a unit error.
+constexpr double kBound = io::rules::kBaseFrameBound;
+constexpr const char* kBase = "the robot base";
+
 std::vector<Peg> read_pegs(const json& document) {
   std::vector<Peg> pegs;
   const json& items = io::rules::array(document, "", "pegs");
@@ -24,7 +28,7 @@ std::vector<Peg> read_pegs(const json& document) {
     const std::string path = element("pegs", i);
     check_object(items[i], path, {"base", "height", "diameter"});
     Peg peg;
-    peg.base_p_foot = io::rules::point(items[i], path, "base");
+    peg.base_p_foot = io::rules::bounded_point(items[i], path, "base", kBound, kBase);
     peg.height = io::rules::positive_number(items[i], path, "height", "m");
     peg.diameter = io::rules::positive_number(items[i], path, "diameter", "m");
     pegs.push_back(peg);
@@ -40,7 +44,7 @@ std::vector<Ring> read_rings(const json& document) {
     check_object(items[i], path,
                  {"center", "axis", "inner_diameter", "outer_diameter", "thickness"});
     Ring ring;
-    ring.base_p_center = io::rules::point(items[i], path, "center");
+    ring.base_p_center = io::rules::bounded_point(items[i], path, "center", kBound, kBase);
     ring.base_axis = io::rules::direction(items[i], path, "axis");
     ring.inner_diameter = io::rules::positive_number(items[i], path, "inner_diameter", "m");
     ring.outer_diameter = io::rules::positive_number(items[i], path, "outer_diameter", "m");
@@ -65,7 +69,7 @@ TrainerBox box_from_json(const json& document) {
   if (document.contains("note")) out.note = document.at("note").get<std::string>();
 
   check_object(document.at("box"), "box", {"top_center", "size"});
-  out.base_p_top_center = io::rules::point(document.at("box"), "box", "top_center");
+  out.base_p_top_center = io::rules::bounded_point(document.at("box"), "box", "top_center", kBound, kBase);
   out.size = io::rules::positive_size(document.at("box"), "box", "size");
 
   const json& ports = document.at("ports");
@@ -74,21 +78,22 @@ TrainerBox box_from_json(const json& document) {
   check_object(tips, "neutral_tips", {"left", "right"});
   for (teleop::Arm arm : teleop::kArms) {
     const std::string name(teleop::to_string(arm));
-    out.base_p_port[teleop::index_of(arm)] = io::rules::point(ports, "ports", name.c_str());
+    out.base_p_port[teleop::index_of(arm)] =
+        io::rules::bounded_point(ports, "ports", name.c_str(), kBound, kBase);
     out.base_T_tt_neutral[teleop::index_of(arm)] =
-        io::rules::pose(tips, "neutral_tips", name.c_str());
+        io::rules::bounded_pose(tips, "neutral_tips", name.c_str(), kBound, kBase);
   }
-  out.base_p_camera_port = io::rules::point(ports, "ports", "camera");
+  out.base_p_camera_port = io::rules::bounded_point(ports, "ports", "camera", kBound, kBase);
   out.pegs = read_pegs(document);
   out.rings = read_rings(document);
-  out.base_T_cam = io::rules::pose(document, "", "base_T_cam");
+  out.base_T_cam = io::rules::bounded_pose(document, "", "base_T_cam", kBound, kBase);
 
   check_object(document.at("board"), "board", {"base_T_board"});
-  out.base_T_board = io::rules::pose(document.at("board"), "board", "base_T_board");
+  out.base_T_board = io::rules::bounded_pose(document.at("board"), "board", "base_T_board", kBound, kBase);
   const json& calibration = document.at("calibration_camera");
   check_object(calibration, "calibration_camera", {"base_T_cam", "camera"});
   out.calibration_camera.base_T_cam =
-      io::rules::pose(calibration, "calibration_camera", "base_T_cam");
+      io::rules::bounded_pose(calibration, "calibration_camera", "base_T_cam", kBound, kBase);
   out.calibration_camera.camera =
       stereo_camera_from_json(calibration.at("camera"), "calibration_camera.camera");
   return out;

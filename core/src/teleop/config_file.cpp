@@ -27,8 +27,6 @@ using nlohmann::json;
 using io::rules::check_object;
 using io::rules::describe;
 using io::rules::join;
-using io::rules::point;
-using io::rules::pose;
 using io::rules::quaternion;
 using io::rules::refuse;
 using io::rules::Refusal;
@@ -103,8 +101,10 @@ ArmConfig read_arm(const json& arms, Arm arm, const std::filesystem::path& base_
     out.profile = std::move(loaded).value();
   }
 
-  out.base_p_rcm = point(object, path, "rcm");
-  out.base_T_tt_neutral = pose(object, path, "neutral_tip");
+  // Plausible bounds: a port 20 m from the robot is a typo, not a patient.
+  out.base_p_rcm = io::rules::bounded_point(object, path, "rcm", io::rules::kBaseFrameBound, "the robot base");
+  out.base_T_tt_neutral =
+      io::rules::bounded_pose(object, path, "neutral_tip", io::rules::kBaseFrameBound, "the robot base");
   const kinematics::InverseResult solved =
       kinematics::InverseMap(out.profile).solve(out.base_T_tt_neutral, out.base_p_rcm);
   if (solved.status != kinematics::Status::ok) {
@@ -145,7 +145,10 @@ LimitsConfig read_limits(const json& object) {
   check_object(object, path,
                {"master_staleness_ms", "master_jump_mm", "tip_speed_m_s", "tip_angular_speed_deg_s",
                 "robot_link_deadline_ms", "absolute_orientation_gate_deg", "gripper_min_deg",
-                "gripper_max_deg"});
+                "gripper_max_deg"},
+               {"master_stamp_future_ms", "tracking_error_mm", "tracking_error_deg", "tracking_error_window_ms",
+                "engage_agreement_mm", "engage_agreement_deg", "wrist_step_speed_m_s",
+                "wrist_step_angular_speed_deg_s", "engage_request_timeout_s"});
   LimitsConfig out;
   out.master_staleness = 1e-3 * ranged(object, path, "master_staleness_ms",
                                        {0.0, 200.0, false, true, "ms"});
@@ -164,6 +167,23 @@ LimitsConfig read_limits(const json& object) {
                                      "deg (above gripper_min_deg)"});
   out.gripper_min = math::deg_to_rad(gripper_min);
   out.gripper_max = math::deg_to_rad(gripper_max);
+  // The safety limits below have defaults (docs/teleop.md); a file may tighten
+  // or, within these ranges, loosen them.
+  const auto optional_ranged = [&](const char* key, Range range, double factor, double& value) {
+    if (object.contains(key)) value = factor * ranged(object, path, key, range);
+  };
+  optional_ranged("master_stamp_future_ms", {0.0, 1000.0, false, true, "ms"}, 1e-3, out.master_stamp_future);
+  optional_ranged("tracking_error_mm", {0.0, 100.0, false, true, "mm"}, 1e-3, out.tracking_error_position);
+  optional_ranged("tracking_error_deg", {0.0, 90.0, false, true, "deg"}, math::deg_to_rad(1.0),
+                  out.tracking_error_orientation);
+  optional_ranged("tracking_error_window_ms", {0.0, 2000.0, false, true, "ms"}, 1e-3, out.tracking_error_window);
+  optional_ranged("engage_agreement_mm", {0.0, 50.0, false, true, "mm"}, 1e-3, out.engage_agreement_position);
+  optional_ranged("engage_agreement_deg", {0.0, 45.0, false, true, "deg"}, math::deg_to_rad(1.0),
+                  out.engage_agreement_orientation);
+  optional_ranged("wrist_step_speed_m_s", {0.0, 5.0, false, true, "m/s"}, 1.0, out.wrist_step_speed);
+  optional_ranged("wrist_step_angular_speed_deg_s", {0.0, 3600.0, false, true, "deg/s"}, math::deg_to_rad(1.0),
+                  out.wrist_step_angular_speed);
+  optional_ranged("engage_request_timeout_s", {0.0, 60.0, false, true, "s"}, 1.0, out.engage_request_timeout);
   return out;
 }
 
@@ -229,7 +249,7 @@ TeleopConfig config_from_json(const json& document, const std::filesystem::path&
   check_object(document, "",
                {"loop_rate_hz", "scale", "absolute_orientation", "base_T_cam", "view_R_master",
                 "arms", "grasper", "limits"},
-               {"note", "dds", "video", "calibration"});
+               {"note", "dds", "video", "calibration", "pedals"});
   if (document.contains("note") && !document.at("note").is_string()) {
     refuse("note", "must be a string");
   }
@@ -237,13 +257,26 @@ TeleopConfig config_from_json(const json& document, const std::filesystem::path&
   out.loop_rate = ranged(document, "", "loop_rate_hz", {100.0, 2000.0, true, true, "Hz"});
   out.scale = ranged(document, "", "scale", {kMinScale, kMaxScale, true, true, ""});
   out.absolute_orientation = boolean(document, "", "absolute_orientation");
-  out.base_T_cam = pose(document, "", "base_T_cam");
+  out.base_T_cam = io::rules::bounded_pose(document, "", "base_T_cam", io::rules::kBaseFrameBound, "the robot base");
   out.view_R_master = quaternion(document, "", "view_R_master").toRotationMatrix();
   check_object(document.at("arms"), "arms", {"left", "right"});
   for (Arm arm : kArms) out.arms[index_of(arm)] = read_arm(document.at("arms"), arm, base_dir);
   out.limits = read_limits(document.at("limits"));
   out.grasper = read_grasper(document.at("grasper"), out.limits);
   if (document.contains("dds")) out.link = read_link(document.at("dds"));
+  if (document.contains("pedals")) {
+    const json& value = document.at("pedals");
+    const std::string text = value.is_string() ? value.get<std::string>() : std::string();
+    if (text == "dvrk") {
+      out.pedals = PedalSource::dvrk;
+    } else if (text == "keyboard") {
+      out.pedals = PedalSource::keyboard;
+    } else if (text == "both") {
+      out.pedals = PedalSource::both;
+    } else {
+      refuse("pedals", "must be \"dvrk\", \"keyboard\" or \"both\"");
+    }
+  }
   if (document.contains("video")) out.video = video::read_video_config(document.at("video"), "video");
   out.calibration = document.contains("calibration")
                         ? calibration::read_calibration_config(document.at("calibration"),

@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <sys/mman.h>
 #include <sys/prctl.h>
 
 namespace lapsurgie::teleop {
@@ -11,6 +12,11 @@ bool make_current_thread_realtime(int priority) {
   sched_param parameters{};
   parameters.sched_priority = priority;
   return pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters) == 0;
+}
+
+bool lock_process_memory() {
+  static const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  return locked;
 }
 
 }  // namespace lapsurgie::teleop

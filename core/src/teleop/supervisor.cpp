@@ -38,8 +38,12 @@ Supervisor::Supervisor(LimitsConfig limits) : limits_(limits) {}
 
 void Supervisor::set_pedals(const Pedals& pedals) { pedals_ = pedals; }
 
-void Supervisor::note_measured_state(Arm arm, double measured_t) {
-  if (std::isfinite(measured_t)) arm_data(arm).last_measured_t = measured_t;
+void Supervisor::note_measured_state(Arm arm, double measured_t,
+                                     const std::optional<Eigen::Isometry3d>& base_T_ee) {
+  if (!std::isfinite(measured_t)) return;
+  ArmSupervision& a = arm_data(arm);
+  a.last_measured_t = measured_t;
+  if (base_T_ee) a.measured_base_T_ee = *base_T_ee;
 }
 
 void Supervisor::note_link_lost(Arm arm, double t) {
@@ -48,13 +52,19 @@ void Supervisor::note_link_lost(Arm arm, double t) {
 
 void Supervisor::set_robot_operating_state(RobotOperatingState state) { robot_ = state; }
 
+void Supervisor::set_robot_readiness(bool is_homed, bool is_busy) {
+  robot_homed_ = is_homed;
+  robot_busy_ = is_busy;
+}
+
 void Supervisor::set_calibration_valid(Arm arm, bool valid) {
   set_calibration(arm, valid, valid ? std::string() : std::string("calibration invalid"));
 }
 
-void Supervisor::set_calibration(Arm arm, bool valid, std::string reason) {
+void Supervisor::set_calibration(Arm arm, bool valid, std::string reason, bool expired) {
   ArmSupervision& a = arm_data(arm);
   a.calibration_valid = valid;
+  a.calibration_expired = !valid && expired;
   a.calibration_reason = valid ? std::string() : std::move(reason);
 }
 
@@ -62,6 +72,7 @@ void Supervisor::request_engage(Arm arm, bool engage) {
   ArmSupervision& a = arm_data(arm);
   a.engage_requested = engage;
   a.engage_request_new = engage;
+  a.engage_requested_at.reset();  // stamped by the next update
 }
 
 void Supervisor::acknowledge() { acknowledge_pending_ = true; }
@@ -99,6 +110,9 @@ void Supervisor::leave_engagement(Arm arm, ArmState next) {
   a.state = next;
   a.engage_requested = false;
   a.engage_request_new = false;
+  a.engage_requested_at.reset();
+  a.last_published.reset();
+  a.tracking_exceeded_since.reset();
 }
 
 bool Supervisor::master_fresh(Arm arm, double t) const {
@@ -126,8 +140,13 @@ bool Supervisor::robot_link_up(Arm arm, double t) const {
 }
 
 bool Supervisor::ready_conditions_hold(Arm arm, double t) const {
-  return robot_link_up(arm, t) && robot_ == RobotOperatingState::enabled &&
-         arms_[index_of(arm)].calibration_valid;
+  return robot_link_up(arm, t) && robot_ == RobotOperatingState::enabled && robot_homed_ &&
+         !robot_busy_ && arms_[index_of(arm)].calibration_valid;
+}
+
+bool Supervisor::engage_conditions_hold(Arm arm, double t) const {
+  return pedals_.operator_present && master_fresh(arm, t) &&
+         (!video_supervised() || video_fresh(t)) && engage_pose_problem(arm).empty();
 }
 
 void Supervisor::process_acknowledge(Arm arm, double t) {
@@ -174,21 +193,41 @@ void Supervisor::update_arm(Arm arm, double t) {
                               limits_.robot_link_deadline * kMillisecondsPerSecond),
                 t);
   }
+  // A robot side that went away may come back as another session (a
+  // restarted simulator or bridge): its pose is judged as on a first engage.
+  if (!link_up) a.last_commanded_base_T_ee.reset();
   a.link_was_up = link_up;
   // After the link check, so that a link lost in this cycle cannot be acknowledged unseen.
   if (acknowledge_pending_) process_acknowledge(arm, t);
 
   const bool active_state = a.state != ArmState::disabled && a.state != ArmState::fault;
+  // Mid-procedure an expired calibration warns once and keeps the arm; the
+  // next engage is refused (the arm goes disabled once it disengages).
+  const bool expired_while_engaged = a.calibration_expired && is_engaged_or_clutched(a.state);
   if (active_state && robot_ != RobotOperatingState::enabled) {
     leave_engagement(arm, ArmState::disabled);
     const FaultCause cause = robot_ == RobotOperatingState::fault ? FaultCause::robot_fault
                                                                   : FaultCause::robot_disabled;
     push_event(fault_event(cause, arm, "robot operating state " + std::string(to_string(robot_)), t));
-  } else if (active_state && !a.calibration_valid) {
+  } else if (active_state && (!robot_homed_ || robot_busy_)) {
+    leave_engagement(arm, ArmState::disabled);
+    push_event(fault_event(FaultCause::robot_not_ready, arm,
+                           std::string("is_homed ") + (robot_homed_ ? "true" : "false") +
+                               ", is_busy " + (robot_busy_ ? "true" : "false"),
+                           t));
+  } else if (active_state && !a.calibration_valid && !expired_while_engaged) {
     leave_engagement(arm, ArmState::disabled);
     emit_transition(transition_events::calibration_invalid, arm,
                     arm_name + " " + a.calibration_reason + "; disengaged, disabled", t);
+  } else if (expired_while_engaged && !a.calibration_expiry_warned) {
+    emit_transition(transition_events::calibration_expired, arm,
+                    arm_name + " " + a.calibration_reason +
+                        "; staying engaged for this procedure, the next engage is refused",
+                    t);
   }
+  a.calibration_expiry_warned = expired_while_engaged;
+  check_video(arm, t);
+  check_tracking(arm, t);
 
   if (a.last_accepted && !a.stale_reported && t - a.last_accepted->t > limits_.master_staleness) {
     report_stale(arm, printf_string("last sample %.1f ms old (limit %.1f ms)",
@@ -218,6 +257,7 @@ void Supervisor::update_arm(Arm arm, double t) {
 
   if (a.engage_request_new) {
     a.engage_request_new = false;
+    a.engage_requested_at = t;
     if (a.state == ArmState::fault) {
       a.engage_requested = false;
       emit_transition(transition_events::engage_refused, arm,
@@ -232,13 +272,28 @@ void Supervisor::update_arm(Arm arm, double t) {
       }
     }
   }
-  if (a.state == ArmState::ready && a.engage_requested && pedals_.operator_present &&
-      master_fresh(arm, t)) {
+  if (a.state == ArmState::ready && a.engage_requested && engage_conditions_hold(arm, t)) {
     a.state = ArmState::engaged;
+    a.engage_requested_at.reset();
     a.last_good.reset();
+    a.last_published.reset();
+    if (a.measured_base_T_ee) a.last_published = std::make_pair(t, *a.measured_base_T_ee);
     for (RateLimitedReport& report : a.reports) report.ongoing = false;
     a.pending_edges.entered_engaged = true;
     emit_transition(transition_events::engaged, arm, arm_name + " engaged", t);
+  }
+
+  if (!is_engaged_or_clutched(a.state) && a.engage_requested && a.engage_requested_at &&
+      t - *a.engage_requested_at > limits_.engage_request_timeout) {
+    // A request that could not be met in time is dropped: nothing engages
+    // long after the operator asked (the robot or the picture came back later).
+    const std::string missing = why_not_engaging(arm, t);
+    a.engage_requested = false;
+    a.engage_requested_at.reset();
+    emit_transition(transition_events::engage_expired, arm,
+                    arm_name + printf_string(" engage request expired after %.1f s", limits_.engage_request_timeout) +
+                        (missing.empty() ? std::string() : ": " + missing) + "; ask again",
+                    t);
   }
 
   if (a.state == ArmState::engaged && pedals_.clutch) {

@@ -57,6 +57,7 @@ std::string_view to_string(SampleRejection reason) {
     case SampleRejection::jump: return "jump";
     case SampleRejection::stale: return "stale";
     case SampleRejection::out_of_order: return "out_of_order";
+    case SampleRejection::repeated_stamp: return "repeated_stamp";
   }
   return "invalid";
 }
@@ -108,8 +109,14 @@ std::string Supervisor::why_not_engaging(Arm arm, double t) const {
   }
   const ArmSupervision& a = arms_[index_of(arm)];
   if (!a.calibration_valid) append_reason(reasons, a.calibration_reason);
+  if (!robot_homed_) append_reason(reasons, "robot not homed");
+  if (robot_busy_) append_reason(reasons, "robot busy");
   if (!pedals_.operator_present) append_reason(reasons, "operator not present");
   if (!master_fresh(arm, t)) append_reason(reasons, "master not fresh");
+  if (video_supervised() && !video_fresh(t)) {
+    append_reason(reasons, last_frame_t_ ? "no picture (video stalled)" : "no picture yet");
+  }
+  if (std::string pose = engage_pose_problem(arm); !pose.empty()) append_reason(reasons, pose);
   return reasons;
 }
 

@@ -34,7 +34,9 @@ SampleCheck Supervisor::check_master_sample(Arm arm, const MasterSample& sample,
     return SampleCheck{false, reason, fault_message_or_plain(arm, fault, details)};
   };
   const Eigen::Isometry3d& pose = sample.master_T_m;
-  if (!std::isfinite(sample.t) || !pose.matrix().allFinite() || !std::isfinite(sample.gripper)) {
+  if (!std::isfinite(sample.t) || !pose.matrix().allFinite() ||
+      (sample.gripper_valid && !std::isfinite(sample.gripper)) ||
+      (sample.gripper_t && !std::isfinite(*sample.gripper_t))) {
     return reject(SampleRejection::invalid, "non-finite pose, gripper or time",
                   FaultCause::master_invalid_sample);
   }
@@ -52,7 +54,10 @@ SampleCheck Supervisor::check_master_sample(Arm arm, const MasterSample& sample,
                                 (sample.t - t) * kMillisecondsPerSecond),
                   FaultCause::master_invalid_sample);
   }
-  if (sample.gripper < limits_.gripper_min || sample.gripper > limits_.gripper_max) {
+  if (std::optional<std::string> problem = stamp_problem(sample)) {
+    return reject(SampleRejection::invalid, std::move(*problem), FaultCause::master_invalid_sample);
+  }
+  if (sample.gripper_valid && (sample.gripper < limits_.gripper_min || sample.gripper > limits_.gripper_max)) {
     return reject(SampleRejection::gripper_out_of_range,
                   printf_string("gripper %.3f rad outside [%.3f, %.3f] rad", sample.gripper,
                                 limits_.gripper_min, limits_.gripper_max),
@@ -64,8 +69,22 @@ SampleCheck Supervisor::check_master_sample(Arm arm, const MasterSample& sample,
                                      std::string(to_string(arm)).c_str(), sample.t,
                                      a.last_consistent->t)};
   }
+  if (sample.stamp_ns != 0 && a.last_stamp_ns && sample.stamp_ns < *a.last_stamp_ns) {
+    // Arrived in order but stamped earlier than its predecessor: not used
+    // (a master that keeps doing so goes stale and disengages).
+    return SampleCheck{false, SampleRejection::out_of_order,
+                       printf_string("%s master sample stamped %.3f ms before the previous one: ignored",
+                                     std::string(to_string(arm)).c_str(),
+                                     1e-6 * static_cast<double>(*a.last_stamp_ns - sample.stamp_ns))};
+  }
+  if (sample.stamp_ns != 0 && a.last_stamp_ns && sample.stamp_ns == *a.last_stamp_ns) {
+    // The source sent the same sample again: not news, so not fresh either.
+    return SampleCheck{false, SampleRejection::repeated_stamp,
+                       std::string(to_string(arm)) + " master sample with a repeated header stamp: ignored"};
+  }
   const std::optional<ReportedSample> previous = a.last_consistent;
   a.last_consistent = ReportedSample{sample.t, pose.translation()};
+  if (sample.stamp_ns != 0) a.last_stamp_ns = sample.stamp_ns;
 
   const double age = t - sample.t;
   if (age > limits_.master_staleness) {
@@ -89,6 +108,8 @@ SampleCheck Supervisor::check_master_sample(Arm arm, const MasterSample& sample,
   }
   a.last_accepted = ReportedSample{sample.t, pose.translation()};
   a.stale_reported = false;
+  a.gripper_fresh = sample.gripper_valid;
+  a.gripper_t = sample.gripper_t.value_or(sample.t);
   clear_cause(arm, FaultCause::master_invalid_sample, t);
   clear_cause(arm, FaultCause::master_gripper_out_of_range, t);
   clear_cause(arm, FaultCause::master_jump, t);
@@ -111,6 +132,9 @@ PublishDecision Supervisor::decide(Arm arm, const kinematics::InverseResult& inv
     return PublishDecision{false, false, Eigen::Isometry3d::Identity(),
                            Eigen::Isometry3d::Identity(), 0.0, 0.0, inverse.status};
   }
+
+  const bool gripper_fresh_now = check_gripper(arm, t);
+  hold.hold_jaw = !gripper_fresh_now;
 
   if (speed_clamped) {
     report_rate_limited(arm, FaultCause::tip_speed_clamped,
@@ -136,13 +160,17 @@ PublishDecision Supervisor::decide(Arm arm, const kinematics::InverseResult& inv
     }
     PublishDecision fresh{true,           true,           *inverse.base_T_ee, *inverse.base_T_h1,
                           inverse.theta1, inverse.theta2, inverse.status};
+    fresh.hold_jaw = !gripper_fresh_now;
+    limit_step(arm, fresh, t);
     a.last_good = fresh;
+    a.last_good->step_clamped = false;  // a hold re-publishes it unchanged
     return fresh;
   }
 
   const FaultCause cause = inverse.status == Status::unreachable ? FaultCause::inverse_unreachable
                                                                  : FaultCause::inverse_invalid;
   end_rate_limited(arm, FaultCause::inverse_limited);
+  end_rate_limited(arm, FaultCause::command_step_clamped);  // a hold is no step
   end_rate_limited(arm, cause == FaultCause::inverse_unreachable ? FaultCause::inverse_invalid
                                                                   : FaultCause::inverse_unreachable);
   std::string details = solved ? std::string("status ") + std::string(to_string(inverse.status)) +

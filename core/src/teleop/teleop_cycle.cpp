@@ -10,6 +10,9 @@ namespace lapsurgie::teleop {
 namespace {
 
 
+/// m: a tip less than this inside the port is not engaged from (docs/teleop.md).
+constexpr double kMinimumEngageInsertion = 0.005;
+
 bool engaged_or_clutched(ArmState state) {
   return state == ArmState::engaged || state == ArmState::clutched;
 }
@@ -38,6 +41,10 @@ TeleopCycle::TeleopCycle(const TeleopConfig& config)
   for (Arm arm : kArms) supervisor_.set_calibration_valid(arm, true);
 }
 
+void TeleopCycle::set_video_supervision(std::optional<double> hold_after) {
+  supervisor_.set_video_supervision(hold_after);
+}
+
 void TeleopCycle::on_master_sample(Arm arm, const MasterSample& sample) {
   arms_[index_of(arm)].pending_samples.push(sample);
 }
@@ -57,14 +64,28 @@ void TeleopCycle::acknowledge() { supervisor_.acknowledge(); }
 
 void TeleopCycle::on_measured_state(Arm arm, double t,
                                     const std::optional<Eigen::Isometry3d>& base_T_ee) {
-  supervisor_.note_measured_state(arm, t);
-  if (base_T_ee) arms_[index_of(arm)].measured_base_T_ee = *base_T_ee;
+  supervisor_.note_measured_state(arm, t, base_T_ee);
+  if (base_T_ee) {
+    ArmPipeline& pipeline = arms_[index_of(arm)];
+    pipeline.measured_base_T_ee = *base_T_ee;
+    pipeline.measured_pose_judged = false;
+  }
 }
 
 void TeleopCycle::on_robot_link_lost(Arm arm, double t) { supervisor_.note_link_lost(arm, t); }
 
 void TeleopCycle::set_robot_operating_state(RobotOperatingState state) {
   supervisor_.set_robot_operating_state(state);
+}
+
+void TeleopCycle::set_robot_readiness(bool is_homed, bool is_busy) {
+  supervisor_.set_robot_readiness(is_homed, is_busy);
+}
+
+void TeleopCycle::note_frame_presented(double t) { supervisor_.note_frame_presented(t); }
+
+void TeleopCycle::report_internal_error(std::string_view what, double t) {
+  supervisor_.report_internal_error(what, t);
 }
 
 bool TeleopCycle::set_scale(double scale) {
@@ -83,9 +104,11 @@ bool TeleopCycle::set_scale(double scale) {
 void TeleopCycle::set_rcm_calibration(Arm arm, const RcmCalibration& calibration) {
   ArmConfig& arm_config = config_.arms[index_of(arm)];
   if (!calibration.valid || !calibration.base_p_rcm.allFinite()) {
+    // Expired only: the port in use stays (an engaged arm keeps its RCM).
     supervisor_.set_calibration(arm, false,
                                 calibration.reason.empty() ? std::string("no valid RCM calibration")
-                                                           : calibration.reason);
+                                                           : calibration.reason,
+                                calibration.expired);
     return;
   }
   if (calibration.base_p_rcm != arm_config.base_p_rcm) {
@@ -133,6 +156,31 @@ void TeleopCycle::anchor_at_measured_tip(ArmPipeline& arm) {
   arm.base_T_h1 = base_T_h1;
 }
 
+void TeleopCycle::judge_measured_pose(Arm arm) {
+  ArmPipeline& pipeline = arms_[index_of(arm)];
+  if (pipeline.measured_pose_judged || !pipeline.measured_base_T_ee) return;
+  pipeline.measured_pose_judged = true;
+  const kinematics::InstrumentProfile& profile = pipeline.arm_config->profile;
+  const Eigen::Isometry3d base_T_h1 = kinematics::handle_from_ee(profile, *pipeline.measured_base_T_ee);
+  const kinematics::ForwardResult measured =
+      kinematics::forward_map(profile, base_T_h1, pipeline.arm_config->base_p_rcm);
+  // The instrument's shaft passes the port by construction of the forward
+  // map; what it checks is that the wrist can hold it there (the passive
+  // angles within their limit, the tip inside the body).
+  std::string problem;
+  if (!measured.ok()) {
+    problem = "measured wrist does not hold the instrument through the port: " + measured.error;
+  } else if (!measured.within_limits) {
+    problem = "measured wrist bends the instrument beyond its 45 deg limit";
+  } else if (measured.insertion < kMinimumEngageInsertion) {
+    problem = "measured wrist puts the tip outside the port";
+  }
+  if (problem != pipeline.engage_geometry_problem) {
+    pipeline.engage_geometry_problem = problem;
+    supervisor_.set_engage_geometry_problem(arm, std::move(problem));
+  }
+}
+
 void TeleopCycle::track(const ArmPipeline& arm, ArmCycle& out) {
   if (!(arm.base_T_ee && arm.measured_base_T_ee)) return;
   out.tracking_position_error =
@@ -151,6 +199,9 @@ CycleResult TeleopCycle::step(double t) {
       if (supervisor_.check_master_sample(arm, sample, t).accepted) pipeline.master = sample;
     }
     pipeline.pending_samples.clear();
+  }
+  for (Arm arm : kArms) {
+    if (!engaged_or_clutched(supervisor_.state(arm))) judge_measured_pose(arm);
   }
   const CycleEdges edges = supervisor_.update(t);
   for (Arm arm : kArms) result.arms[index_of(arm)] = run_arm(arm, edges.arm(arm), t);
@@ -188,7 +239,11 @@ ArmCycle TeleopCycle::run_arm(Arm arm, const ArmEdges& edges, double t) {
     pipeline.base_T_tt = base_T_tt_limited;
     pipeline.base_T_h1 = decision.base_T_h1;
     pipeline.base_T_ee = decision.base_T_ee;
-    pipeline.jaw = pipeline.grasper.update(pipeline.master->gripper, t);
+    if (decision.hold_jaw) {
+      pipeline.grasper.reset(pipeline.jaw, t);  // resumes from the held jaw, no jump
+    } else {
+      pipeline.jaw = pipeline.grasper.update(pipeline.master->gripper, t);
+    }
     pipeline.master_stamp_ns = pipeline.master->stamp_ns;
   } else if (can_map) {
     // Held: the next step starts again from what the robot was last sent,
@@ -204,6 +259,8 @@ ArmCycle TeleopCycle::run_arm(Arm arm, const ArmEdges& edges, double t) {
   out.master_age = supervisor_.master_sample_age(arm, t);
   out.measured_age = supervisor_.measured_state_age(arm, t);
   out.published = decision.publish;
+  out.step_clamped = decision.step_clamped;
+  out.jaw_held = decision.publish && decision.hold_jaw;
   out.fresh = decision.publish && decision.fresh;
   if (decision.publish) {
     out.base_T_ee = decision.base_T_ee;

@@ -1,10 +1,22 @@
 #include "lapsurgie/teleop/teleop_loop_thread.hpp"
 
+#include <cmath>
+#include <exception>
 #include <future>
+#include <limits>
 
 #include "lapsurgie/teleop/realtime.hpp"
 
 namespace lapsurgie::teleop {
+namespace {
+
+/// s: keyboard pedals not re-posted for this long count as released (a
+/// stalled GUI thread must not keep a key pressed).
+constexpr double kKeyboardPedalsHold = 0.200;
+/// s: a recurring internal error is reported again at most this often.
+constexpr double kInternalErrorReportInterval = 1.0;
+
+}  // namespace
 
 TeleopLoopThread::TeleopLoopThread(const TeleopConfig& config, LoopClock& clock, CommandSink sink,
                                    bool align_to_master)
@@ -12,8 +24,12 @@ TeleopLoopThread::TeleopLoopThread(const TeleopConfig& config, LoopClock& clock,
       cycle_(config),
       sink_(std::move(sink)),
       loop_(clock, config.loop_rate),
-      telemetry_(std::make_unique<Telemetry>()) {
+      telemetry_(std::make_unique<Telemetry>()),
+      frame_presented_at_(std::numeric_limits<double>::quiet_NaN()) {
   if (align_to_master) aligner_.emplace(loop_.period());
+  // The console's loop: the surgeon sees the video (unless the configuration
+  // says there is none or switches the hold off; the console then says so).
+  if (config.video.enabled && config.video.hold_when_lost) cycle_.set_video_supervision(config.video.hold_after);
 }
 
 TeleopLoopThread::~TeleopLoopThread() { stop(); }
@@ -21,6 +37,7 @@ TeleopLoopThread::~TeleopLoopThread() { stop(); }
 void TeleopLoopThread::start() {
   if (thread_.joinable()) return;
   stop_ = false;
+  memory_locked_ = lock_process_memory();
   // start() returns once the thread has asked for SCHED_FIFO, so realtime()
   // is settled for whoever reports it at start.
   std::promise<bool> scheduled;
@@ -45,6 +62,36 @@ void TeleopLoopThread::post_master_sample(Arm arm, const MasterSample& sample) {
 void TeleopLoopThread::post_pedals(const Pedals& pedals) {
   const std::lock_guard lock(inputs_mutex_);
   inputs_.pedals = pedals;
+}
+
+void TeleopLoopThread::post_keyboard_pedals(const Pedals& pedals) {
+  const double t = clock_.now();
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.keyboard_pedals = pedals;
+  inputs_.keyboard_posted = t;
+}
+
+void TeleopLoopThread::set_keyboard_pedals_count(bool counts) {
+  // Before start(): the loop thread reads it; afterwards a post would be needed.
+  if (!thread_.joinable()) keyboard_pedals_count_ = counts;
+}
+
+void TeleopLoopThread::set_master_pedals_count(bool counts) {
+  if (!thread_.joinable()) master_pedals_count_ = counts;
+}
+
+void TeleopLoopThread::post_robot_readiness(bool is_homed, bool is_busy) {
+  const std::lock_guard lock(inputs_mutex_);
+  inputs_.readiness = std::make_pair(is_homed, is_busy);
+}
+
+void TeleopLoopThread::post_frame_presented() {
+  frame_presented_at_.store(clock_.now(), std::memory_order_relaxed);
+}
+
+void TeleopLoopThread::post_internal_error(const std::string& what) {
+  const std::lock_guard lock(inputs_mutex_);
+  if (!inputs_.internal_error) inputs_.internal_error = what;
 }
 
 void TeleopLoopThread::post_engage(Arm arm, bool engage) {
@@ -97,7 +144,8 @@ void TeleopLoopThread::post_base_T_cam(const Eigen::Isometry3d& base_T_cam) {
 
 std::vector<Event> TeleopLoopThread::take_events() {
   const std::lock_guard lock(events_mutex_);
-  std::vector<Event> taken(std::make_move_iterator(events_.begin()),
+  std::vector<Event> taken;
+  taken.assign(std::make_move_iterator(events_.begin()),
                            std::make_move_iterator(events_.end()));
   events_.clear();
   return taken;
@@ -120,6 +168,12 @@ void TeleopLoopThread::take_inputs() {
     inputs_ = PendingInputs{};
   }
   if (taken.robot) cycle_.set_robot_operating_state(*taken.robot);
+  if (taken.readiness) cycle_.set_robot_readiness(taken.readiness->first, taken.readiness->second);
+  if (taken.internal_error) latch_internal_error(*taken.internal_error, clock_.now());
+  if (taken.keyboard_pedals) {
+    keyboard_pedals_ = *taken.keyboard_pedals;
+    keyboard_posted_ = taken.keyboard_posted;
+  }
   // Calibration before engage requests of the same take: an engage never uses the old values.
   for (Arm arm : kArms) {
     if (taken.rcm_calibration[index_of(arm)]) {
@@ -127,7 +181,7 @@ void TeleopLoopThread::take_inputs() {
     }
   }
   if (taken.base_T_cam) cycle_.set_base_T_cam(*taken.base_T_cam);
-  if (taken.pedals) cycle_.set_pedals(*taken.pedals);
+  if (taken.pedals) master_pedals_ = *taken.pedals;
   if (taken.scale) cycle_.set_scale(*taken.scale);
   if (taken.absolute_orientation) cycle_.set_absolute_orientation(*taken.absolute_orientation);
   for (Arm arm : kArms) {
@@ -146,21 +200,88 @@ void TeleopLoopThread::take_inputs() {
   if (taken.acknowledge) cycle_.acknowledge();
 }
 
+void TeleopLoopThread::apply_pedals(double t) {
+  Pedals effective = master_pedals_count_ ? master_pedals_ : Pedals{};
+  if (keyboard_pedals_count_ && keyboard_posted_ && t - *keyboard_posted_ <= kKeyboardPedalsHold) {
+    effective.clutch = effective.clutch || keyboard_pedals_.clutch;
+    effective.operator_present = effective.operator_present || keyboard_pedals_.operator_present;
+    effective.camera = effective.camera || keyboard_pedals_.camera;
+  }
+  const bool changed = !applied_pedals_ || applied_pedals_->clutch != effective.clutch ||
+                       applied_pedals_->operator_present != effective.operator_present ||
+                       applied_pedals_->camera != effective.camera;
+  if (!changed) return;
+  applied_pedals_ = effective;
+  cycle_.set_pedals(effective);
+}
+
+void TeleopLoopThread::latch_internal_error(const std::string& what, double t) {
+  ++internal_errors_;
+  // Latched every time (nothing new is published); worded at most once a second.
+  if (last_internal_error_event_ && t - *last_internal_error_event_ < kInternalErrorReportInterval) {
+    cycle_.report_internal_error({}, t);
+    return;
+  }
+  last_internal_error_event_ = t;
+  cycle_.report_internal_error(what, t);
+}
+
 void TeleopLoopThread::hand_over_events(std::vector<Event>&& events) {
   for (Event& event : events) unsent_events_.push_back(std::move(event));
   if (unsent_events_.empty()) return;
   const std::unique_lock lock(events_mutex_, std::try_to_lock);
-  if (!lock.owns_lock()) return;  // a reader holds it: hand them over next cycle
+  if (!lock.owns_lock()) {
+    // A reader holds it: hand them over next cycle; nobody taking them for
+    // long must not grow memory without bound (the oldest go, counted).
+    if (unsent_events_.size() > kMaxQueuedEvents) {
+      const std::size_t excess = unsent_events_.size() - kMaxQueuedEvents;
+      unsent_events_.erase(unsent_events_.begin(), unsent_events_.begin() + static_cast<std::ptrdiff_t>(excess));
+      dropped_events_ += excess;
+    }
+    return;
+  }
   for (Event& event : unsent_events_) events_.push_back(std::move(event));
   unsent_events_.clear();
+  if (events_.size() > kMaxQueuedEvents) {
+    const std::size_t excess = events_.size() - kMaxQueuedEvents;
+    events_.erase(events_.begin(), events_.begin() + static_cast<std::ptrdiff_t>(excess));
+    dropped_events_ += excess;
+  }
 }
 
 void TeleopLoopThread::run_cycle(const CycleTiming& timing) {
+  // The loop's exception boundary: whatever throws inside a cycle latches
+  // internal_error and the cycle publishes nothing; the loop goes on (the
+  // supervisor holds), it never reaches std::terminate.
+  try {
+    run_cycle_unguarded(timing);
+  } catch (const std::exception& error) {
+    latch_internal_error(std::string("teleoperation loop: ") + error.what(), timing.started);
+  } catch (...) {
+    latch_internal_error("teleoperation loop: an unknown exception", timing.started);
+  }
+}
+
+void TeleopLoopThread::run_cycle_unguarded(const CycleTiming& timing) {
   newest_arrival_.reset();
   take_inputs();
+  apply_pedals(timing.started);
+  if (const double presented = frame_presented_at_.load(std::memory_order_relaxed);
+      std::isfinite(presented) && presented != frame_presented_seen_) {
+    frame_presented_seen_ = presented;
+    cycle_.note_frame_presented(presented);
+  }
   if (aligner_ && newest_arrival_) loop_.shift_phase(aligner_->correction(timing.started, *newest_arrival_));
   CycleResult result = cycle_.step(timing.started);
-  if (sink_) sink_(result);
+  if (sink_) {
+    try {
+      sink_(result);
+    } catch (...) {
+      // Telemetry and events of this cycle still go out, then the fault.
+      hand_over_events(std::move(result.events));
+      throw;
+    }
+  }
   TelemetryRecord record = make_telemetry(result);
   record.cycle = timing.index;
   record.lateness = timing.lateness;

@@ -1,6 +1,8 @@
 #include "lapsurgie/tools/replay_session.hpp"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "lapsurgie/io/pose_json.hpp"
 
@@ -9,6 +11,15 @@ namespace {
 
 using nlohmann::ordered_json;
 using teleop::Arm;
+
+// By member, not aggregate order: MasterSample grows fields that keep their defaults here.
+teleop::MasterSample sample_at(double t, const Eigen::Isometry3d& master_T_m, double gripper) {
+  teleop::MasterSample sample;
+  sample.t = t;
+  sample.master_T_m = master_T_m;
+  sample.gripper = gripper;
+  return sample;
+}
 
 }  // namespace
 
@@ -24,8 +35,8 @@ void ReplaySession::feed(std::string_view text) {
   std::string error;
   if (!parsed) {
     error = parsed.error().message;
-  } else if (next_cycle_t_ && parsed->t < *next_cycle_t_ - period_) {
-    error = "key 't': earlier than the cycle already run (lines must be in time order)";
+  } else {
+    error = time_problem(parsed->t);
   }
   if (!error.empty()) {
     ordered_json output;
@@ -36,9 +47,27 @@ void ReplaySession::feed(std::string_view text) {
     return;
   }
   const teleop::MasterScriptLine& line = parsed.value();
+  last_line_t_ = line.t;
   if (!next_cycle_t_) next_cycle_t_ = line.t;
   run_cycles_before(line.t);
   apply(line);
+}
+
+std::string ReplaySession::time_problem(double t) const {
+  if (!std::isfinite(t)) return "key 't': not a finite time in s";
+  std::ostringstream why;
+  why << "key 't': " << t << " s ";
+  if (t < 0.0 || t > kMaxReplayTime) {
+    why << "is outside [0, " << kMaxReplayTime << "] s (times are from the start of the recording)";
+  } else if (last_line_t_ && t < *last_line_t_) {
+    why << "is earlier than the previous line's " << *last_line_t_ << " s (lines must be in time order)";
+  } else if (last_line_t_ && t - *last_line_t_ > kMaxReplayGap) {
+    why << "is " << t - *last_line_t_ << " s after the previous line, more than the " << kMaxReplayGap
+        << " s a replay steps through (split the recording)";
+  } else {
+    return {};
+  }
+  return why.str();
 }
 
 void ReplaySession::apply(const teleop::MasterScriptLine& line) {
@@ -60,9 +89,9 @@ void ReplaySession::apply(const teleop::MasterScriptLine& line) {
     // Keep the raw numbers (NaN when unusable) so the supervisor sees
     // exactly what came in; only a usable pose is kept for gripper lines.
     if (line.pose->matrix().allFinite()) inputs.master_T_m = *line.pose;
-    cycle_.on_master_sample(*line.arm, teleop::MasterSample{line.t, *line.pose, inputs.gripper});
+    cycle_.on_master_sample(*line.arm, sample_at(line.t, *line.pose, inputs.gripper));
   } else if (line.gripper && inputs.master_T_m) {
-    cycle_.on_master_sample(*line.arm, teleop::MasterSample{line.t, *inputs.master_T_m, inputs.gripper});
+    cycle_.on_master_sample(*line.arm, sample_at(line.t, *inputs.master_T_m, inputs.gripper));
   }
   if (line.engage) cycle_.request_engage(*line.arm, *line.engage);
 }

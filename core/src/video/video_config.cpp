@@ -70,7 +70,8 @@ std::optional<SourceKind> source_kind_from_string(std::string_view text) {
 VideoConfig read_video_config(const json& object, const std::string& path) {
   check_object(object, path, {},
                {"source", "enabled", "eye_width", "eye_height", "fps", "left_device", "right_device",
-                "device", "address", "port", "pipeline", "stall_timeout_ms", "restart_interval_ms"});
+                "device", "address", "port", "pipeline", "stall_timeout_ms", "restart_interval_ms",
+                "hold_after_ms", "hold_when_lost"});
   VideoConfig out;
   VideoSourceConfig& source = out.source;
   if (object.contains("source")) {
@@ -89,6 +90,17 @@ VideoConfig read_video_config(const json& object, const std::string& path) {
       refuse(join(path, "enabled"), "must be true or false (got " + got(object.at("enabled")) + ")");
     }
     out.enabled = object.at("enabled").get<bool>();
+  }
+  if (object.contains("hold_when_lost")) {
+    if (!object.at("hold_when_lost").is_boolean()) {
+      refuse(join(path, "hold_when_lost"), "must be true or false (got " + got(object.at("hold_when_lost")) + ")");
+    }
+    out.hold_when_lost = object.at("hold_when_lost").get<bool>();
+  }
+  if (object.contains("hold_after_ms")) {
+    // Shorter than a few frames would hold on jitter; longer than 2 s is not a
+    // surgeon seeing what the instruments do.
+    out.hold_after = 1e-3 * number_in(object, path, "hold_after_ms", 50.0, 2000.0, false, "ms");
   }
   if (object.contains("eye_width")) source.eye_width = integer(object, path, "eye_width", 64, 4096, true);
   if (object.contains("eye_height")) source.eye_height = integer(object, path, "eye_height", 64, 4096, true);

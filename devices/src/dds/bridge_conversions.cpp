@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "conversions.hpp"
+#include "lapsurgie/common/sanitize_text.hpp"
 #include "lapsurgie/robot/g1_bridge_types.hpp"
 
 namespace lapsurgie::devices::dds {
@@ -22,6 +23,21 @@ bool known_cause(const std::string& cause) {
     if (cause == robot::to_string(static_cast<robot::HoldCause>(c))) return true;
   }
   return false;
+}
+
+// The arm's text fields made safe; the numbers are checked by the caller.
+lapsurgie_msgs::msg::BridgeArmState sanitized(const lapsurgie_msgs::msg::BridgeArmState& received) {
+  lapsurgie_msgs::msg::BridgeArmState state = received;
+  state.arm(sanitize_peer_text(received.arm()));
+  state.mode(sanitize_peer_text(received.mode()));
+  state.hold_cause(sanitize_peer_text(received.hold_cause()));
+  state.message(sanitize_peer_text(received.message()));
+  state.ik_status(sanitize_peer_text(received.ik_status()));
+  std::vector<std::string> names;
+  names.reserve(received.joint_names().size());
+  for (const std::string& name : received.joint_names()) names.push_back(sanitize_peer_text(name));
+  state.joint_names(std::move(names));
+  return state;
 }
 
 bool all_finite(const std::vector<double>& values) {
@@ -68,17 +84,19 @@ lapsurgie_msgs::msg::BridgeState to_bridge_state(const BridgeStateView& view) {
 Expected<BridgeStateView> to_bridge_state_view(const lapsurgie_msgs::msg::BridgeState& msg) {
   BridgeStateView view;
   view.stamp = to_seconds(msg.header().stamp());
-  view.phase = msg.phase();
+  // Peer text: sanitised before it is compared, quoted in an error or kept.
+  view.phase = sanitize_peer_text(msg.phase());
   view.weight = msg.weight();
   view.lowstate_age = msg.lowstate_age();
   view.lowstate_received = msg.lowstate_received();
   view.lowstate_rejected = msg.lowstate_rejected();
   view.lowstate_crc_failures = msg.lowstate_crc_failures();
   view.commands = msg.commands();
-  view.robot_variant = msg.robot_variant();
+  view.robot_variant = sanitize_peer_text(msg.robot_variant());
   if (!std::isfinite(view.weight) || !std::isfinite(view.lowstate_age)) return Error{"weight or lowstate_age not finite"};
   if (!known_phase(view.phase)) return Error{"unknown phase \"" + view.phase + "\""};
-  for (const auto& state : msg.arms()) {
+  for (const auto& received : msg.arms()) {
+    const lapsurgie_msgs::msg::BridgeArmState state = sanitized(received);
     const auto arm = teleop::arm_from_string(state.arm());
     if (!arm) return Error{"unknown arm \"" + state.arm() + "\""};
     const std::size_t n = state.joint_names().size();

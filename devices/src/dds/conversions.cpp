@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "lapsurgie/common/sanitize_text.hpp"
+
 namespace lapsurgie::devices::dds {
 
 double to_seconds(const builtin_interfaces::msg::Time& time) {
@@ -69,7 +71,7 @@ geometry_msgs::msg::PoseStamped to_pose_stamped(const Eigen::Isometry3d& a_T_b,
 ReceivedPose to_received_pose(const geometry_msgs::msg::PoseStamped& msg) {
   ReceivedPose pose;
   pose.stamp_ns = to_nanoseconds(msg.header().stamp());
-  pose.frame_id = msg.header().frame_id();
+  pose.frame_id = sanitize_peer_text(msg.header().frame_id());
   const auto& p = msg.pose().position();
   pose.position = {p.x(), p.y(), p.z()};
   const auto& q = msg.pose().orientation();
@@ -84,6 +86,15 @@ sensor_msgs::msg::JointState to_joint_state(const builtin_interfaces::msg::Time&
   msg.name(std::move(names));
   msg.position(std::move(positions));
   return msg;
+}
+
+std::optional<DvrkButton> parse_dvrk_button(std::int32_t value) {
+  switch (value) {
+    case 0: return DvrkButton::released;
+    case 1: return DvrkButton::pressed;
+    case 2: return DvrkButton::quick_tap;
+    default: return std::nullopt;
+  }
 }
 
 std::optional<teleop::RobotOperatingState> parse_operating_state(std::string_view text) {
@@ -133,9 +144,9 @@ Expected<ConsoleStateView> to_console_state_view(const lapsurgie_msgs::msg::Cons
   view.stamp = to_seconds(msg.header().stamp());
   for (const auto& status : msg.arms()) {
     const auto arm = teleop::arm_from_string(status.arm());
-    if (!arm) return Error{"unknown arm \"" + status.arm() + "\""};
+    if (!arm) return Error{"unknown arm \"" + sanitize_peer_text(status.arm()) + "\""};
     const auto state = parse_arm_state(status.state());
-    if (!state) return Error{"unknown arm state \"" + status.state() + "\""};
+    if (!state) return Error{"unknown arm state \"" + sanitize_peer_text(status.state()) + "\""};
     ArmStatusView& a = view.arms[teleop::index_of(*arm)];
     a.state = *state;
     a.theta1 = status.theta1();
@@ -145,8 +156,8 @@ Expected<ConsoleStateView> to_console_state_view(const lapsurgie_msgs::msg::Cons
   }
   view.operator_present = msg.operator_present();
   view.clutch = msg.clutch();
-  view.robot_state = msg.robot_state();
-  view.status_text = msg.status_text();
+  view.robot_state = sanitize_peer_text(msg.robot_state());
+  view.status_text = sanitize_peer_text(msg.status_text());
   return view;
 }
 

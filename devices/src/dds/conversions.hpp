@@ -3,6 +3,7 @@
 // Stamps: seconds = sec + nanosec·1e-9 (builtin_interfaces/Time).
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -39,6 +40,12 @@ ReceivedPose to_received_pose(const geometry_msgs::msg::PoseStamped& msg);
 sensor_msgs::msg::JointState to_joint_state(const builtin_interfaces::msg::Time& stamp,
                                             std::vector<std::string> names,
                                             std::vector<double> positions);
+
+/// A dVRK console button event as its ROS bridge encodes it in Joy
+/// buttons[0] (docs/dvrk.md): 0 released, 1 pressed, 2 quick tap (a press
+/// too short to count as one: the level does not change).
+enum class DvrkButton { released, pressed, quick_tap };
+std::optional<DvrkButton> parse_dvrk_button(std::int32_t value);
 
 /// "ENABLED" → enabled, "DISABLED"/"PAUSED" → disabled, "FAULT" → fault; else none.
 std::optional<teleop::RobotOperatingState> parse_operating_state(std::string_view text);

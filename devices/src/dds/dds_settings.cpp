@@ -103,6 +103,7 @@ TopicNames topic_names(const DdsSettings& settings) {
   names.clutch = settings.console_namespace + "/clutch";
   names.operator_present = settings.console_namespace + "/operator_present";
   names.camera = settings.console_namespace + "/camera";
+  names.teleop_enable = settings.console_namespace + "/teleop/enable";
   names.console_state = prefix + "/console/state";
   names.operating_state = prefix + "/robot/operating_state";
   names.bridge_state = prefix + "/robot/bridge_state";

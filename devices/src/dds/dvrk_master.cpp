@@ -1,12 +1,16 @@
 #include "lapsurgie/devices/dds/dvrk_master.hpp"
 
 #include <array>
+#include <atomic>
+#include <cmath>
 #include <mutex>
 
 #include "conversions.hpp"
 #include "endpoints.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "lapsurgie/teleop/loop_clock.hpp"
 #include "qos.hpp"
+#include "raw_bool_type.hpp"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
 #include "sensor_msgs/msg/Joy.h"
 #include "sensor_msgs/msg/JoyPubSubTypes.h"
@@ -35,6 +39,7 @@ class DvrkMaster final : public MasterInput {
   Expected<bool> start(MasterSink sink) override;
   void stop() override;
   [[nodiscard]] std::string describe() const override;
+  [[nodiscard]] std::uint64_t rejected() const override { return rejected_.load(); }
 
  private:
   // The readers of one start() … stop(); listeners outlive the entities.
@@ -46,14 +51,21 @@ class DvrkMaster final : public MasterInput {
     std::array<std::unique_ptr<ReaderListener<PoseStamped>>, 2> pose;
     std::array<std::unique_ptr<ReaderListener<JointState>>, 2> gripper;
     std::array<std::unique_ptr<ReaderListener<Joy>>, 3> pedals;
+    std::unique_ptr<ReaderListener<RawBool>> teleop_enable;
     Endpoints endpoints;
   };
 
   Expected<bool> open(Session& session);
   void on_pose(teleop::Arm arm, const PoseStamped& msg);
   void on_gripper(teleop::Arm arm, const JointState& msg);
+  void on_gripper_lost(teleop::Arm arm);
   void on_pedal(PedalField field, const std::string& topic, const Joy& msg);
-  void reject(const std::string& topic, const std::string& problem) const {
+  void on_pedal_lost(PedalField field);
+  void on_teleop_enable(const RawBool& msg);
+  /// The loop clock of the sink, or CLOCK_MONOTONIC (teleop::MonotonicClock).
+  [[nodiscard]] double now() const { return sink_.now ? sink_.now() : teleop::MonotonicClock().now(); }
+  void reject(const std::string& topic, const std::string& problem) {
+    rejected_.fetch_add(1);
     if (on_rejected_) on_rejected_(topic, problem);
   }
 
@@ -67,8 +79,16 @@ class DvrkMaster final : public MasterInput {
   MasterSink sink_;  ///< set before the readers exist, cleared after they are gone
 
   std::mutex state_mutex_;  ///< the grippers and pedals (several receive threads)
-  std::array<double, 2> gripper_{0.0, 0.0};
+  /// The last gripper reading of each arm, whether there is one, and when
+  /// (loop clock) it came.
+  struct Gripper {
+    double angle = 0.0;
+    bool valid = false;
+    double t = 0.0;
+  };
+  std::array<Gripper, 2> gripper_{};
   teleop::Pedals pedals_;
+  std::atomic<std::uint64_t> rejected_{0};
 };
 
 Expected<bool> DvrkMaster::start(MasterSink sink) {
@@ -76,7 +96,7 @@ Expected<bool> DvrkMaster::start(MasterSink sink) {
   if (session_) return Error{"the dVRK master is already started"};
   {
     std::lock_guard state(state_mutex_);
-    gripper_ = {0.0, 0.0};
+    gripper_ = {};
     pedals_ = {};
   }
   sink_ = std::move(sink);
@@ -102,7 +122,8 @@ Expected<bool> DvrkMaster::open(Session& session) {
         names_.master_measured_cp[i], reader_qos, session.pose[i].get());
     if (!pose) return pose.error();
     session.gripper[i] = std::make_unique<ReaderListener<JointState>>(
-        gate, [this, arm](const JointState& msg) { on_gripper(arm, msg); });
+        gate, [this, arm](const JointState& msg) { on_gripper(arm, msg); }, nullptr,
+        [this, arm] { on_gripper_lost(arm); });
     auto gripper = session.endpoints.add_reader<sensor_msgs::msg::JointStatePubSubType>(
         names_.master_gripper[i], reader_qos, session.gripper[i].get());
     if (!gripper) return gripper.error();
@@ -116,11 +137,18 @@ Expected<bool> DvrkMaster::open(Session& session) {
     const std::string& topic = *pedals[k].first;
     const PedalField field = pedals[k].second;
     session.pedals[k] = std::make_unique<ReaderListener<Joy>>(
-        gate, [this, field, &topic](const Joy& msg) { on_pedal(field, topic, msg); });
+        gate, [this, field, &topic](const Joy& msg) { on_pedal(field, topic, msg); }, nullptr,
+        [this, field] { on_pedal_lost(field); });
     auto reader = session.endpoints.add_reader<sensor_msgs::msg::JoyPubSubType>(topic, reader_qos,
                                                                                session.pedals[k].get());
     if (!reader) return reader.error();
   }
+  // dVRK's console takes it as a request: the owner decides (sink.teleop_enable).
+  session.teleop_enable = std::make_unique<ReaderListener<RawBool>>(
+      gate, [this](const RawBool& msg) { on_teleop_enable(msg); });
+  auto enable = session.endpoints.add_reader<RawBoolPubSubType>(names_.teleop_enable, reader_qos,
+                                                                session.teleop_enable.get());
+  if (!enable) return enable.error();
   return true;
 }
 
@@ -142,9 +170,15 @@ void DvrkMaster::on_pose(teleop::Arm arm, const PoseStamped& msg) {
   // matrix that the supervisor refuses (and faults on); t is the sink's.
   sample.master_T_m = received.raw_transform();
   sample.stamp_ns = received.stamp_ns;
+  sample.receive_wall_ns = wall_clock_now_ns();
   {
     std::lock_guard state(state_mutex_);
-    sample.gripper = gripper_[teleop::index_of(arm)];
+    const Gripper& gripper = gripper_[teleop::index_of(arm)];
+    // Before the first reading (or after its writer left) there is no
+    // gripper: invalid, never a made-up 0 (closed).
+    sample.gripper = gripper.angle;
+    sample.gripper_valid = gripper.valid;
+    if (gripper.valid) sample.gripper_t = gripper.t;
   }
   if (sink_.sample) sink_.sample(arm, sample);
 }
@@ -155,8 +189,20 @@ void DvrkMaster::on_gripper(teleop::Arm arm, const JointState& msg) {
     reject(names_.master_gripper[i], "JointState without a position");
     return;
   }
+  const double angle = msg.position()[0];
+  if (!std::isfinite(angle)) {
+    reject(names_.master_gripper[i], "gripper angle is not a finite number");
+    return;
+  }
+  const double t = now();
   std::lock_guard state(state_mutex_);
-  gripper_[i] = msg.position()[0];
+  gripper_[i] = {angle, true, t};
+}
+
+void DvrkMaster::on_gripper_lost(teleop::Arm arm) {
+  // Its last value is no longer backed by anyone: the jaw holds (core).
+  std::lock_guard state(state_mutex_);
+  gripper_[teleop::index_of(arm)].valid = false;
 }
 
 void DvrkMaster::on_pedal(PedalField field, const std::string& topic, const Joy& msg) {
@@ -164,12 +210,47 @@ void DvrkMaster::on_pedal(PedalField field, const std::string& topic, const Joy&
     reject(topic, "Joy without buttons");
     return;
   }
-  const bool pressed = msg.buttons()[0] != 0;
+  const auto button = parse_dvrk_button(msg.buttons()[0]);
+  if (!button) {
+    reject(topic, "Joy buttons[0] = " + std::to_string(msg.buttons()[0]) +
+                      " is not a dVRK button event (0 released, 1 pressed, 2 quick tap)");
+    return;
+  }
+  // A quick tap is dVRK's CLICKED: sent instead of a press and a release, the
+  // pedal's level never changed (docs/dvrk.md).
+  if (*button == DvrkButton::quick_tap) return;
+  const bool pressed = *button == DvrkButton::pressed;
   // Under the lock so that the sink sees the pedal states in the order they changed.
   std::lock_guard state(state_mutex_);
   if (pedals_.*field == pressed) return;
   pedals_.*field = pressed;
   if (sink_.pedals) sink_.pedals(pedals_);
+}
+
+void DvrkMaster::on_pedal_lost(PedalField field) {
+  // dVRK publishes a pedal only when it changes: once its writer is gone
+  // (unmatched, or liveliness lost) nobody can release it. Released, and as
+  // the operator's presence can no longer be trusted either, not present:
+  // nothing moves until the console says so again (docs/dvrk.md).
+  std::lock_guard state(state_mutex_);
+  teleop::Pedals next = pedals_;
+  next.*field = false;
+  next.operator_present = false;
+  if (next.clutch == pedals_.clutch && next.operator_present == pedals_.operator_present &&
+      next.camera == pedals_.camera) {
+    return;
+  }
+  pedals_ = next;
+  if (sink_.pedals) sink_.pedals(pedals_);
+}
+
+void DvrkMaster::on_teleop_enable(const RawBool& msg) {
+  const auto enable = msg.value();
+  if (!enable) {
+    reject(names_.teleop_enable, "std_msgs/Bool data byte " + std::to_string(msg.data) + " is neither 0 nor 1");
+    return;
+  }
+  if (sink_.teleop_enable) sink_.teleop_enable(*enable);
 }
 
 }  // namespace

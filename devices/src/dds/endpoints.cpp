@@ -36,7 +36,7 @@ Expected<fdds::DataReader*> Endpoints::add_reader(fdds::Topic* topic, const fdds
   // DDS calls on_data_available on the reader's listener.
   fdds::StatusMask mask = fdds::StatusMask::none();
   mask << fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
-       << fdds::StatusMask::requested_deadline_missed();
+       << fdds::StatusMask::requested_deadline_missed() << fdds::StatusMask::liveliness_changed();
   fdds::DataReader* reader = subscriber_->create_datareader(
       topic, qos, listener, listener != nullptr ? mask : fdds::StatusMask::none());
   if (reader == nullptr) return Error{"cannot create a DDS reader on " + topic->get_name()};

@@ -4,7 +4,9 @@
 // the writers and readers, and a gate that guarantees no user callback runs
 // after close() returns. Listeners belong to the link and must outlive close().
 
+#include <array>
 #include <atomic>
+#include <cstdint>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -14,11 +16,13 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <shared_mutex>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "lapsurgie/devices/internal_error.hpp"
 #include "participant.hpp"
 
 namespace lapsurgie::devices::dds {
@@ -56,42 +60,119 @@ class MatchCounter final : public eprosima::fastdds::dds::DataWriterListener {
   std::atomic<int> matched_{0};
 };
 
+/// Writers of one reader that have left (unmatched): their samples still in
+/// flight are dropped, so that a sample cannot outlive its writer's
+/// departure (a pedal pressed by a console that then went away). GUIDs are
+/// never reused; the oldest entries go first beyond kCapacity.
+class DepartedWriters {
+ public:
+  static constexpr std::size_t kCapacity = 64;
+  void add(const eprosima::fastdds::dds::InstanceHandle_t& writer) {
+    const std::lock_guard lock(mutex_);
+    ring_[next_ % kCapacity] = writer;
+    ++next_;
+  }
+  [[nodiscard]] bool contains(const eprosima::fastdds::dds::InstanceHandle_t& writer) const {
+    const std::lock_guard lock(mutex_);
+    const std::size_t n = next_ < kCapacity ? next_ : kCapacity;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ring_[i] == writer) return true;
+    }
+    return false;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::array<eprosima::fastdds::dds::InstanceHandle_t, kCapacity> ring_{};
+  std::size_t next_ = 0;
+};
+
 /// A reader's listener for message type Msg: takes every available sample
 /// (KEEP_LAST 1 keeps at most one, but a burst may leave several between
-/// two notifications) and hands valid ones on; counts matched writers and
-/// reports missed deadlines. Runs on Fast DDS threads, through the gate.
+/// two notifications) and hands valid ones on; counts matched writers,
+/// reports missed deadlines and writers lost (unmatched, or their
+/// liveliness lost when the reader's QoS requests a lease). Runs on Fast DDS
+/// threads, through the gate. Every user callback is an exception boundary
+/// (lapsurgie/devices/internal_error.hpp): an exception is reported with the
+/// topic's name and the listener goes on.
 template <typename Msg>
 class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
  public:
   ReaderListener(CallbackGate& gate, std::function<void(const Msg&)> on_sample,
-                 std::function<void()> on_deadline_missed = {})
-      : gate_(gate), on_sample_(std::move(on_sample)), on_deadline_missed_(std::move(on_deadline_missed)) {}
+                 std::function<void()> on_deadline_missed = {}, std::function<void()> on_writer_lost = {})
+      : gate_(gate),
+        on_sample_(std::move(on_sample)),
+        on_deadline_missed_(std::move(on_deadline_missed)),
+        on_writer_lost_(std::move(on_writer_lost)) {}
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     const auto open = gate_.enter();
     if (!open.owns_lock()) return;
-    Msg msg;
-    eprosima::fastdds::dds::SampleInfo info;
-    while (reader->take_next_sample(&msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && on_sample_) on_sample_(msg);
+    try {
+      Msg msg;
+      eprosima::fastdds::dds::SampleInfo info;
+      while (reader->take_next_sample(&msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        if (departed_.contains(info.publication_handle)) {
+          dropped_.fetch_add(1);
+          continue;
+        }
+        if (on_sample_) guarded(reader, "DDS listener (sample)", [&] { on_sample_(msg); });
+      }
+    } catch (...) {
+      // take_next_sample itself (e.g. an undecodable sample: fastcdr throws).
+      report_current_exception("DDS reader", topic_of(reader));
     }
   }
-  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    if (status.current_count_change < 0) departed_.add(status.last_publication_handle);
     matched_.store(status.current_count);
+    if (status.current_count_change < 0) writer_lost(reader);
   }
-  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+  // Fast DDS 2.9 watches a writer's liveliness only against a finite lease
+  // requested by the reader; qos::reader() requests the default (infinite)
+  // so as to match dVRK's writers (which offer infinite), so for those only
+  // unmatching (their participant's lease) tells a writer gone.
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader* reader,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override {
+    if (status.not_alive_count_change > 0) writer_lost(reader);
+  }
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
                                     const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
     const auto open = gate_.enter();
-    if (open.owns_lock() && on_deadline_missed_) on_deadline_missed_();
+    if (open.owns_lock() && on_deadline_missed_) guarded(reader, "DDS listener (deadline)", on_deadline_missed_);
   }
   [[nodiscard]] int matched() const { return matched_.load(); }
+  /// Samples dropped because their writer had already left.
+  [[nodiscard]] std::uint64_t dropped() const { return dropped_.load(); }
 
  private:
+  static const char* topic_of(eprosima::fastdds::dds::DataReader* reader) noexcept {
+    const auto* topic = reader != nullptr ? reader->get_topicdescription() : nullptr;
+    return topic != nullptr ? topic->get_name().c_str() : "(unknown topic)";
+  }
+  /// Reports as "<where> rt/MTML/measured_cp: <what>".
+  template <typename F>
+  static void guarded(eprosima::fastdds::dds::DataReader* reader, const char* where, F&& f) noexcept {
+    try {
+      std::forward<F>(f)();
+    } catch (...) {
+      report_current_exception(where, topic_of(reader));
+    }
+  }
+  void writer_lost(eprosima::fastdds::dds::DataReader* reader) {
+    const auto open = gate_.enter();
+    if (open.owns_lock() && on_writer_lost_) guarded(reader, "DDS listener (writer lost)", on_writer_lost_);
+  }
+
   CallbackGate& gate_;
   std::function<void(const Msg&)> on_sample_;
   std::function<void()> on_deadline_missed_;
+  std::function<void()> on_writer_lost_;
+  DepartedWriters departed_;
   std::atomic<int> matched_{0};
+  std::atomic<std::uint64_t> dropped_{0};
 };
 
 class Endpoints {

@@ -7,6 +7,7 @@
 #include "conversions.hpp"
 #include "crtk_msgs/msg/OperatingStatePubSubTypes.h"
 #include "endpoints.hpp"
+#include "lapsurgie/common/sanitize_text.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "lapsurgie_msgs/msg/BridgeRequestPubSubTypes.h"
 #include "lapsurgie_msgs/msg/BridgeStatePubSubTypes.h"
@@ -114,7 +115,8 @@ Expected<bool> PatientSideLinkImpl::open_bridge() {
   bridge_writer_ = *state;
   request_listener_ = std::make_unique<ReaderListener<lapsurgie_msgs::msg::BridgeRequest>>(
       endpoints_.gate(), [this](const lapsurgie_msgs::msg::BridgeRequest& msg) {
-        if (callbacks_.on_bridge_request) callbacks_.on_bridge_request(msg.request());
+        // Peer text: the bridge quotes an unknown request in its events and report.
+        if (callbacks_.on_bridge_request) callbacks_.on_bridge_request(sanitize_peer_text(msg.request()));
       });
   // Reliable: a request is an event, not a stream; the console's writer is reliable too.
   fdds::DataReaderQos request_qos = qos::reader();

@@ -10,6 +10,7 @@
 #include "crtk_msgs/msg/OperatingStatePubSubTypes.h"
 #include "endpoints.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "lapsurgie/common/sanitize_text.hpp"
 #include "lapsurgie/math/validation.hpp"
 #include "lapsurgie_msgs/msg/BridgeRequestPubSubTypes.h"
 #include "lapsurgie_msgs/msg/BridgeStatePubSubTypes.h"
@@ -244,10 +245,12 @@ void RobotLinkImpl::on_measured(teleop::Arm arm, const PoseStamped& msg) {
 }
 
 void RobotLinkImpl::on_operating_state(const OperatingState& msg) {
-  const auto state = parse_operating_state(msg.state());
+  // Peer text: sanitised before it is parsed, quoted or passed on (it reaches reports).
+  const std::string text = sanitize_peer_text(msg.state());
+  const auto state = parse_operating_state(text);
   if (!state) {
     reject(operating_state_rejected_, names_.operating_state,
-           "unknown operating state \"" + msg.state() + "\" (expected ENABLED, DISABLED, PAUSED or FAULT)");
+           "unknown operating state \"" + text + "\" (expected ENABLED, DISABLED, PAUSED or FAULT)");
     return;
   }
   operating_state_received_.fetch_add(1);
@@ -255,7 +258,7 @@ void RobotLinkImpl::on_operating_state(const OperatingState& msg) {
   RobotOperatingReport report;
   report.stamp = to_seconds(msg.header().stamp());
   report.state = *state;
-  report.state_text = msg.state();
+  report.state_text = text;
   report.is_homed = msg.is_homed();
   report.is_busy = msg.is_busy();
   callbacks_.on_operating_state(report);
@@ -276,7 +279,11 @@ void RobotLinkImpl::on_joints(teleop::Arm arm, const sensor_msgs::msg::JointStat
   }
   joints_received_.fetch_add(1);
   if (callbacks_.on_measured_joints) {
-    callbacks_.on_measured_joints(arm, MeasuredJoints{to_seconds(msg.header().stamp()), msg.name(), msg.position()});
+    std::vector<std::string> names;
+    names.reserve(msg.name().size());
+    for (const std::string& name : msg.name()) names.push_back(sanitize_peer_text(name));
+    callbacks_.on_measured_joints(arm,
+                                  MeasuredJoints{to_seconds(msg.header().stamp()), std::move(names), msg.position()});
   }
 }
 

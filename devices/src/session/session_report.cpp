@@ -17,6 +17,7 @@ ordered_json percentiles(const teleop::LatencyHistogram& histogram) {
   out["count"] = histogram.count();
   out["p50"] = histogram.quantile(0.50);
   out["p99"] = histogram.quantile(0.99);
+  out["p99_9"] = histogram.quantile(0.999);  // the loop's lateness budget is set on it (bench/README.md)
   out["max"] = histogram.max();
   return out;
 }
@@ -107,7 +108,8 @@ std::string to_json(const SessionReport& report) {
   }
   out["events_total"] = report.events.size();
   out["events"] = events;
-  return out.dump(2);
+  // replace: peer text is sanitised where it enters (devices/src/dds); this is the last line of defence.
+  return out.dump(2, ' ', false, ordered_json::error_handler_t::replace);
 }
 
 }  // namespace lapsurgie::devices

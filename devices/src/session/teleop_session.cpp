@@ -5,7 +5,9 @@
 #include <sstream>
 
 #include "lapsurgie/devices/dds/messages.hpp"
+#include "lapsurgie/devices/internal_error.hpp"
 #include "lapsurgie/kinematics/status.hpp"
+#include "lapsurgie/teleop/supervisor.hpp"
 
 namespace lapsurgie::devices {
 namespace {
@@ -36,6 +38,10 @@ dds::ConsoleStateView console_state_view(const teleop::CycleResult& result) {
 
 }  // namespace
 
+bool keyboard_pedals_count_for(bool dvrk_master, teleop::PedalSource pedals) {
+  return !dvrk_master || pedals != teleop::PedalSource::dvrk;
+}
+
 Expected<std::unique_ptr<TeleopSession>> TeleopSession::create(SessionOptions options,
                                                                std::unique_ptr<MasterInput> master) {
   if (!master) return Error{"teleop session: no master input"};
@@ -57,6 +63,7 @@ Expected<std::unique_ptr<TeleopSession>> TeleopSession::create(SessionOptions op
   };
   callbacks.on_operating_state = [self](const dds::RobotOperatingReport& report) {
     self->loop_->post_robot_operating_state(report.state);
+    self->loop_->post_robot_readiness(report.is_homed, report.is_busy);
   };
   callbacks.on_measured_jaw = [self](Arm arm, double /*stamp*/, double jaw) {
     self->measured_jaw_[teleop::index_of(arm)] = jaw;
@@ -95,6 +102,8 @@ TeleopSession::TeleopSession(SessionOptions options, std::unique_ptr<MasterInput
     loop_->post_rcm_calibration(arm, options_.rcm_calibration[teleop::index_of(arm)]);
   }
   if (options_.registered_base_T_cam) loop_->post_base_T_cam(*options_.registered_base_T_cam);
+  loop_->set_keyboard_pedals_count(options_.keyboard_pedals_count);
+  loop_->set_master_pedals_count(options_.master_pedals_count);
 }
 
 TeleopSession::~TeleopSession() {
@@ -113,21 +122,32 @@ Expected<bool> TeleopSession::start() {
     ++master_samples_;
     loop_->post_master_sample(arm, stamped);
   };
-  sink.pedals = [this](const teleop::Pedals& pedals) {
-    {
-      const std::lock_guard lock(pedals_mutex_);
-      master_pedals_ = pedals;
-    }
-    post_merged_pedals();
-  };
+  sink.pedals = [this](const teleop::Pedals& pedals) { loop_->post_pedals(pedals); };
   sink.engage = [this](Arm arm, bool engage) { loop_->post_engage(arm, engage); };
   sink.acknowledge = [this] { loop_->post_acknowledge(); };
+  sink.teleop_enable = [this](bool enable) { teleop_enable(enable); };
+  sink.now = [this] { return loop_->now(); };
+  {
+    const std::lock_guard lock(internal_error_target_->mutex);
+    internal_error_target_->loop = loop_.get();
+  }
+  set_internal_error_handler([target = internal_error_target_](const std::string& what) {
+    const std::lock_guard lock(target->mutex);
+    if (target->loop != nullptr) target->loop->post_internal_error(what);
+  });
   auto started = master_->start(std::move(sink));
   if (!started) {
+    release_internal_error_handler();
     loop_->stop();
     return started.error();
   }
   return true;
+}
+
+void TeleopSession::release_internal_error_handler() {
+  set_internal_error_handler({});
+  const std::lock_guard lock(internal_error_target_->mutex);  // waits for a report under way
+  internal_error_target_->loop = nullptr;
 }
 
 void TeleopSession::stop() {
@@ -139,6 +159,7 @@ void TeleopSession::stop() {
   loop_->stop();
   final_link_statistics_ = link_->statistics();
   link_.reset();
+  release_internal_error_handler();
   poll();
 }
 
@@ -175,21 +196,16 @@ void TeleopSession::set_base_T_cam(const Eigen::Isometry3d& base_T_cam) {
   loop_->post_base_T_cam(base_T_cam);
 }
 
-void TeleopSession::set_keyboard_pedals(const teleop::Pedals& pedals) {
-  {
-    const std::lock_guard lock(pedals_mutex_);
-    keyboard_pedals_ = pedals;
-  }
-  post_merged_pedals();
-}
+// The loop ORs them with the master's (when they count) and lets them go
+// 200 ms after the last post: the GUI's heartbeat.
+void TeleopSession::set_keyboard_pedals(const teleop::Pedals& pedals) { loop_->post_keyboard_pedals(pedals); }
 
-void TeleopSession::post_merged_pedals() {
-  const std::lock_guard lock(pedals_mutex_);  // held while posting: the loop sees changes in order
-  teleop::Pedals merged;
-  merged.clutch = master_pedals_.clutch || keyboard_pedals_.clutch;
-  merged.operator_present = master_pedals_.operator_present || keyboard_pedals_.operator_present;
-  merged.camera = master_pedals_.camera || keyboard_pedals_.camera;
-  loop_->post_pedals(merged);
+void TeleopSession::frame_presented() { loop_->post_frame_presented(); }
+
+void TeleopSession::report_internal_error(const std::string& what) { loop_->post_internal_error(what); }
+
+void TeleopSession::teleop_enable(bool enable) {
+  for (Arm arm : teleop::kArms) loop_->post_engage(arm, enable);
 }
 
 LinkStatus TeleopSession::link_status() const {
@@ -200,7 +216,7 @@ LinkStatus TeleopSession::link_status() const {
   status.loop_realtime = loop_->realtime();
   status.master_samples = master_samples_;
   status.deadline_missed = deadline_missed_;
-  status.rejected_inputs = rejected_total_;
+  status.rejected_inputs = rejected_total_ + master_->rejected();
   status.link = link_statistics();
   return status;
 }
@@ -218,12 +234,17 @@ void TeleopSession::request_bridge(const std::string& request) {
 
 void TeleopSession::poll(const std::function<void(const teleop::Event&)>& on_event) {
   for (teleop::Event& event : loop_->take_events()) {
+    // A script plays the operator: it asks again when its request expired
+    // (the picture came late); --auto-engage (once) never does.
+    if (event.arm && event.name == teleop::transition_events::engage_expired) {
+      engage_requested_in_ready_[teleop::index_of(*event.arm)] = false;
+    }
     if (on_event) on_event(event);
     events_.push_back(std::move(event));
   }
   // A console left running for a day keeps the newest events, not all.
   if (events_.size() > kKeptEvents) events_.erase(events_.begin(), events_.end() - kKeptEvents / 2);
-  if (options_.auto_engage && !stopped_) apply_engage_policy();
+  if (options_.engage_policy != EngagePolicy::on_request && !stopped_) apply_engage_policy();
 }
 
 void TeleopSession::apply_engage_policy() {
@@ -231,14 +252,26 @@ void TeleopSession::apply_engage_policy() {
   if (!latest) return;
   for (Arm arm : teleop::kArms) {
     const std::size_t i = teleop::index_of(arm);
-    const ArmState state = latest->arms[i].state;
-    // One request per stay in ready: a disengage the supervisor makes
-    // consumes the request, and the arm engages again only when it allows.
-    if (state == ArmState::ready && !engage_requested_in_ready_[i]) {
+    const teleop::ArmTelemetry& seen = latest->arms[i];
+    // Asked only when the supervisor's other engage conditions hold: a
+    // request expires after 2 s, and one made before the operator is
+    // there would be gone by the time they are.
+    const bool could_engage =
+        seen.state == ArmState::ready && latest->pedals.operator_present && seen.master_fresh;
+    if (options_.engage_policy == EngagePolicy::once) {
+      if (could_engage && engage_once_pending_[i]) {
+        loop_->post_engage(arm, true);
+        engage_once_pending_[i] = false;
+      }
+      continue;
+    }
+    // whenever_ready: one request per stay in ready; a disengage the
+    // supervisor makes ends the stay, and the arm is asked again on its next.
+    if (seen.state != ArmState::ready) {
+      engage_requested_in_ready_[i] = false;
+    } else if (could_engage && !engage_requested_in_ready_[i]) {
       loop_->post_engage(arm, true);
       engage_requested_in_ready_[i] = true;
-    } else if (state != ArmState::ready) {
-      engage_requested_in_ready_[i] = false;
     }
   }
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "lapsurgie/devices/internal_error.hpp"
 #include "video/pipeline_descriptions.hpp"
 
 namespace lapsurgie::devices::video::detail {
@@ -52,7 +53,16 @@ Expected<bool> GstStereoSource::start(SourceCallbacks callbacks) {
   if (!parse_pipeline(description_, error)) return Error{error};
   callbacks_ = std::move(callbacks);
   health_.enable(callbacks_.on_event);
-  supervisor_ = std::thread([this] { supervise(); });
+  supervisor_ = std::thread([this] {
+    // An exception leaving the thread would be std::terminate: report it,
+    // end the pipeline and say the source is lost.
+    if (run_guarded("video supervisor", [this] { supervise(); })) return;
+    run_guarded("video supervisor teardown", [this] {
+      delivering_ = false;
+      teardown();
+      health_.on_lost(monotonic_ns(), "internal error in the video supervisor: " + description_);
+    });
+  });
   return true;
 }
 
@@ -210,7 +220,14 @@ void GstStereoSource::teardown() {
 
 GstFlowReturn GstStereoSource::on_new_sample(GstAppSink* sink, gpointer context) {
   auto* sink_context = static_cast<SinkContext*>(context);
-  return sink_context->source->take_sample(sink, sink_context->role);
+  try {
+    return sink_context->source->take_sample(sink, sink_context->role);
+  } catch (...) {
+    // The owner's on_frame (or our mapping) threw on GStreamer's streaming
+    // thread: report it, and fail the pipeline so that it is rebuilt.
+    report_current_exception("video appsink callback", sink_context->source->description_.c_str());
+    return GST_FLOW_ERROR;
+  }
 }
 
 GstFlowReturn GstStereoSource::take_sample(GstAppSink* sink, SinkRole role) {

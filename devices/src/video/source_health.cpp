@@ -1,5 +1,7 @@
 #include "video/source_health.hpp"
 
+#include "lapsurgie/devices/internal_error.hpp"
+
 #include <algorithm>
 
 namespace lapsurgie::devices::video::detail {
@@ -20,8 +22,10 @@ void SourceHealth::disable() {
 
 void SourceHealth::deliver(const Pending& pending) {
   if (!on_event_) return;
-  if (pending.first) on_event_(*pending.first);
-  if (pending.second) on_event_(*pending.second);
+  // The owner's callback, on a streaming or supervisor thread: a boundary.
+  for (const auto* event : {&pending.first, &pending.second}) {
+    if (*event) run_guarded("video source event callback", [&] { on_event_(**event); });
+  }
 }
 
 void SourceHealth::on_started(std::int64_t now_ns, const std::string& message) {

@@ -2,6 +2,7 @@
 
 #include <gst/rtp/gstrtpbuffer.h>
 
+#include "lapsurgie/devices/internal_error.hpp"
 #include "video/gst_handles.hpp"
 #include "video/mapped_sample.hpp"
 
@@ -22,7 +23,7 @@ void RtpArrivalProbe::attach(GstElement* udp_source, std::atomic<std::uint64_t>*
 }
 
 GstPadProbeReturn RtpArrivalProbe::on_buffer(GstPad* /*pad*/, GstPadProbeInfo* info, gpointer self) {
-  static_cast<RtpArrivalProbe*>(self)->note(GST_PAD_PROBE_INFO_BUFFER(info));
+  run_guarded("video RTP arrival probe", [&] { static_cast<RtpArrivalProbe*>(self)->note(GST_PAD_PROBE_INFO_BUFFER(info)); });
   return GST_PAD_PROBE_OK;
 }
 
@@ -59,6 +60,12 @@ void StampReaderProbe::attach(GstElement* converter, int left_width_divisor) {
 }
 
 GstPadProbeReturn StampReaderProbe::on_buffer(GstPad* pad, GstPadProbeInfo* info, gpointer self) {
+  // A probe is GStreamer's streaming thread calling in: nothing may escape.
+  run_guarded("video stamp reader probe", [&] { read(pad, info, self); });
+  return GST_PAD_PROBE_OK;
+}
+
+void StampReaderProbe::read(GstPad* pad, GstPadProbeInfo* info, gpointer self) {
   auto* reader = static_cast<StampReaderProbe*>(self);
   GstBuffer* buffer = GST_PAD_PROBE_INFO_BUFFER(info);
   GstCaps* caps = gst_pad_get_current_caps(pad);
@@ -71,7 +78,6 @@ GstPadProbeReturn StampReaderProbe::on_buffer(GstPad* pad, GstPadProbeInfo* info
   const std::lock_guard lock(reader->mutex_);
   reader->ring_[reader->next_] = Entry{GST_BUFFER_PTS(buffer), stamp};
   reader->next_ = (reader->next_ + 1) % kEntries;
-  return GST_PAD_PROBE_OK;
 }
 
 std::optional<lapsurgie::video::FrameStamp> StampReaderProbe::stamp_for(GstClockTime pts) const {
@@ -87,6 +93,11 @@ void TestPatternStamper::attach(GstElement* test_source) {
 }
 
 GstPadProbeReturn TestPatternStamper::on_buffer(GstPad* pad, GstPadProbeInfo* info, gpointer self) {
+  run_guarded("video test pattern stamper probe", [&] { write_stamp(pad, info, self); });
+  return GST_PAD_PROBE_OK;
+}
+
+void TestPatternStamper::write_stamp(GstPad* pad, GstPadProbeInfo* info, gpointer self) {
   auto* stamper = static_cast<TestPatternStamper*>(self);
   // videotestsrc's buffer is normally ours alone; make_writable copies it if not.
   GstBuffer* buffer = gst_buffer_make_writable(GST_PAD_PROBE_INFO_BUFFER(info));
@@ -98,7 +109,6 @@ GstPadProbeReturn TestPatternStamper::on_buffer(GstPad* pad, GstPadProbeInfo* in
     ++stamper->next_index_;
   }
   if (caps != nullptr) gst_caps_unref(caps);
-  return GST_PAD_PROBE_OK;
 }
 
 }  // namespace lapsurgie::devices::video::detail

@@ -55,6 +55,7 @@ class StampReaderProbe {
 
  private:
   static GstPadProbeReturn on_buffer(GstPad* pad, GstPadProbeInfo* info, gpointer self);
+  static void read(GstPad* pad, GstPadProbeInfo* info, gpointer self);
   struct Entry {
     GstClockTime pts = GST_CLOCK_TIME_NONE;
     std::optional<lapsurgie::video::FrameStamp> stamp;
@@ -72,6 +73,7 @@ class TestPatternStamper {
 
  private:
   static GstPadProbeReturn on_buffer(GstPad* pad, GstPadProbeInfo* info, gpointer self);
+  static void write_stamp(GstPad* pad, GstPadProbeInfo* info, gpointer self);
   std::uint32_t next_index_ = 0;  ///< only the source's streaming thread touches it
 };
 

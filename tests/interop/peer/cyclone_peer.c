@@ -11,6 +11,7 @@
 #include "dds/version.h"
 #include "peer.h"
 #include "peer_dds.h"
+#include "peer_echo.h"
 #include "peer_report.h"
 
 #ifndef LAPSURGIE_PEER_VERSION
@@ -36,6 +37,9 @@ static void usage(FILE *f) {
           "  --scenario NAME    %s (default drive)\n"
           "  --wait-match S     wait up to S s for the console to match (default 10)\n"
           "  --loopback         Cyclone on 127.0.0.1 only, unicast discovery\n"
+          "  --echo             no masters: a reliable reader on every console output, as\n"
+          "                     `ros2 topic echo` (until --run-for or SIGINT)\n"
+          "  --echo-best-effort the same readers BEST_EFFORT (implies --echo)\n"
           "  --verbose          progress on stderr\n"
           "  --version, --help\n",
           peer_scenario_names());
@@ -82,6 +86,11 @@ static int parse_args(int argc, char **argv, peer_options *o) {
     }
     if (strcmp(a, "--verbose") == 0) {
       o->verbose = true;
+      continue;
+    }
+    if (strcmp(a, "--echo") == 0 || strcmp(a, "--echo-best-effort") == 0) {
+      o->echo = true;
+      o->echo_best_effort = o->echo_best_effort || strcmp(a, "--echo-best-effort") == 0;
       continue;
     }
     static const char *const valued[] = {"--domain", "--prefix",   "--rate",      "--run-for",
@@ -187,6 +196,7 @@ int main(int argc, char **argv) {
 
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
+  if (opt.echo) return peer_echo_run(&opt, version_line, &stop_requested);
 
   peer_record rec;
   peer_record_init(&rec);

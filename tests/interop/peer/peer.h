@@ -97,6 +97,8 @@ typedef struct peer_options {
   double wait_match;
   bool loopback;
   bool verbose;
+  bool echo;             /* --echo: peer_echo.c instead of the scenario */
+  bool echo_best_effort; /* --echo-best-effort: the same readers, BEST_EFFORT */
 } peer_options;
 
 /* ---- scenario (peer_scenario.c) ---- */

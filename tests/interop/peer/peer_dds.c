@@ -26,8 +26,8 @@ enum { DESCRIPTOR_SLOTS = 8 };
 static dds_topic_descriptor_t descriptor_slots[DESCRIPTOR_SLOTS];
 static int descriptor_slots_used;
 
-static const dds_topic_descriptor_t *ros2_descriptor(const dds_topic_descriptor_t *src,
-                                                     const char *ros2_name) {
+const dds_topic_descriptor_t *peer_ros2_descriptor(const dds_topic_descriptor_t *src,
+                                                   const char *ros2_name) {
   if (descriptor_slots_used == DESCRIPTOR_SLOTS) return NULL;
   dds_topic_descriptor_t *d = &descriptor_slots[descriptor_slots_used++];
   memcpy(d, src, sizeof *d);
@@ -35,7 +35,7 @@ static const dds_topic_descriptor_t *ros2_descriptor(const dds_topic_descriptor_
   return d;
 }
 
-static void set_xcdr1(dds_qos_t *q) {
+void peer_qos_xcdr1(dds_qos_t *q) {
   const dds_data_representation_id_t xcdr1[1] = {DDS_DATA_REPRESENTATION_XCDR1};
   dds_qset_data_representation(q, 1, xcdr1);
 }
@@ -112,16 +112,7 @@ static void on_state(dds_entity_t reader, void *arg) {
 
 /* ---- entities ---- */
 
-int peer_dds_open(peer_dds *dds, const peer_options *opt, peer_record *rec) {
-  memset(dds, 0, sizeof *dds);
-  dds->rec = rec;
-  const dds_topic_descriptor_t *pose = ros2_descriptor(&geometry_msgs_msg_PoseStamped_desc, PEER_TYPE_POSE);
-  const dds_topic_descriptor_t *joint = ros2_descriptor(&sensor_msgs_msg_JointState_desc, PEER_TYPE_JOINT);
-  const dds_topic_descriptor_t *joy = ros2_descriptor(&sensor_msgs_msg_Joy_desc, PEER_TYPE_JOY);
-  const dds_topic_descriptor_t *state =
-      ros2_descriptor(&lapsurgie_msgs_msg_ConsoleState_desc, PEER_TYPE_STATE);
-  if (!pose || !joint || !joy || !state) return fail(dds, "descriptors", DDS_RETCODE_OUT_OF_RESOURCES);
-
+int peer_dds_participant(peer_dds *dds, const peer_options *opt) {
   if (opt->loopback) {
     /* Loopback only, unicast discovery: independent of the machine's network. */
     static const char config[] =
@@ -140,18 +131,34 @@ int peer_dds_open(peer_dds *dds, const peer_options *opt, peer_record *rec) {
   dds->participant = dds_create_participant(opt->domain, pq, NULL);
   dds_delete_qos(pq);
   if (dds->participant < 0) return fail(dds, "create participant", dds->participant);
+  return 0;
+}
+
+int peer_dds_open(peer_dds *dds, const peer_options *opt, peer_record *rec) {
+  memset(dds, 0, sizeof *dds);
+  dds->rec = rec;
+  const dds_topic_descriptor_t *pose =
+      peer_ros2_descriptor(&geometry_msgs_msg_PoseStamped_desc, PEER_TYPE_POSE);
+  const dds_topic_descriptor_t *joint =
+      peer_ros2_descriptor(&sensor_msgs_msg_JointState_desc, PEER_TYPE_JOINT);
+  const dds_topic_descriptor_t *joy = peer_ros2_descriptor(&sensor_msgs_msg_Joy_desc, PEER_TYPE_JOY);
+  const dds_topic_descriptor_t *state =
+      peer_ros2_descriptor(&lapsurgie_msgs_msg_ConsoleState_desc, PEER_TYPE_STATE);
+  if (!pose || !joint || !joy || !state) return fail(dds, "descriptors", DDS_RETCODE_OUT_OF_RESOURCES);
+
+  if (peer_dds_participant(dds, opt) != 0) return -1;
 
   /* ROS 2 defaults for the dVRK side: RELIABLE, VOLATILE, KEEP_LAST 1, no deadline. */
   dds_qos_t *wq = dds_create_qos();
   dds_qset_reliability(wq, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
   dds_qset_durability(wq, DDS_DURABILITY_VOLATILE);
   dds_qset_history(wq, DDS_HISTORY_KEEP_LAST, 1);
-  set_xcdr1(wq);
+  peer_qos_xcdr1(wq);
   dds_qos_t *rq = dds_create_qos();
   dds_qset_reliability(rq, DDS_RELIABILITY_BEST_EFFORT, 0);
   dds_qset_durability(rq, DDS_DURABILITY_VOLATILE);
   dds_qset_history(rq, DDS_HISTORY_KEEP_LAST, 1);
-  set_xcdr1(rq);
+  peer_qos_xcdr1(rq);
 
   static const char *const w_topics[W_COUNT] = {
       "rt/MTML/measured_cp",         "rt/MTMR/measured_cp",     "rt/MTML/gripper/measured_js",

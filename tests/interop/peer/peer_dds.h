@@ -49,6 +49,14 @@ typedef struct peer_dds {
 /* 0 on success; -1 with dds->error set. */
 int peer_dds_open(peer_dds *dds, const peer_options *opt, peer_record *rec);
 void peer_dds_close(peer_dds *dds);
+/* Only the domain (--loopback) and participant of dds; 0 or -1 with error. */
+int peer_dds_participant(peer_dds *dds, const peer_options *opt);
+/* A copy of idlc's descriptor under a ROS 2 type name (static storage, a
+ * few slots); NULL when none is left. */
+const dds_topic_descriptor_t *peer_ros2_descriptor(const dds_topic_descriptor_t *src,
+                                                   const char *ros2_name);
+/* Restricts a QoS to XCDR1, the encoding of ROS 2 and Fast DDS 2.9. */
+void peer_qos_xcdr1(dds_qos_t *q);
 
 int peer_write_pose(peer_dds *dds, int arm, const peer_master_out *m, peer_stamp stamp);
 int peer_write_gripper(peer_dds *dds, int arm, double position, peer_stamp stamp);

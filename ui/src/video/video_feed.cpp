@@ -141,6 +141,7 @@ void VideoFeed::presented(const dv::StereoFrame& frame) {
   presented_storage_ = frame.storage.get();
   presented_sequence_ = frame.sequence;
   stats_.on_presented(frame.stamp, frame.first_packet_steady_ns, clocks_.steady_ns(), clocks_.realtime_ns());
+  emit newFramePresented();
   // The first picture ends "NO VIDEO", and a new one "FROZEN", at once, not
   // at the next tick (the warnings appear at the tick, ≤ 1 / kSummaryRateHz late).
   if (first || summary_.frozen) refreshSummary();

@@ -34,6 +34,10 @@ void VideoPanels::follow_session(ConsolePanels& panels, const std::array<double,
   connect(&panels.pump(), &SessionPump::eventArrived, this,
           [this](const teleop::Event& event) { faults_.on_event(event); });
   connect(&panels.pump(), &SessionPump::telemetryArrived, this, &VideoPanels::show_telemetry);
+  // What the surgeon sees is what the loop supervises (video_lost): each
+  // new frame on screen, never a decoded one the GUI thread did not draw.
+  // (The panels are the context: no call once they are gone.)
+  connect(feed_, &VideoFeed::newFramePresented, &panels, [&panels] { panels.control().frame_presented(); });
 }
 
 void VideoPanels::show_telemetry(const TelemetryBatch& batch) {

@@ -21,6 +21,8 @@
 
 #include "lapsurgie/calibration/results.hpp"
 #include "lapsurgie/common/expected.hpp"
+#include "lapsurgie/teleop/rcm_calibration.hpp"
+#include "lapsurgie/teleop/types.hpp"
 
 namespace lapsurgie::calibration {
 
@@ -54,6 +56,10 @@ struct CalibrationStatus {
   std::string reason;   ///< why not ("no RCM calibration in /x/calibration (rcm.json missing)")
   std::string source;   ///< the file, when one was read
   UnixMillis time = 0;  ///< when it was made, when known
+  /// Not valid only because it is older than the maximum age (read, within
+  /// its rules, not from the future): a procedure under way keeps it, the
+  /// next engage is refused.
+  bool expired = false;
 };
 
 /// What the console uses from a calibration directory.
@@ -63,6 +69,9 @@ struct CalibrationSet {
   std::optional<RegistrationResult> registration;   ///< when registration.json is valid and fresh
   CalibrationStatus registration_status;            ///< valid=false + reason "none" when absent
   bool registration_present = false;                ///< a registration file exists (valid or not)
+  /// The results of files that are not valid only by age (status.expired).
+  std::optional<RcmResult> expired_rcm;
+  std::optional<RegistrationResult> expired_registration;
 };
 
 /// Reads the directory's rcm.json and registration.json and judges them:
@@ -72,6 +81,11 @@ struct CalibrationSet {
 /// > 0.5°/2 mm) → not valid, with the reason.
 CalibrationSet load_calibration_set(const std::filesystem::path& directory, UnixMillis now,
                                     double max_age_s);
+
+/// The loop's view of an arm whose rcm.json is not valid only by age:
+/// {valid false, the file's port, the reason, expired true}; nullopt when
+/// the RCM file is valid, missing, refused, or has no finite port for the arm.
+std::optional<teleop::RcmCalibration> expired_rcm_calibration(const CalibrationSet& set, teleop::Arm arm);
 
 /// The wall clock as UnixMillis.
 UnixMillis unix_millis_now();

@@ -42,8 +42,11 @@ class InverseMap {
  public:
   explicit InverseMap(InstrumentProfile profile, InverseTolerances tolerances = {});
 
-  /// Never throws. `base_T_h1_seed` (e.g. the last cycle's answer) is a start
-  /// for the soft-limit solve and picks θ2 at the gimbal edge.
+  /// Never throws; deterministic in its arguments. `base_T_h1_seed` (the
+  /// caller's per-arm memory, e.g. the last cycle's answer) warm-starts the
+  /// soft-limit solve, which then searches the other Euler basin only where
+  /// the warm answer's cost or branch says that basin may be lower; without
+  /// a seed both basins are searched. It also picks θ2 at the gimbal edge.
   [[nodiscard]] InverseResult solve(const Eigen::Isometry3d& base_T_tt_target,
                                     const Eigen::Vector3d& base_p_rcm,
                                     const std::optional<Eigen::Isometry3d>& base_T_h1_seed =

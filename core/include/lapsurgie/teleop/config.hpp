@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <string>
+#include <string_view>
 
 #include "lapsurgie/calibration/calibration_config.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
@@ -38,7 +39,36 @@ struct LimitsConfig {
   double absolute_orientation_gate = 5.0 * 3.14159265358979323846 / 180.0;  ///< rad
   double gripper_min = -0.5;                  ///< rad: valid master gripper range
   double gripper_max = 1.6;                   ///< rad
+  /// A master header stamp this far ahead of its receive time is refused
+  /// (clocks of two machines disagree, or the stamp is forged), s.
+  double master_stamp_future = 0.050;
+  /// Tracking: measured vs commanded wrist beyond these for longer than the
+  /// window latches tracking_error (defaults: docs/teleop.md "Tracking").
+  double tracking_error_position = 0.015;     ///< m
+  double tracking_error_orientation = 0.26;   ///< rad (15°)
+  double tracking_error_window = 0.250;       ///< s
+  /// Engage: the measured wrist must agree with the last command this well.
+  double engage_agreement_position = 0.005;   ///< m
+  double engage_agreement_orientation = 0.087;  ///< rad (5°)
+  /// The last stage before publishing: consecutive published wrist poses
+  /// never differ by more than these speeds × the cycle's time step.
+  double wrist_step_speed = 1.0;              ///< m/s
+  double wrist_step_angular_speed = 10.0;     ///< rad/s
+  /// A pending engage request expires after this long, s.
+  double engage_request_timeout = 2.0;
 };
+
+/// Which pedals count: the dVRK's, the keyboard stand-ins, or both (OR-ed).
+/// With a dVRK master the keyboard is off unless the configuration says so.
+enum class PedalSource { dvrk, keyboard, both };
+constexpr std::string_view to_string(PedalSource source) {
+  switch (source) {
+    case PedalSource::dvrk: return "dvrk";
+    case PedalSource::keyboard: return "keyboard";
+    case PedalSource::both: return "both";
+  }
+  return "dvrk";
+}
 
 /// Where the console meets the robot and the masters (interfaces.md): DDS
 /// domain and ROS names. Plain data: the devices layer maps it to DDS.
@@ -63,6 +93,7 @@ struct TeleopConfig {
   bool absolute_orientation = false;
   GrasperConfig grasper;
   LimitsConfig limits;
+  PedalSource pedals = PedalSource::dvrk;     ///< "pedals" (used with a dVRK master)
   LinkConfig link;
   video::VideoConfig video;                   ///< the stereo endoscope source ("video", optional)
   /// Where the calibration files are and what the wizards use ("calibration",

@@ -25,8 +25,14 @@ enum class FaultCause {
   robot_link_lost,              ///< no measured state within the robot link deadline
   robot_fault,                  ///< the robot reports FAULT
   robot_disabled,               ///< the robot reports DISABLED
+  video_lost,                   ///< engaged, and no new endoscope frame presented in time
+  tracking_error,               ///< the measured wrist stayed too far from its command
+  command_step_clamped,         ///< the last stage clamped the step between published wrist poses
+  master_gripper_stale,         ///< the master's gripper reading is stale or missing
+  robot_not_ready,              ///< the robot reports not homed or busy (CRTK)
+  internal_error,               ///< an exception or failure where none may be
 };
-inline constexpr std::size_t kFaultCauseCount = 11;
+inline constexpr std::size_t kFaultCauseCount = 17;
 
 /// What the arm does when the cause occurs.
 enum class FaultAction {
@@ -37,6 +43,7 @@ enum class FaultAction {
   hold_last_good_and_report, ///< re-publish the last good command; event only
   disengage_and_fault,       ///< → fault (latched)
   disengage_to_disabled,     ///< → disabled until the robot is enabled again
+  hold_jaw_and_report,       ///< the jaw keeps its last command; event only
 };
 
 struct FaultRow {
@@ -83,6 +90,22 @@ inline constexpr std::array<FaultRow, kFaultCauseCount> kFaultTable{{
     {FaultCause::robot_disabled, "robot_disabled", "robot reports DISABLED",
      "disengaged, disabled until the robot is enabled again",
      FaultAction::disengage_to_disabled, false, false},
+    {FaultCause::video_lost, "video_lost", "video lost",
+     "holding, disengaged, fault (acknowledge once the picture is back)",
+     FaultAction::disengage_and_fault, true, false},
+    {FaultCause::tracking_error, "tracking_error", "robot not tracking its command",
+     "holding, disengaged, fault (acknowledge; engaging again waits for the robot to be back where it was sent)",
+     FaultAction::disengage_and_fault, true, false},
+    {FaultCause::command_step_clamped, "command_step_clamped", "published wrist step clamped",
+     "publishing the clamped command", FaultAction::clamp_and_report, false, true},
+    {FaultCause::master_gripper_stale, "master_gripper_stale", "master gripper stale",
+     "jaw held at its last command", FaultAction::hold_jaw_and_report, false, true},
+    {FaultCause::robot_not_ready, "robot_not_ready", "robot not ready",
+     "disengaged, disabled until the robot is homed and not busy",
+     FaultAction::disengage_to_disabled, false, false},
+    {FaultCause::internal_error, "internal_error", "internal error",
+     "nothing new published, fault (acknowledge to resume)", FaultAction::disengage_and_fault,
+     true, false},
 }};
 
 namespace detail {
@@ -110,6 +133,7 @@ constexpr std::string_view to_string(FaultAction action) {
     case FaultAction::hold_last_good_and_report: return "hold last good command, event";
     case FaultAction::disengage_and_fault: return "disengage, fault";
     case FaultAction::disengage_to_disabled: return "disengage";
+    case FaultAction::hold_jaw_and_report: return "hold the jaw, event";
   }
   return "disengage";
 }

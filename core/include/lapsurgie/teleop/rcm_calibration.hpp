@@ -13,6 +13,10 @@ struct RcmCalibration {
   bool valid = false;
   Eigen::Vector3d base_p_rcm = Eigen::Vector3d::Zero();  ///< m, when valid
   std::string reason;  ///< when not valid: "no valid RCM calibration: …"
+  /// Not valid only because it is older than allowed (base_p_rcm still the
+  /// calibrated port): an engaged arm is not disengaged mid-procedure, the
+  /// console warns and refuses the next engage.
+  bool expired = false;
 };
 
 }  // namespace lapsurgie::teleop

@@ -25,6 +25,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <bitset>
+#include <cstdint>
 #include <utility>
 #include <optional>
 #include <string>
@@ -63,6 +64,9 @@ inline constexpr std::string_view engage_refused = "engage_refused";         ///
 inline constexpr std::string_view fault_cause_cleared = "fault_cause_cleared";  ///< acknowledge now possible
 inline constexpr std::string_view fault_acknowledged = "fault_acknowledged";    ///< fault → ready/disabled
 inline constexpr std::string_view acknowledge_refused = "acknowledge_refused";  ///< a cause persists
+inline constexpr std::string_view engage_expired = "engage_expired";  ///< a pending request timed out
+/// The calibration expired while engaged: kept engaged, the next engage is refused.
+inline constexpr std::string_view calibration_expired = "calibration_expired";
 }  // namespace transition_events
 
 enum class SampleRejection {
@@ -72,6 +76,7 @@ enum class SampleRejection {
   jump,                  ///< position step above the limit (fault)
   stale,                 ///< older than the staleness limit at t (disengage, not a fault)
   out_of_order,          ///< not newer than the previous sample: ignored (no fault, no event)
+  repeated_stamp,        ///< the same header stamp as the previous sample: ignored, not fresh
 };
 std::string_view to_string(SampleRejection reason);
 
@@ -106,6 +111,10 @@ struct PublishDecision {
   double theta1 = 0.0;  ///< rad, of the published command
   double theta2 = 0.0;  ///< rad
   kinematics::Status inverse_status = kinematics::Status::invalid;  ///< of this cycle's solve
+  /// The master's gripper is stale or missing: the jaw keeps its last command.
+  bool hold_jaw = false;
+  /// The last stage clamped base_T_ee towards the previous published pose.
+  bool step_clamped = false;
 };
 
 struct ConsoleState {
@@ -125,17 +134,37 @@ class Supervisor {
 
   // ---- inputs (levels; take effect in update) -------------------------------
   void set_pedals(const Pedals& pedals);
-  /// Time (loop clock) of the last measured robot state received for the arm.
-  void note_measured_state(Arm arm, double measured_t);
+  /// Time (loop clock) of the last measured robot state received for the
+  /// arm, with its measured wrist pose when the robot reports one (validated
+  /// by the caller). The pose is checked against the commands: on engage and
+  /// while engaged (tracking_error).
+  void note_measured_state(Arm arm, double measured_t,
+                           const std::optional<Eigen::Isometry3d>& base_T_ee = std::nullopt);
   /// The transport reports the link lost at `t` (a missed DDS deadline): the
   /// link counts as down until a measured state newer than `t` arrives.
   void note_link_lost(Arm arm, double t);
   void set_robot_operating_state(RobotOperatingState state);
+  /// CRTK is_homed / is_busy of the robot: not homed or busy is not READY.
+  void set_robot_readiness(bool is_homed, bool is_busy);
   void set_calibration_valid(Arm arm, bool valid);
   /// The arm's RCM calibration and, when it is not valid, why (for people:
   /// "no RCM calibration: …/rcm.json is missing"). An invalid calibration
   /// disables the arm; "why not engaging" and the refusal events say why.
-  void set_calibration(Arm arm, bool valid, std::string reason);
+  /// `expired`: not valid only by age. An engaged arm stays engaged (a
+  /// warning event); the next engage is refused.
+  void set_calibration(Arm arm, bool valid, std::string reason, bool expired = false);
+  /// Why the measured wrist pose cannot be engaged from on a first engage
+  /// (the caller's kinematic check against the port; empty: fine). Call
+  /// when it changes.
+  void set_engage_geometry_problem(Arm arm, std::string problem);
+  /// Video supervision: while an arm is engaged, no frame presented for
+  /// `hold_after` s latches video_lost. nullopt: off (the console says so).
+  void set_video_supervision(std::optional<double> hold_after);
+  /// A new endoscope frame reached the surgeon at loop time t.
+  void note_frame_presented(double t);
+  /// An exception or failure outside the cycle's own checks: both arms latch
+  /// internal_error (cleared at once: acknowledge resumes).
+  void report_internal_error(std::string_view what, double t);
 
   // ---- operator actions (events; take effect in the next update) ------------
   /// Call when the operator asks, not every cycle: true requests engage (kept
@@ -153,7 +182,9 @@ class Supervisor {
   SampleCheck check_master_sample(Arm arm, const MasterSample& sample, double t);
   /// Applies acknowledge, inputs and timeouts; returns the edges of this cycle.
   CycleEdges update(double t);
-  /// After the inverse mapping of this cycle's (speed-limited) target.
+  /// After the inverse mapping of this cycle's (speed-limited) target. Its
+  /// last stage clamps the step from the previous published wrist pose
+  /// (wrist_step_speed, wrist_step_angular_speed) whatever came before.
   PublishDecision decide(Arm arm, const kinematics::InverseResult& inverse, bool speed_clamped,
                          double t);
 
@@ -162,6 +193,9 @@ class Supervisor {
   [[nodiscard]] ConsoleState console_state() const;
   [[nodiscard]] bool master_fresh(Arm arm, double t) const;
   [[nodiscard]] bool robot_link_up(Arm arm, double t) const;
+  /// Whether the video supervision is on, and whether a frame is recent.
+  [[nodiscard]] bool video_supervised() const { return video_hold_after_.has_value(); }
+  [[nodiscard]] bool video_fresh(double t) const;
   /// s since the newest accepted master sample / measured robot state (none yet: nullopt).
   [[nodiscard]] std::optional<double> master_sample_age(Arm arm, double t) const;
   [[nodiscard]] std::optional<double> measured_state_age(Arm arm, double t) const;
@@ -191,6 +225,21 @@ class Supervisor {
     std::optional<ReportedSample> last_consistent;  ///< jump reference (valid, in order)
     bool stale_reported = false;                    ///< inside a stale episode
     std::optional<double> last_measured_t;
+    std::optional<Eigen::Isometry3d> measured_base_T_ee;
+    /// The last command published while the robot link has been up: a
+    /// robot that is not there has moved (checked on engage). Forgotten when
+    /// the link goes down (a new robot session: the first-engage rules).
+    std::optional<Eigen::Isometry3d> last_commanded_base_T_ee;
+    /// The previous published wrist pose and when: the final step limit.
+    std::optional<std::pair<double, Eigen::Isometry3d>> last_published;
+    std::optional<double> tracking_exceeded_since;
+    std::optional<std::int64_t> last_stamp_ns;
+    bool gripper_fresh = true;
+    std::optional<double> gripper_t;
+    std::optional<double> engage_requested_at;
+    bool calibration_expired = false;
+    bool calibration_expiry_warned = false;
+    std::string engage_geometry_problem;
     std::optional<double> link_lost_at;  ///< reported by the transport
     bool link_was_up = false;
     bool calibration_valid = false;
@@ -220,6 +269,17 @@ class Supervisor {
   void end_rate_limited(Arm arm, FaultCause cause);
   void report_stale(Arm arm, std::string_view details, double t);
   [[nodiscard]] bool ready_conditions_hold(Arm arm, double t) const;
+  /// Empty when the measured wrist may be engaged from; else why not.
+  [[nodiscard]] std::string engage_pose_problem(Arm arm) const;
+  [[nodiscard]] bool engage_conditions_hold(Arm arm, double t) const;
+  void check_video(Arm arm, double t);
+  void check_tracking(Arm arm, double t);
+  /// Engaged: whether the gripper is fresh (else reported, the jaw holds).
+  bool check_gripper(Arm arm, double t);
+  /// A header stamp from the future (beyond master_stamp_future): why.
+  [[nodiscard]] std::optional<std::string> stamp_problem(const MasterSample& sample) const;
+  /// The last stage: clamps `decision` towards the previous published pose.
+  void limit_step(Arm arm, PublishDecision& decision, double t);
   [[nodiscard]] std::string why_not_engaging(Arm arm, double t) const;
   void process_acknowledge(Arm arm, double t);
   void update_arm(Arm arm, double t);
@@ -227,6 +287,10 @@ class Supervisor {
   LimitsConfig limits_;
   Pedals pedals_;
   RobotOperatingState robot_ = RobotOperatingState::disabled;
+  bool robot_homed_ = true;
+  bool robot_busy_ = false;
+  std::optional<double> video_hold_after_;
+  std::optional<double> last_frame_t_;
   bool acknowledge_pending_ = false;
   std::array<ArmSupervision, 2> arms_;
   std::vector<Event> events_;

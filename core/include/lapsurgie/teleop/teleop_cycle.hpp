@@ -9,6 +9,8 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "lapsurgie/kinematics/inverse_map.hpp"
@@ -40,6 +42,10 @@ struct ArmCycle {
   double position_residual = 0.0;
   double orientation_residual = 0.0;
   bool speed_clamped = false;
+  /// The last stage clamped the wrist step (the published pose is the clamped one).
+  bool step_clamped = false;
+  /// The master's gripper was stale: the jaw kept its last command.
+  bool jaw_held = false;
   /// Source stamp (ns) of the master sample behind the published command (0: none).
   std::int64_t master_stamp_ns = 0;
   /// Measured wrist pose against the last command, when both exist.
@@ -88,6 +94,15 @@ class TeleopCycle {
   /// The transport reports the arm's link lost at `t` (missed DDS deadline).
   void on_robot_link_lost(Arm arm, double t);
   void set_robot_operating_state(RobotOperatingState state);
+  /// CRTK is_homed / is_busy (not homed or busy: not READY).
+  void set_robot_readiness(bool is_homed, bool is_busy);
+  /// Video supervision (Supervisor::set_video_supervision): off unless the
+  /// owner turns it on; the console's loop does from its configuration.
+  void set_video_supervision(std::optional<double> hold_after);
+  /// A new endoscope frame reached the surgeon at loop time t (video_lost).
+  void note_frame_presented(double t);
+  /// A failure outside the cycle's checks: both arms latch internal_error.
+  void report_internal_error(std::string_view what, double t);
   /// Changes the motion scale for both arms without a jump (re-anchors).
   /// Returns false (and changes nothing) outside the range 0.05–1.
   bool set_scale(double scale);
@@ -131,11 +146,16 @@ class TeleopCycle {
     std::optional<Eigen::Isometry3d> base_T_h1;   ///< last published handle pose (seed)
     std::optional<Eigen::Isometry3d> base_T_ee;   ///< last published wrist pose
     std::optional<Eigen::Isometry3d> measured_base_T_ee;  ///< latest measured wrist pose
+    bool measured_pose_judged = true;             ///< judge_measured_pose saw the latest
+    std::string engage_geometry_problem;          ///< what the supervisor was last told
     double jaw = 0.0;                             ///< last published jaw
     std::int64_t master_stamp_ns = 0;             ///< source stamp of the last fresh command
   };
 
   void reanchor(ArmPipeline& arm, double t);
+  /// First-engage check of the measured wrist against the port (a problem
+  /// string, empty when it may be engaged from), told to the supervisor.
+  void judge_measured_pose(Arm arm);
   void anchor_at_measured_tip(ArmPipeline& arm);
   static void track(const ArmPipeline& arm, ArmCycle& out);
   ArmCycle run_arm(Arm arm, const ArmEdges& edges, double t);

@@ -9,6 +9,9 @@
 // (kept and retried, never dropped).
 
 #include <atomic>
+#include <cstdint>
+#include <string>
+#include <utility>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -46,7 +49,23 @@ class TeleopLoopThread {
 
   // ---- inputs, from any thread ------------------------------------------------
   void post_master_sample(Arm arm, const MasterSample& sample);
+  /// The master's pedals (the dVRK's, or a script's).
   void post_pedals(const Pedals& pedals);
+  /// The keyboard stand-ins' state, re-posted by the GUI as a heartbeat at
+  /// least every 100 ms. Counted per the configuration's `pedals` (with
+  /// `keyboard_counts`) and only while the last post is < 200 ms old: a GUI
+  /// thread that stalls with a key held does not keep it pressed.
+  void post_keyboard_pedals(const Pedals& pedals);
+  /// Whether keyboard pedals count at all (OR-ed with the master's); set
+  /// before start() by the owner from `pedals` and the master kind.
+  void set_keyboard_pedals_count(bool counts);
+  /// Whether the master's pedals count (false: "pedals": "keyboard" with a
+  /// dVRK master, the keys alone). Before start().
+  void set_master_pedals_count(bool counts);
+  /// Something failed where it should not (an exception in a DDS listener or
+  /// a GStreamer callback): both arms latch internal_error and nothing new
+  /// is published until the operator acknowledges. Any thread.
+  void post_internal_error(const std::string& what);
   void post_engage(Arm arm, bool engage);
   void post_acknowledge();
   /// Motion scale (re-anchors, no jump); a value outside 0.05–1 is ignored
@@ -56,6 +75,12 @@ class TeleopLoopThread {
   void post_measured_state(Arm arm, double t,
                            const std::optional<Eigen::Isometry3d>& base_T_ee = std::nullopt);
   void post_robot_operating_state(RobotOperatingState state);
+  /// The robot's CRTK is_homed / is_busy: not homed or busy is not READY.
+  void post_robot_readiness(bool is_homed, bool is_busy);
+  /// A new endoscope frame reached the surgeon's eyes now (the GUI's
+  /// presenter; headless, a decoded frame). Lock-free, never blocks: the
+  /// loop holds the instruments when these stop (video_lost).
+  void post_frame_presented();
   /// The transport reports the arm's link lost now (a missed DDS deadline).
   void post_robot_link_lost(Arm arm);
   /// The arm's RCM calibration (TeleopCycle::set_rcm_calibration); posted
@@ -73,6 +98,13 @@ class TeleopLoopThread {
   [[nodiscard]] double now() const { return clock_.now(); }
   /// Whether the loop thread got SCHED_FIFO (settled when start() returns).
   [[nodiscard]] bool realtime() const { return realtime_; }
+  /// Whether the process's memory is locked (mlockall at start()).
+  [[nodiscard]] bool memory_locked() const { return memory_locked_; }
+  /// Events dropped because nobody took them (the queue holds kMaxQueuedEvents).
+  [[nodiscard]] std::uint64_t dropped_events() const { return dropped_events_; }
+  /// Exceptions caught in the loop (each latched internal_error).
+  [[nodiscard]] std::uint64_t internal_errors() const { return internal_errors_; }
+  static constexpr std::size_t kMaxQueuedEvents = 4096;
 
  private:
   struct PendingInputs {
@@ -88,11 +120,18 @@ class TeleopLoopThread {
     std::array<std::optional<double>, 2> link_lost;
     std::array<std::optional<RcmCalibration>, 2> rcm_calibration;
     std::optional<Eigen::Isometry3d> base_T_cam;
+    std::optional<std::pair<bool, bool>> readiness;  ///< is_homed, is_busy
+    std::optional<Pedals> keyboard_pedals;
+    std::optional<double> keyboard_posted;  ///< loop clock
+    std::optional<std::string> internal_error;  ///< the first since the last take
   };
 
   void run_cycle(const CycleTiming& timing);
+  void run_cycle_unguarded(const CycleTiming& timing);
   void take_inputs();
   void hand_over_events(std::vector<Event>&& events);
+  void apply_pedals(double t);
+  void latch_internal_error(const std::string& what, double t);
 
   LoopClock& clock_;
   TeleopCycle cycle_;
@@ -111,6 +150,21 @@ class TeleopLoopThread {
   double last_compute_ = 0.0;         ///< loop thread only
   std::atomic<bool> stop_{false};
   std::atomic<bool> realtime_{false};
+  std::atomic<bool> memory_locked_{false};
+  std::atomic<std::uint64_t> dropped_events_{0};
+  std::atomic<std::uint64_t> internal_errors_{0};
+  /// Loop clock of the newest presented frame (NaN: none yet); written by
+  /// the presenter without a lock, read by the loop each cycle.
+  std::atomic<double> frame_presented_at_;
+  double frame_presented_seen_ = 0.0;  ///< loop thread only
+  // Pedals, loop thread only: the master's, the keyboard's and when they were posted.
+  bool keyboard_pedals_count_ = false;
+  bool master_pedals_count_ = true;
+  Pedals master_pedals_;
+  Pedals keyboard_pedals_;
+  std::optional<double> keyboard_posted_;
+  std::optional<Pedals> applied_pedals_;
+  std::optional<double> last_internal_error_event_;  ///< loop thread only
   std::thread thread_;
 };
 

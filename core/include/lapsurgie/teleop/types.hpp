@@ -28,6 +28,15 @@ struct MasterSample {
   /// produces so that a peer can tell its own sample and measure latency.
   /// Integer nanoseconds: a double of epoch seconds cannot hold them.
   std::int64_t stamp_ns = 0;
+  /// System clock (ns since the epoch) when the sample was received; with
+  /// stamp_ns it tells a stamp from the future (0 if unknown: not checked).
+  std::int64_t receive_wall_ns = 0;
+  /// Whether `gripper` is a real reading. A source whose gripper comes on a
+  /// topic of its own (the dVRK) says false until the first one arrives.
+  bool gripper_valid = true;
+  /// Loop time the gripper value was received, when it comes on a topic of
+  /// its own; none: it came with the pose (at t). A stale gripper holds the jaw.
+  std::optional<double> gripper_t = std::nullopt;
 };
 
 /// Foot pedals (dVRK console buttons or their keyboard stand-ins).

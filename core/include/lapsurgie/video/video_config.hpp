@@ -42,6 +42,12 @@ struct VideoSourceConfig {
 struct VideoConfig {
   bool enabled = true;  ///< false: the console shows no video and opens no source
   VideoSourceConfig source;
+  /// While an arm is engaged, no new frame presented for this long holds
+  /// both instruments and latches video_lost ("hold_after_ms"), s.
+  double hold_after = 0.250;
+  /// false ("hold_when_lost": false): video_lost is off although video is
+  /// shown; the console says so in its window and report.
+  bool hold_when_lost = true;
 };
 
 /// Reads the "video" object (already parsed JSON) at `path`. Throws

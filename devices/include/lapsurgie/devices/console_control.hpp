@@ -44,9 +44,18 @@ class ConsoleControl {
   /// Refuses a scale outside 0.05–1 (teleop.md) with a message.
   virtual Expected<bool> set_scale(double scale) = 0;
   virtual void set_absolute_orientation(bool requested) = 0;
-  /// The keyboard stand-in of the foot pedals. The loop sees each pedal
-  /// pressed when it is pressed on the master's pedals or here.
+  /// The keyboard stand-in of the foot pedals, re-sent by the GUI as a
+  /// heartbeat (every 50 ms): the loop counts it only while the last one is
+  /// younger than 200 ms, and only where keyboard_pedals_count() (OR-ed
+  /// with the master's pedals). A stalled GUI thread releases the keys.
   virtual void set_keyboard_pedals(const teleop::Pedals& pedals) = 0;
+  /// A new endoscope frame reached the surgeon's eyes (the GUI's presenter,
+  /// once per new frame). Never blocks: the loop holds the instruments
+  /// when these stop while video is supervised (video_lost).
+  virtual void frame_presented() = 0;
+  /// Something failed where nothing may (an exception caught at a GUI
+  /// boundary): both arms latch internal_error until acknowledged.
+  virtual void report_internal_error(const std::string& what) = 0;
   /// A judged RCM calibration for the arm (the console's calibration files):
   /// valid → its port is used (an engaged arm disengages first); not valid →
   /// the arm stays disabled and the supervisor says why.
@@ -60,6 +69,9 @@ class ConsoleControl {
   [[nodiscard]] virtual const teleop::TeleopLoopThread::Telemetry& telemetry() const = 0;
   [[nodiscard]] virtual LinkStatus link_status() const = 0;
   [[nodiscard]] virtual const teleop::TeleopConfig& config() const = 0;
+  /// Whether the keyboard stand-ins count at all (with a dVRK master only
+  /// when the configuration's `pedals` says keyboard or both).
+  [[nodiscard]] virtual bool keyboard_pedals_count() const = 0;
 
   // ---- a Unitree G1 through lapsurgie-g1-bridge (docs/g1.md) ------------------
   /// The bridge's newest state and when it arrived (loop clock, s); none

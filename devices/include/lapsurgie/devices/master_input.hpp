@@ -4,6 +4,7 @@
 // samples (not validated: the supervisor does that) and pedal changes to a
 // sink; the sink stamps them with the loop clock.
 
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -21,6 +22,13 @@ struct MasterSink {
   /// Operator requests a script may carry (a dVRK master sends none).
   std::function<void(teleop::Arm, bool engage)> engage;
   std::function<void()> acknowledge;
+  /// A console-wide request: true = engage both arms, false = disengage
+  /// both (the dVRK master: each valid /console/teleop/enable message).
+  std::function<void(bool enable)> teleop_enable;
+  /// The loop clock (s). A source whose parts arrive apart (the dVRK's
+  /// gripper on its own topic) stamps them with it (MasterSample::gripper_t).
+  /// Unset: CLOCK_MONOTONIC in seconds, which is teleop::MonotonicClock.
+  std::function<double()> now;
 };
 
 class MasterInput {
@@ -34,6 +42,8 @@ class MasterInput {
   [[nodiscard]] virtual std::string describe() const = 0;
   /// True once a script has played to its end (a live master never ends).
   [[nodiscard]] virtual bool finished() const { return false; }
+  /// Messages refused at the edge since creation (malformed, out of range).
+  [[nodiscard]] virtual std::uint64_t rejected() const { return 0; }
 };
 
 }  // namespace lapsurgie::devices

@@ -34,12 +34,34 @@ struct MeasuredWrist {
   Eigen::Isometry3d base_T_ee = Eigen::Isometry3d::Identity();
 };
 
+/// Who asks the supervisor to engage besides the operator's own requests
+/// (GUI buttons, /console/teleop/enable, a script's engage lines). The
+/// supervisor still decides; a pending request expires after 2 s.
+enum class EngagePolicy {
+  /// Only explicit requests: a dVRK console without --auto-engage, the GUI.
+  on_request,
+  /// --auto-engage with a dVRK master: one request per arm, the first time
+  /// it could engage (ready, operator present, master fresh); never again
+  /// by itself — not after a fault, a stale master or a disengage.
+  once,
+  /// A scripted or demo master plays the operator: a request each time an
+  /// arm could engage again (after a stale master, an acknowledged fault).
+  whenever_ready,
+};
+
+/// Whether the keyboard stand-ins of the pedals count: with a dVRK master
+/// only when the configuration's `pedals` is keyboard or both (a surgeon at
+/// a dVRK console uses its pedals); with other masters always.
+[[nodiscard]] bool keyboard_pedals_count_for(bool dvrk_master, teleop::PedalSource pedals);
+
 struct SessionOptions {
   teleop::TeleopConfig config;
   dds::DdsSettings dds;
-  /// Request engage for an arm each time it becomes ready (the headless
-  /// console's operator). The supervisor still decides when it engages.
-  bool auto_engage = false;
+  EngagePolicy engage_policy = EngagePolicy::on_request;
+  /// See keyboard_pedals_count_for; set before start().
+  bool keyboard_pedals_count = true;
+  /// False only with a dVRK master and "pedals": "keyboard": the keys alone.
+  bool master_pedals_count = true;
   double console_state_rate_hz = 50.0;
   /// Keep the loop's cycles just behind the master stream (PhaseAligner).
   bool align_to_master = true;
@@ -64,6 +86,10 @@ class TeleopSession final : public ConsoleControl {
   TeleopSession(const TeleopSession&) = delete;
   TeleopSession& operator=(const TeleopSession&) = delete;
 
+  /// Starts the loop and the master; from now on exceptions caught at the
+  /// devices' boundaries (a DDS listener, a GStreamer callback) latch
+  /// internal_error in this session's loop (the process-wide handler of
+  /// lapsurgie/devices/internal_error.hpp: one running session per process).
   Expected<bool> start();
   /// Stops the master, the loop and the link; the report is final afterwards.
   void stop();
@@ -74,6 +100,11 @@ class TeleopSession final : public ConsoleControl {
   Expected<bool> set_scale(double scale) override;
   void set_absolute_orientation(bool requested) override;
   void set_keyboard_pedals(const teleop::Pedals& pedals) override;
+  void frame_presented() override;
+  void report_internal_error(const std::string& what) override;
+  /// /console/teleop/enable (dVRK's console): true requests engage of both
+  /// arms, false disengages both. Any thread.
+  void teleop_enable(bool enable);
   void set_rcm_calibration(teleop::Arm arm, const teleop::RcmCalibration& calibration) override;
   void set_base_T_cam(const Eigen::Isometry3d& base_T_cam) override;
 
@@ -86,6 +117,7 @@ class TeleopSession final : public ConsoleControl {
   [[nodiscard]] const teleop::TeleopLoopThread::Telemetry& telemetry() const override;
   [[nodiscard]] LinkStatus link_status() const override;
   [[nodiscard]] const teleop::TeleopConfig& config() const override { return options_.config; }
+  [[nodiscard]] bool keyboard_pedals_count() const override { return options_.keyboard_pedals_count; }
   [[nodiscard]] std::optional<TimedBridgeState> bridge_state() const override;
   void request_bridge(const std::string& request) override;
   static constexpr std::size_t kKeptEvents = 20000;
@@ -102,18 +134,27 @@ class TeleopSession final : public ConsoleControl {
   TeleopSession(SessionOptions options, std::unique_ptr<MasterInput> master);
   void on_cycle(const teleop::CycleResult& result);  ///< loop thread
   void apply_engage_policy();
-  /// Posts the pedals the loop sees: each pressed on the master or the keyboard.
-  void post_merged_pedals();
+  void release_internal_error_handler();
+
+  /// Where the devices' exception boundaries report (internal_error.hpp):
+  /// the loop while this session runs; cleared under its mutex at stop, so
+  /// that a late report from a library thread finds no session, not a gone one.
+  struct InternalErrorTarget {
+    std::mutex mutex;
+    teleop::TeleopLoopThread* loop = nullptr;
+  };
 
   SessionOptions options_;
   std::unique_ptr<MasterInput> master_;
+  std::shared_ptr<InternalErrorTarget> internal_error_target_ = std::make_shared<InternalErrorTarget>();
   std::unique_ptr<dds::RobotLink> link_;  ///< its callbacks use loop_: reset before loop_ goes
   dds::RobotLinkStatistics final_link_statistics_;
   teleop::MonotonicClock clock_;
   std::unique_ptr<teleop::TeleopLoopThread> loop_;
   LoopObservations observations_;  ///< written by the loop thread only, read after stop
   std::vector<teleop::Event> events_;
-  std::array<bool, 2> engage_requested_in_ready_{false, false};
+  std::array<bool, 2> engage_requested_in_ready_{false, false};  ///< whenever_ready
+  std::array<bool, 2> engage_once_pending_{true, true};          ///< once: not requested yet
   std::atomic<std::uint64_t> master_samples_{0};
   std::atomic<std::uint64_t> deadline_missed_{0};
   std::array<std::atomic<double>, 2> measured_jaw_{};  ///< rad, latest from the robot
@@ -124,9 +165,6 @@ class TeleopSession final : public ConsoleControl {
   mutable std::mutex rejected_mutex_;
   std::vector<std::string> rejected_;  ///< first few rejected messages, for the report
   std::atomic<std::uint64_t> rejected_total_{0};
-  std::mutex pedals_mutex_;
-  teleop::Pedals master_pedals_;
-  teleop::Pedals keyboard_pedals_;
   std::uint64_t cycles_per_console_state_;  ///< console state every this many cycles
   std::uint64_t cycles_since_state_ = 0;
   bool started_ = false;

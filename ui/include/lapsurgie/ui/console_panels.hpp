@@ -2,8 +2,13 @@
 // The operator's panels of a running session, wired to it: one SessionPump
 // (≤ 30 Hz) feeds every panel; the keyboard pedals and every panel's
 // buttons forward to the ConsoleControl. The main window only docks them.
+// Every call into the session goes through guarded_call (the exception
+// boundary: internalError says what failed), and the keyboard pedals'
+// state is re-sent every 50 ms as the loop's heartbeat of this thread.
 
 #include <QObject>
+#include <QString>
+#include <QTimer>
 #include <memory>
 
 #include "lapsurgie/devices/console_control.hpp"
@@ -23,6 +28,9 @@ class MasterPad;
 class PlotsPanel;
 class RobotPanel;
 class SessionPump;
+namespace detail {
+class GuardedControl;
+}
 
 class ConsolePanels : public QObject {
   Q_OBJECT
@@ -37,6 +45,9 @@ class ConsolePanels : public QObject {
   /// Figures change 20 times a second: faster than people read digits, and
   /// the repainting stays a small share of the GUI thread (measured in bench/).
   static constexpr double kDisplayRateHz = 20.0;
+  /// The keyboard pedals' heartbeat: the loop lets them go 200 ms after the
+  /// last one, so a stalled GUI thread never keeps a pedal pressed.
+  static constexpr int kKeyboardHeartbeatMs = 50;
   void start();
   void apply_preferences(const Preferences& preferences);
 
@@ -50,10 +61,20 @@ class ConsolePanels : public QObject {
   [[nodiscard]] MasterPad* master_pad() const { return master_pad_; }  ///< null without hands
   [[nodiscard]] SessionPump& pump() const { return *pump_; }
   [[nodiscard]] KeyboardPedals& keyboard_pedals() const { return *keyboard_pedals_; }
-  [[nodiscard]] devices::ConsoleControl& control() const { return control_; }
+  /// The session, guarded: calls made through it never throw into Qt.
+  [[nodiscard]] devices::ConsoleControl& control() const;
+
+ signals:
+  /// An exception was caught at the boundary (already told to the loop,
+  /// which latched internal_error): "<what>: <message>".
+  void internalError(const QString& text);
 
  private:
-  devices::ConsoleControl& control_;
+  void post_keyboard_pedals();
+
+  std::unique_ptr<detail::GuardedControl> guarded_;
+  devices::ConsoleControl& control_;  ///< *guarded_
+  QTimer keyboard_heartbeat_;
   SessionPump* pump_;
   KeyboardPedals* keyboard_pedals_;
   ArmsPanel* arms_;

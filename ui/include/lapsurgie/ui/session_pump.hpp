@@ -6,6 +6,7 @@
 // handed over with try_lock on the loop's side).
 
 #include <QObject>
+#include <QString>
 #include <QTimer>
 #include <cstdint>
 #include <optional>
@@ -46,6 +47,8 @@ class SessionPump : public QObject {
   void eventArrived(const lapsurgie::teleop::Event& event);
   /// After the tick's events. Connect directly (same thread): no copy is queued.
   void telemetryArrived(const lapsurgie::ui::TelemetryBatch& batch);
+  /// A tick's display threw (caught: the loop latched internal_error).
+  void failed(const QString& text);
 
  private:
   devices::ConsoleControl& control_;

@@ -46,6 +46,7 @@ struct TopicNames {
   std::array<std::string, 2> master_measured_cp;   ///< /MTML/measured_cp
   std::array<std::string, 2> master_gripper;       ///< /MTML/gripper/measured_js
   std::string clutch, operator_present, camera;    ///< /console/clutch …
+  std::string teleop_enable;                       ///< /console/teleop/enable (std_msgs/Bool)
   std::array<std::string, 2> servo_cp;             ///< /lapsurgie/left/servo_cp
   std::array<std::string, 2> jaw_servo_jp;         ///< /lapsurgie/left/jaw/servo_jp
   std::array<std::string, 2> tool_setpoint_cp;     ///< /lapsurgie/left/tool/setpoint_cp

@@ -98,6 +98,9 @@ class VideoFeed : public QObject {
   void stateChanged(lapsurgie::ui::video::FeedState state);
   void summaryChanged(const lapsurgie::video::VideoSummary& summary);
   void sourceLabelChanged(const QString& label);
+  /// GUI thread: a frame never presented before reached the screen (once
+  /// per frame, whichever view drew it): the loop's video heartbeat.
+  void newFramePresented();
 
  private:
   struct Arrival {

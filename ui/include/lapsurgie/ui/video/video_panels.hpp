@@ -41,7 +41,8 @@ class VideoPanels : public QObject {
   /// Starts the feed on `source`; the error is the source's.
   Expected<bool> start(std::unique_ptr<devices::video::StereoSource> source, const QString& label);
   /// The HUD shows the session's arms (state, θ against each arm's θmax and
-  /// the warning band) and its active faults.
+  /// the warning band) and its active faults; each new frame presented is
+  /// the session's video heartbeat (ConsoleControl::frame_presented).
   void follow_session(ConsolePanels& panels, const std::array<double, 2>& theta_max_rad);
   void apply_preferences(const Preferences& preferences);
 
