@@ -112,6 +112,22 @@ TEST(TeleopSafety, EngageRequiresTheMeasuredWristWhereItWasLastSent) {
   EXPECT_EQ(b.sup.state(Arm::left), ArmState::engaged);
 }
 
+TEST(TeleopSafety, ARobotThatFaultedIsJudgedAsOnAFirstEngage) {
+  // A bridge that refused the last command (a target jump) reports FAULT:
+  // where that command was is no evidence of where the robot should be.
+  Bench b;
+  b.engage(Arm::left);
+  ASSERT_TRUE(b.decide(Arm::left, solved(Status::ok, kGood)).publish);
+  b.measured[0] = pose_at(kGood.translation() + Eigen::Vector3d(0.0, 0.014, 0.0));
+  b.sup.set_robot_operating_state(RobotOperatingState::fault);
+  b.step();
+  EXPECT_EQ(b.sup.state(Arm::left), ArmState::disabled);
+  b.sup.set_robot_operating_state(RobotOperatingState::enabled);
+  b.step();
+  b.engage(Arm::left);
+  EXPECT_EQ(b.sup.state(Arm::left), ArmState::engaged);
+}
+
 TEST(TeleopSafety, FirstEngageNeedsTheCallersGeometryVerdict) {
   Bench b;
   b.sup.set_engage_geometry_problem(Arm::left, "measured wrist puts the tip outside the port");

@@ -292,7 +292,7 @@ TEST(TeleopSupervisor, PropertyRandomCyclesPublishOnlyValidatedPosesAndReportEve
       } else {
         m.exceeded_since.reset();
       }
-      if (!sup.robot_link_up(arm, t)) m.last_commanded.reset();
+      if (!sup.robot_link_up(arm, t) || robot != RobotOperatingState::enabled || busy) m.last_commanded.reset();
       if (edges.arm(arm).entered_engaged) {
         // Engaged only with a picture, and where the robot was last sent
         // (after a new link, its first-engage pose is the caller's to judge).

@@ -15,7 +15,10 @@ bool make_current_thread_realtime(int priority) {
 }
 
 bool lock_process_memory() {
-  static const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  // MCL_ONFAULT: pages are locked as they are first touched, not populated at
+  // mmap time; populating every new mapping of a GUI process (thread stacks,
+  // software-GL buffers) held the address-space lock for tens of ms.
+  static const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT) == 0;
   return locked;
 }
 

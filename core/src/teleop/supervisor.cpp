@@ -195,7 +195,11 @@ void Supervisor::update_arm(Arm arm, double t) {
   }
   // A robot side that went away may come back as another session (a
   // restarted simulator or bridge): its pose is judged as on a first engage.
-  if (!link_up) a.last_commanded_base_T_ee.reset();
+  // So may one that faulted, was disabled or busy: it may have refused the
+  // last command (a bridge holding on a target jump), so it is not evidence.
+  if (!link_up || robot_ != RobotOperatingState::enabled || !robot_homed_ || robot_busy_) {
+    a.last_commanded_base_T_ee.reset();
+  }
   a.link_was_up = link_up;
   // After the link check, so that a link lost in this cycle cannot be acknowledged unseen.
   if (acknowledge_pending_) process_acknowledge(arm, t);

@@ -13,8 +13,8 @@ inline constexpr int kInputStreamPriority = 70;
 
 bool make_current_thread_realtime(int priority = kLoopPriority);
 
-/// mlockall(MCL_CURRENT | MCL_FUTURE), once per process: no page fault of
-/// the loop waits for the disk. Returns whether the memory is locked
+/// mlockall(MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT), once per process: a
+/// page once touched is never paged out, so the loop never waits for the disk. Returns whether the memory is locked
 /// (refused without CAP_IPC_LOCK beyond RLIMIT_MEMLOCK; the owner warns).
 bool lock_process_memory();
 
