@@ -1,12 +1,15 @@
 #!/usr/bin/python3
 """What an external reliable reader costs the console's real-time loop.
 
-The console's loop thread (SCHED_FIFO where granted) calls DDS write() on
-RELIABLE writers (servo_cp, jaw/servo_jp, tool/setpoint_cp, console/state),
-whose internal locks are not priority-inheriting: with a reliable reader
-attached, Fast DDS's own threads (acknowledgements, heartbeats, repairs) take
-those locks too. This measures the loop's lateness at 1 kHz with and without
-such a reader: `lapsurgie-cyclone-peer --echo`, a CycloneDDS participant with
+The console's RELIABLE writers (servo_cp, jaw/servo_jp, tool/setpoint_cp,
+console/state) have internal locks that are not priority-inheriting: with a
+reliable reader attached, Fast DDS's own threads (acknowledgements,
+heartbeats, repairs) take those locks too. The loop thread (SCHED_FIFO where
+granted) therefore no longer calls DDS write(): it copies each cycle's
+commands into a lock-free latest-value slot and wakes the session's
+publisher thread (SCHED_FIFO 60), which alone writes them
+(devices/src/session/command_publisher.hpp). This measures whether a reader
+still reaches the loop: its lateness at 1 kHz with and without such a reader: `lapsurgie-cyclone-peer --echo`, a CycloneDDS participant with
 a RELIABLE / VOLATILE / KEEP_LAST 10 reader on every topic the console
 publishes, as `ros2 topic echo` on rmw_cyclonedds would be. A third
 configuration, the same readers BEST_EFFORT (`--echo-best-effort`), has the
@@ -18,8 +21,10 @@ lapsurgie-console --headless playing a generated master script (both arms
 engaged, tracing slow circles, the jaws opening and closing) at --loop-rate,
 on a private DDS domain, for --seconds. The figures are the console report's
 loop statistics over the whole run (1 µs bins): lateness (cycle start −
-deadline) p50 / p99 / p99.9 / max, compute (cycle start → end, which
-includes the DDS writes) and missed deadlines. The configurations take
+deadline) p50 / p99 / p99.9 / max, compute (cycle start → end: the cycle
+and the hand-over to the publisher thread, no DDS write) and missed
+deadlines; with the report's dds.publisher hand-over counts (frames
+published and overwritten). The configurations take
 turns (alone, reliable, best effort, alone, ...) so that a change of the
 machine's load spreads over all of them. Nothing is asserted about timing: the exit status is 1 only if a
 run did not happen as planned (an arm not engaged, the reader not matched on
@@ -154,6 +159,8 @@ def run_once(args, exes, config, index, work):
         "lateness_us": {k: us(loop["lateness_s"].get(k)) for k in ("p50", "p99", "p99_9", "max")},
         "compute_us": {k: us(loop["compute_s"].get(k)) for k in ("p50", "p99", "p99_9", "max")},
         "servo_published": report["dds"]["servo_published"],
+        "frames_overwritten": report["dds"].get("publisher", {}).get("frames_overwritten"),
+        "publisher_realtime": report["dds"].get("publisher", {}).get("realtime"),
         # A machine stall long enough for master_stale / robot_link_lost shows
         # here; a latched fault stops the publishing for the rest of the run.
         "stalls": sum(1 for e in report["events"] if e["name"] in ("master_stale", "robot_link_lost")),
@@ -175,7 +182,8 @@ def print_run(r):
           f"p99.9 {fmt(late['p99_9'])} max {fmt(late['max'])} µs | compute p99 {fmt(comp['p99'])} "
           f"p99.9 {fmt(comp['p99_9'])} max {fmt(comp['max'])} µs | {r['cycles']} cycles, "
           f"{r['missed_deadlines']} missed, realtime {r['realtime']}, load {r['load_average_1min']}, "
-          f"{r['servo_published']} servo_cp, {r['stalls']} stall events"
+          f"{r['servo_published']} servo_cp, {r['frames_overwritten']} frames overwritten "
+          f"(publisher realtime {r['publisher_realtime']}), {r['stalls']} stall events"
           + (f", LATCHED {', '.join(r['latched'])}" if r["latched"] else ""))
 
 
@@ -189,6 +197,7 @@ def summary(runs):
             out[key][k] = {"median_of_runs": round(statistics.median(values), 1) if values else None,
                            "worst_run": max(values) if values else None}
     out["missed_deadlines"] = sum(r["missed_deadlines"] for r in runs)
+    out["frames_overwritten"] = sum(r["frames_overwritten"] or 0 for r in runs)
     out["cycles"] = sum(r["cycles"] for r in runs)
     out["realtime"] = all(r["realtime"] for r in runs)
     return out
@@ -246,7 +255,8 @@ def main():
               f"p99.9 {late['p99_9']['median_of_runs']} / {late['p99_9']['worst_run']}, "
               f"max {late['max']['median_of_runs']} / {late['max']['worst_run']} µs; compute p99.9 "
               f"{comp['p99_9']['median_of_runs']} / {comp['p99_9']['worst_run']} µs; "
-              f"{s['missed_deadlines']} missed of {s['cycles']}; realtime {s['realtime']}")
+              f"{s['missed_deadlines']} missed of {s['cycles']}; {s['frames_overwritten']} frames overwritten; "
+              f"realtime {s['realtime']}")
     worst = figures["configs"].get("reliable", {}).get("lateness_us", {}).get("p99_9", {}).get("worst_run")
     if worst is not None:
         verdict = "within" if worst <= BUDGET_US else "OVER"

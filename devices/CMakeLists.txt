@@ -29,6 +29,7 @@ add_library(lapsurgie_devices STATIC
   # scripted master and the teleoperation session
   src/master/scripted_master.cpp
   src/master/interactive_master.cpp
+  src/session/command_publisher.cpp
   src/session/teleop_session.cpp
   src/session/session_report.cpp
 )

@@ -19,6 +19,7 @@ add_executable(lapsurgie_core_tests
   teleop_loop_test.cpp
   teleop_replay_test.cpp
   teleop_cycle_test.cpp
+  teleop_cycle_allocation_test.cpp
   teleop_calibration_test.cpp
   calibration_config_test.cpp
   teleop_measured_state_test.cpp
@@ -36,6 +37,7 @@ include(robot.cmake)
 include(robot_bridge.cmake)
 include(kinematics.cmake)
 include(safe_io.cmake)
+include(common.cmake)
 target_link_libraries(lapsurgie_core_tests PRIVATE lapsurgie::core GTest::gtest_main)
 target_compile_definitions(lapsurgie_core_tests PRIVATE
   LAPSURGIE_SHIPPED_PROFILE_FILE="${LAPSURGIE_DEFAULT_PROFILE}"

@@ -30,8 +30,11 @@ bool same_cost(double a, double b) { return std::abs(a - b) <= 1e-12 + 1e-9 * st
 // the two basins changes.
 class LimitedWalk {
  public:
-  LimitedWalk(const InstrumentProfile& profile, std::mt19937_64& engine)
-      : profile_(profile), engine_(engine) {
+  /// |θ1|, |θ2| (rad) and l0 (m) stay in [lo, hi]; the default bands are the ones above.
+  LimitedWalk(const InstrumentProfile& profile, std::mt19937_64& engine,
+              const Eigen::Vector3d& lo = {deg_to_rad(25), deg_to_rad(25), 0.22},
+              const Eigen::Vector3d& hi = {deg_to_rad(60), deg_to_rad(95), 0.33})
+      : profile_(profile), engine_(engine), lo_(lo), hi_(hi) {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::bernoulli_distribution coin(0.5);
     sign1_ = coin(engine_) ? 1.0 : -1.0;
@@ -74,8 +77,8 @@ class LimitedWalk {
   std::mt19937_64& engine_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   // |θ1|, |θ2| (rad) and l0 (m): l0 cos θ1 > l12 with margin, tip well past the port.
-  const Eigen::Vector3d lo_{deg_to_rad(25), deg_to_rad(25), 0.22};
-  const Eigen::Vector3d hi_{deg_to_rad(60), deg_to_rad(95), 0.33};
+  const Eigen::Vector3d lo_;
+  const Eigen::Vector3d hi_;
   Eigen::Vector3d state_;
   Eigen::Matrix3d base_R_h1_;
   Eigen::Vector3d axis_;
@@ -91,6 +94,7 @@ struct Agreement {
   int basin_switches = 0;
   long warm_iterations = 0;
   long cold_iterations = 0;
+  int max_warm_iterations = 0;
 };
 
 // One step of a caller's loop: the warm solve (seeded with the caller's memory,
@@ -125,6 +129,7 @@ void expect_warm_equals_cold(const InverseMap& map, const Eigen::Isometry3d& tip
   seed = warm.base_T_h1;
   agreement.warm_iterations += warm.iterations;
   agreement.cold_iterations += cold.iterations;
+  agreement.max_warm_iterations = std::max(agreement.max_warm_iterations, warm.iterations);
 }
 
 TEST(InverseMapWarmStart, WarmStartedLimitedSolveEqualsTheColdTwoBasinSolve) {
@@ -163,6 +168,38 @@ TEST(InverseMapWarmStart, WarmStartedLimitedSolveEqualsTheColdTwoBasinSolve) {
   // Warm, the second basin is searched only where needed: fewer iterations
   // (this walk dwells where both basins are close, so not many fewer).
   EXPECT_LT(agreement.warm_iterations, agreement.cold_iterations);
+}
+
+TEST(InverseMapWarmStart, SkipsTheOtherBasinWhereItsExcessIsLarge) {
+  const InstrumentProfile& profile = shipped_profile();
+  const InverseMap map(profile);
+  auto engine = test::seeded_engine("SkipsTheOtherBasin", 1617);
+  // θ1 small and θ2 just past the limit, the bench's motion into the limits:
+  // the other branch (θ1' = 90° − θ1) is 25°–45° past the limit, its basin
+  // three times the warm answer's cost, but its first floor, loose at such
+  // excesses, is often below the warm answer. Minimising it from its clipped
+  // start takes 40–80 iterations; the warm basin alone about a dozen.
+  Agreement agreement;
+  for (int trajectory = 0; trajectory < 20; ++trajectory) {
+    LimitedWalk walk(profile, engine, {0.0, deg_to_rad(46), 0.22},
+                     {deg_to_rad(20), deg_to_rad(65), 0.33});
+    std::optional<Eigen::Isometry3d> seed;
+    std::optional<Eigen::Isometry3d> last_cold;
+    for (int step = 0; step < 150; ++step) {
+      SCOPED_TRACE(testing::Message() << "trajectory " << trajectory << ", step " << step);
+      const test::Configuration c = walk.next();
+      ASSERT_NO_FATAL_FAILURE(expect_warm_equals_cold(map, test::tip_of(profile, c), c.base_p_rcm,
+                                                      seed, last_cold, agreement));
+      if (step == 0) agreement.max_warm_iterations = 0;  // cold: no seed yet
+    }
+  }
+  std::cout << "[ info     ] " << agreement.limited << " limited solves, iterations warm "
+            << agreement.warm_iterations << " (at most " << agreement.max_warm_iterations
+            << " in one solve) / cold " << agreement.cold_iterations << "\n";
+  EXPECT_EQ(agreement.limited, 20 * 150);
+  EXPECT_EQ(agreement.basin_switches, 0);
+  // No warm solve minimised the other basin: that alone takes 40 iterations or more.
+  EXPECT_LT(agreement.max_warm_iterations, 30);
 }
 
 TEST(InverseMapWarmStart, FindsTheOtherBasinWhenTheWarmAnswerIsInTheWrongOne) {

@@ -143,7 +143,7 @@ void expect_rejected_fault(Corrupt corrupt, SampleRejection reason, std::string_
   ASSERT_TRUE(has_event(events, event, Arm::left)) << check.message;
   EXPECT_TRUE(events.back().latches);
   EXPECT_EQ(events.back().message, check.message);
-  EXPECT_EQ(events.back().message.rfind("left ", 0), 0U) << events.back().message;
+  EXPECT_TRUE(events.back().message.starts_with("left ")) << events.back().message;
   EXPECT_NE(events.back().message.find(message_part), std::string::npos) << events.back().message;
   EXPECT_FALSE(b.decide(Arm::left, solved(Status::ok, kOther)).publish);
   b.step();

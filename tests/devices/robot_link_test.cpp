@@ -30,20 +30,20 @@ Eigen::Isometry3d pose(double x, double y, double z, double angle, const Eigen::
   return a_T_b;
 }
 
-teleop::CycleResult command_cycle() {
-  teleop::CycleResult result;
-  teleop::ArmCycle& left = result.arms[0];
+CommandFrame command_frame() {
+  CommandFrame frame;
+  ArmCommand& left = frame.arms[0];
   left.published = true;
-  left.base_T_ee = pose(0.30, 0.10, 0.90, 0.4, {0.0, 1.0, 0.2});
-  left.base_T_tt = pose(0.45, 0.12, 0.70, 0.5, {1.0, 0.0, 0.0});
+  left.base_T_ee = FramePose::from(pose(0.30, 0.10, 0.90, 0.4, {0.0, 1.0, 0.2}));
+  left.base_T_tt = FramePose::from(pose(0.45, 0.12, 0.70, 0.5, {1.0, 0.0, 0.0}));
   left.jaw = 0.4;
   left.master_stamp_ns = 1'700'000'000'250'000'000;  // kMasterStamp, in ns
-  teleop::ArmCycle& right = result.arms[1];
+  ArmCommand& right = frame.arms[1];
   right.published = true;  // no master stamp: the link stamps it with the wall clock
-  right.base_T_ee = pose(0.30, -0.10, 0.90, -0.3, {0.0, 0.0, 1.0});
-  right.base_T_tt = pose(0.45, -0.12, 0.70, 0.0, {0.0, 0.0, 1.0});
+  right.base_T_ee = FramePose::from(pose(0.30, -0.10, 0.90, -0.3, {0.0, 0.0, 1.0}));
+  right.base_T_tt = FramePose::from(pose(0.45, -0.12, 0.70, 0.0, {0.0, 0.0, 1.0}));
   right.jaw = 0.1;
-  return result;
+  return frame;
 }
 
 template <typename T>
@@ -76,7 +76,7 @@ TEST(RobotLink, CommandsReachPatientSideWithStampFrameAndJaw) {
       peer.reader<geometry_msgs::msg::PoseStampedPubSubType>(topic_names(settings).tool_setpoint_cp[0]);
   ASSERT_NE(setpoint_reader, nullptr);
 
-  const teleop::CycleResult cycle = command_cycle();
+  const CommandFrame cycle = command_frame();
   const double before = wall_clock_now();
   geometry_msgs::msg::PoseStamped setpoint;
   bool got_setpoint = false;
@@ -93,14 +93,14 @@ TEST(RobotLink, CommandsReachPatientSideWithStampFrameAndJaw) {
   EXPECT_DOUBLE_EQ(left.pose.stamp(), kMasterStamp);
   EXPECT_EQ(left.pose.frame_id, "base");
   EXPECT_FALSE(left.pose.problem("base")) << *left.pose.problem("base");
-  EXPECT_TRUE(left.pose.position.isApprox(cycle.arms[0].base_T_ee.translation(), 1e-12));
-  EXPECT_TRUE(left.pose.raw_transform().linear().isApprox(cycle.arms[0].base_T_ee.linear(), 1e-12));
+  EXPECT_TRUE(left.pose.position.isApprox(cycle.arms[0].base_T_ee.isometry().translation(), 1e-12));
+  EXPECT_TRUE(left.pose.raw_transform().linear().isApprox(cycle.arms[0].base_T_ee.isometry().linear(), 1e-12));
   EXPECT_GE(left.received, before);
 
   const ServoCommand right = *servo.get()[1];
   EXPECT_GE(right.pose.stamp(), before - 1e-6);  // stamped at publication (ns rounding)
   EXPECT_LE(right.pose.stamp(), after + 1e-6);
-  EXPECT_TRUE(right.pose.position.isApprox(cycle.arms[1].base_T_ee.translation(), 1e-12));
+  EXPECT_TRUE(right.pose.position.isApprox(cycle.arms[1].base_T_ee.isometry().translation(), 1e-12));
 
   const Jaw left_jaw = *jaw.get()[0];
   EXPECT_DOUBLE_EQ(left_jaw.value, 0.4);

@@ -1,7 +1,6 @@
 #include "lapsurgie/kinematics/forward_map.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "forward_chain.hpp"
 #include "lapsurgie/kinematics/chain.hpp"
@@ -13,10 +12,10 @@ namespace {
 // Below this |q| (m) the port is on the handle-1 axis and v is undefined.
 constexpr double kMinPerpendicularDistance = 1e-12;
 
-ForwardResult failure(Status status, std::string message) {
+ForwardResult failure(Status status, const StatusText& message) {
   ForwardResult result;
   result.status = status;
-  result.error = std::move(message);
+  result.error = message;
   return result;
 }
 
@@ -39,7 +38,7 @@ Eigen::Isometry3d handle_from_ee(const InstrumentProfile& profile,
 ForwardResult forward_map(const InstrumentProfile& profile, const Eigen::Isometry3d& base_T_h1,
                           const Eigen::Vector3d& base_p_rcm) noexcept {
   if (auto violation = find_profile_violation(profile)) {
-    return failure(Status::invalid, "bad instrument profile: " + *violation);
+    return failure(Status::invalid, StatusText("bad instrument profile: ").append(*violation));
   }
   if (!math::is_valid_transform(base_T_h1, 1e-6)) {
     return failure(Status::invalid, "handle pose is not a finite rigid transform");
@@ -64,10 +63,9 @@ ForwardResult forward_map_unchecked(const InstrumentProfile& profile,
     return failure(Status::unreachable, "l0 cos(theta1) <= l12: handle 2 cannot reach the shaft");
   }
   if (!(profile.l1 > chain.l0)) {
-    std::ostringstream message;
-    message << "tip before the port: l0 = " << chain.l0 << " m is not shorter than l1 = "
-            << profile.l1 << " m";
-    return failure(Status::unreachable, message.str());
+    StatusText message;
+    message.append_format("tip before the port: l0 = %g m is not shorter than l1 = %g m", chain.l0, profile.l1);
+    return failure(Status::unreachable, message);
   }
 
   ForwardResult result;

@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include "closed_form.hpp"
 #include "forward_chain.hpp"
@@ -16,18 +15,11 @@
 namespace lapsurgie::kinematics {
 namespace {
 
-InverseResult failure(Status status, std::string message) {
+InverseResult failure(Status status, const StatusText& message) {
   InverseResult result;
   result.status = status;
-  result.error = std::move(message);
+  result.error = message;
   return result;
-}
-
-// snprintf, not a stream: this runs on every limited solve of the loop.
-std::string format_degrees(double radians) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g deg", math::rad_to_deg(radians));
-  return text;
 }
 
 bool within(double theta, double limit) { return std::abs(theta) <= limit + 1e-12; }
@@ -46,7 +38,7 @@ InverseResult InverseMap::solve(const Eigen::Isometry3d& base_T_tt_target,
   try {
     return solve_checked(base_T_tt_target, base_p_rcm, base_T_h1_seed);
   } catch (const std::exception& error) {
-    return failure(Status::invalid, std::string("inverse map failed: ") + error.what());
+    return failure(Status::invalid, StatusText("inverse map failed: ").append(error.what()));
   } catch (...) {
     return failure(Status::invalid, "inverse map failed with an unknown error");
   }
@@ -55,7 +47,7 @@ InverseResult InverseMap::solve(const Eigen::Isometry3d& base_T_tt_target,
 InverseResult InverseMap::solve_checked(
     const Eigen::Isometry3d& base_T_tt_target, const Eigen::Vector3d& base_p_rcm,
     const std::optional<Eigen::Isometry3d>& base_T_h1_seed) const {
-  if (profile_violation_) return failure(Status::invalid, "bad instrument profile: " + *profile_violation_);
+  if (profile_violation_) return failure(Status::invalid, StatusText("bad instrument profile: ").append(*profile_violation_));
   if (!math::is_valid_transform(base_T_tt_target, 1e-6)) {
     return failure(Status::invalid, "tip target is not a finite rigid transform");
   }
@@ -65,10 +57,10 @@ InverseResult InverseMap::solve_checked(
     return failure(Status::invalid, "tip target at the port: the shaft direction is undefined");
   }
   if (depth >= profile_.l1) {
-    std::ostringstream message;
-    message << "tip target " << depth << " m past the port: deeper than the shaft allows (l1 = "
-            << profile_.l1 << " m)";
-    return failure(Status::unreachable, message.str());
+    StatusText message;
+    message.append_format("tip target %g m past the port: deeper than the shaft allows (l1 = %g m)", depth,
+                          profile_.l1);
+    return failure(Status::unreachable, message);
   }
 
   const detail::ShaftGeometry shaft =
@@ -121,15 +113,17 @@ InverseResult InverseMap::solve_checked(
     result.iterations = solution->iterations;
     result.limit_active = true;
     result.status = Status::limited;
-    result.error = "exact solution needs theta1 = " + format_degrees(exact.theta1) +
-                   ", theta2 = " + format_degrees(exact.theta2) + " beyond the limit of " +
-                   format_degrees(profile_.theta_max);
+    // Formatted in place, not a stream: this runs on every limited solve of the loop.
+    result.error.clear();
+    result.error.append_format("exact solution needs theta1 = %.4g deg, theta2 = %.4g deg beyond the limit of %.4g deg",
+                               math::rad_to_deg(exact.theta1), math::rad_to_deg(exact.theta2),
+                               math::rad_to_deg(profile_.theta_max));
   }
 
   // Verification: the returned figures are those of the forward map of the
   // returned pose, never the solver's own.
   const ForwardResult check = detail::forward_map_unchecked(profile_, base_T_h1, base_p_rcm);
-  if (!check.ok()) return failure(Status::unreachable, "verification failed: " + check.error);
+  if (!check.ok()) return failure(Status::unreachable, StatusText("verification failed: ").append(check.error));
   result.theta1 = check.theta1;
   result.theta2 = check.theta2;
   result.insertion = check.insertion;
@@ -139,16 +133,17 @@ InverseResult InverseMap::solve_checked(
   if (result.status == Status::ok &&
       (result.position_residual > tolerances_.exact_position ||
        result.orientation_residual > tolerances_.exact_orientation)) {
-    std::ostringstream message;
-    message << "verification failed: closed-form residual " << result.position_residual << " m, "
-            << result.orientation_residual << " rad";
-    return failure(Status::unreachable, message.str());
+    StatusText message;
+    message.append_format("verification failed: closed-form residual %g m, %g rad", result.position_residual,
+                          result.orientation_residual);
+    return failure(Status::unreachable, message);
   }
   const double overshoot_limit = profile_.theta_max + tolerances_.limit_overshoot;
   if (!within(result.theta1, overshoot_limit) || !within(result.theta2, overshoot_limit)) {
-    return failure(Status::unreachable, "verification failed: soft-limit answer has theta1 = " +
-                                            format_degrees(result.theta1) + ", theta2 = " +
-                                            format_degrees(result.theta2));
+    StatusText message;
+    message.append_format("verification failed: soft-limit answer has theta1 = %.4g deg, theta2 = %.4g deg",
+                          math::rad_to_deg(result.theta1), math::rad_to_deg(result.theta2));
+    return failure(Status::unreachable, message);
   }
   result.base_T_h1 = base_T_h1;
   result.base_T_ee = ee_from_handle(profile_, base_T_h1);

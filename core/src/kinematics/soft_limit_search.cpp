@@ -118,22 +118,42 @@ std::optional<std::size_t> branch_of(const std::array<ShaftState, 2>& starts,
   return std::nullopt;
 }
 
-// A cost no higher than the minimum of the branch's basin (from its clipped
-// start): the linearised minimum at its exact solution, times a factor. Over
-// 10⁶ random limited targets (|θ1| ≤ 80°, any θ2, any valid insertion; both
-// basins of each) the minimum was at least 0.99 of that estimate for an excess
-// e ≤ 5° of the exact solution, 0.96 at 10°, 0.85 at 20°, 0.68 at 30°, 0.41 at
-// 45°, close to 1 − 1.2 e² (e in rad); the factor 0.85 (1 − 1.2 e²) stays at
-// least 14 % below the measured minimum everywhere. Below the floor a warm
-// answer is the lower one.
-double basin_floor(const SoftLimitProblem& problem, std::size_t branch) {
+// Whether the minimum of the branch's basin (from its clipped start) may be
+// below `warm_cost`, judged from floors: costs no higher than that minimum.
+// The first is the linearised minimum at the branch's exact solution, times a
+// factor. Over 10⁶ random limited targets (|θ1| ≤ 80°, any θ2, any valid
+// insertion; both basins of each) the minimum was at least 0.99 of that
+// estimate for an excess e ≤ 5° of the exact solution, 0.96 at 10°, 0.85 at
+// 20°, 0.68 at 30°, 0.41 at 45°, close to 1 − 1.2 e² (e in rad); the factor
+// 0.85 (1 − 1.2 e²) stays at least 14 % below the measured minimum everywhere.
+// That floor is loose at large excesses, where the warm answer is often above
+// it and yet far below the other basin (the bench's motion: other basin 2.8–3.4×
+// the warm answer, floor 0.26–0.34 of the other basin; the search there costs
+// 40–80 iterations), so a second floor re-linearises once more, at the first
+// model's minimiser: over the same 10⁶ targets the minimum was at least 0.99
+// of that estimate for e ≤ 20°, 0.95 at 30°, 0.84 at 40°, 0.73 at 45°, close
+// to 1 − 0.7 e⁴; the factor 0.85 (1 − 0.8 e⁴) stayed at least 15 % below the
+// measured minimum in every case (another 10⁶ targets). Either floor above
+// the warm answer proves the warm answer the lower one. Neither bounds one
+// rare case (6 of 2·10⁶ basins, re-measured for both floors): the exact
+// principal θ1 within 0.4° of 0 and θ2 beyond 55°, where minimising from the
+// clipped start finds an exact answer inside the limits (cost 0); there a
+// warm answer may stay in its own basin, verified and within the limits but
+// not the lowest.
+bool may_be_lower(const SoftLimitProblem& problem, std::size_t branch, double warm_cost) {
   const InstrumentProfile& profile = problem.profile;
   const ExactAngles& exact = problem.branches[branch];
-  const ShaftState at = shaft_state(profile, problem.shaft, exact);
-  const SoftLimitResidual residual(at.base_R_shaft, problem.base_p_rcm, problem.base_T_tt_target,
-                                   profile.k, profile.theta_max, profile.w_t, profile.w_a);
-  const double factor = 0.85 * std::max(0.0, 1.0 - 1.2 * excess_squared(profile, exact));
-  return factor * linearised_minimum(residual, at).cost;
+  const auto model_minimum = [&](const ShaftState& at) {
+    const SoftLimitResidual residual(at.base_R_shaft, problem.base_p_rcm, problem.base_T_tt_target,
+                                     profile.k, profile.theta_max, profile.w_t, profile.w_a);
+    return linearised_minimum(residual, at);
+  };
+  const double e2 = excess_squared(profile, exact);
+  const LinearisedMinimum first = model_minimum(shaft_state(profile, problem.shaft, exact));
+  if (warm_cost <= 0.85 * std::max(0.0, 1.0 - 1.2 * e2) * first.cost) return false;
+  const LinearisedMinimum second = model_minimum(first.state);
+  // Written so that a NaN floor searches.
+  return !(warm_cost <= 0.85 * std::max(0.0, 1.0 - 0.8 * e2 * e2) * second.cost);
 }
 
 }  // namespace
@@ -144,7 +164,7 @@ std::optional<SoftLimitSolution> search_soft_limit(const SoftLimitProblem& probl
   const std::array<ShaftState, 2> starts{clipped_start(problem, 0), clipped_start(problem, 1)};
   // Warm: last cycle's answer is next to this cycle's minimum of its basin. The
   // other basin is searched only if it may be lower: if the warm answer's cost
-  // is above that basin's floor, or its branch is ambiguous, or it did not converge.
+  // is above that basin's floors, or its branch is ambiguous, or it did not converge.
   if (warm) {
     const std::optional<SoftLimitSolution> answer = search.minimise_from(off_the_hinge(problem, *warm));
     const std::optional<std::size_t> branch =
@@ -153,7 +173,7 @@ std::optional<SoftLimitSolution> search_soft_limit(const SoftLimitProblem& probl
       const std::size_t other = 1 - *branch;
       // From the clipped start, as when cold, so that it finds the same minimum.
       if (valid_chain(problem.profile, starts[other]) &&
-          answer->final_cost > basin_floor(problem, other)) {
+          may_be_lower(problem, other, answer->final_cost)) {
         search.minimise_from(starts[other]);
       }
       return search.result();

@@ -32,7 +32,7 @@ int severity(ArmState state) {
 
 }  // namespace
 
-Supervisor::Supervisor(LimitsConfig limits) : limits_(limits) {}
+Supervisor::Supervisor(LimitsConfig limits) : limits_(limits) { events_.reserve(kMaxEventsPerCycle); }
 
 // ---- inputs -----------------------------------------------------------------
 
@@ -58,14 +58,14 @@ void Supervisor::set_robot_readiness(bool is_homed, bool is_busy) {
 }
 
 void Supervisor::set_calibration_valid(Arm arm, bool valid) {
-  set_calibration(arm, valid, valid ? std::string() : std::string("calibration invalid"));
+  set_calibration(arm, valid, valid ? std::string_view() : std::string_view("calibration invalid"));
 }
 
-void Supervisor::set_calibration(Arm arm, bool valid, std::string reason, bool expired) {
+void Supervisor::set_calibration(Arm arm, bool valid, std::string_view reason, bool expired) {
   ArmSupervision& a = arm_data(arm);
   a.calibration_valid = valid;
   a.calibration_expired = !valid && expired;
-  a.calibration_reason = valid ? std::string() : std::move(reason);
+  a.calibration_reason = valid ? EventText() : EventText(reason);
 }
 
 void Supervisor::request_engage(Arm arm, bool engage) {
@@ -93,10 +93,9 @@ void Supervisor::clear_cause(Arm arm, FaultCause cause, double t) {
   if (!a.active.test(index_of(cause))) return;
   a.active.reset(index_of(cause));
   if (a.state == ArmState::fault && a.active.none()) {
-    emit_transition(transition_events::fault_cause_cleared, arm,
-                    std::string(to_string(arm)) + " fault cleared (" + list_subjects(a.latched) +
-                        "): acknowledge to resume",
-                    t);
+    EventText message(to_string(arm));
+    message.append(" fault cleared (").append(list_subjects(a.latched)).append("): acknowledge to resume");
+    emit_transition(transition_events::fault_cause_cleared, arm, message, t);
   }
 }
 
@@ -152,20 +151,19 @@ bool Supervisor::engage_conditions_hold(Arm arm, double t) const {
 void Supervisor::process_acknowledge(Arm arm, double t) {
   ArmSupervision& a = arm_data(arm);
   if (a.state != ArmState::fault) return;
-  const std::string arm_name(to_string(arm));
+  const std::string_view arm_name = to_string(arm);
   if (a.active.any()) {
-    emit_transition(transition_events::acknowledge_refused, arm,
-                    arm_name + " acknowledge refused: " + list_subjects(a.active) + " persists",
-                    t);
+    EventText message(arm_name);
+    message.append(" acknowledge refused: ").append(list_subjects(a.active)).append(" persists");
+    emit_transition(transition_events::acknowledge_refused, arm, message, t);
     return;
   }
-  const std::string cleared = list_subjects(a.latched);
+  const EventText cleared = list_subjects(a.latched);
   a.latched.reset();
   a.state = ready_conditions_hold(arm, t) ? ArmState::ready : ArmState::disabled;
-  emit_transition(transition_events::fault_acknowledged, arm,
-                  arm_name + " fault acknowledged (" + cleared + "); now " +
-                      std::string(to_string(a.state)),
-                  t);
+  EventText message(arm_name);
+  message.append(" fault acknowledged (").append(cleared).append("); now ").append(to_string(a.state));
+  emit_transition(transition_events::fault_acknowledged, arm, message, t);
 }
 
 CycleEdges Supervisor::update(double t) {
@@ -181,7 +179,13 @@ CycleEdges Supervisor::update(double t) {
 
 void Supervisor::update_arm(Arm arm, double t) {
   ArmSupervision& a = arm_data(arm);
-  const std::string arm_name(to_string(arm));
+  const std::string_view arm_name = to_string(arm);
+  // "<arm> <text>", the form of every transition message.
+  const auto worded = [arm_name](std::string_view text) {
+    EventText message(arm_name);
+    message.append(" ").append(text);
+    return message;
+  };
 
   const bool link_up = robot_link_up(arm, t);
   if (link_up) {
@@ -212,21 +216,21 @@ void Supervisor::update_arm(Arm arm, double t) {
     leave_engagement(arm, ArmState::disabled);
     const FaultCause cause = robot_ == RobotOperatingState::fault ? FaultCause::robot_fault
                                                                   : FaultCause::robot_disabled;
-    push_event(fault_event(cause, arm, "robot operating state " + std::string(to_string(robot_)), t));
+    push_event(fault_event(cause, arm, EventText("robot operating state ").append(to_string(robot_)), t));
   } else if (active_state && (!robot_homed_ || robot_busy_)) {
     leave_engagement(arm, ArmState::disabled);
     push_event(fault_event(FaultCause::robot_not_ready, arm,
-                           std::string("is_homed ") + (robot_homed_ ? "true" : "false") +
-                               ", is_busy " + (robot_busy_ ? "true" : "false"),
+                           printf_string("is_homed %s, is_busy %s", robot_homed_ ? "true" : "false",
+                                         robot_busy_ ? "true" : "false"),
                            t));
   } else if (active_state && !a.calibration_valid && !expired_while_engaged) {
     leave_engagement(arm, ArmState::disabled);
     emit_transition(transition_events::calibration_invalid, arm,
-                    arm_name + " " + a.calibration_reason + "; disengaged, disabled", t);
+                    worded(a.calibration_reason).append("; disengaged, disabled"), t);
   } else if (expired_while_engaged && !a.calibration_expiry_warned) {
     emit_transition(transition_events::calibration_expired, arm,
-                    arm_name + " " + a.calibration_reason +
-                        "; staying engaged for this procedure, the next engage is refused",
+                    worded(a.calibration_reason)
+                        .append("; staying engaged for this procedure, the next engage is refused"),
                     t);
   }
   a.calibration_expiry_warned = expired_while_engaged;
@@ -245,18 +249,16 @@ void Supervisor::update_arm(Arm arm, double t) {
   }
   if (is_engaged_or_clutched(a.state) && !pedals_.operator_present) {
     leave_engagement(arm, ArmState::ready);
-    emit_transition(transition_events::operator_left, arm,
-                    arm_name + " operator not present; disengaged", t);
+    emit_transition(transition_events::operator_left, arm, worded("operator not present; disengaged"), t);
   } else if (is_engaged_or_clutched(a.state) && !a.engage_requested) {
     leave_engagement(arm, ArmState::ready);
-    emit_transition(transition_events::disengaged, arm,
-                    arm_name + " disengaged on request", t);
+    emit_transition(transition_events::disengaged, arm, worded("disengaged on request"), t);
   }
 
   if (a.state == ArmState::disabled && ready_conditions_hold(arm, t)) {
     a.state = ArmState::ready;
     emit_transition(transition_events::arm_ready, arm,
-                    arm_name + " ready (robot link up, robot ENABLED, calibration valid)", t);
+                    worded("ready (robot link up, robot ENABLED, calibration valid)"), t);
   }
 
   if (a.engage_request_new) {
@@ -265,14 +267,14 @@ void Supervisor::update_arm(Arm arm, double t) {
     if (a.state == ArmState::fault) {
       a.engage_requested = false;
       emit_transition(transition_events::engage_refused, arm,
-                      arm_name + " engage refused: latched fault (" + list_subjects(a.latched) +
-                          "); acknowledge first",
+                      worded("engage refused: latched fault (")
+                          .append(list_subjects(a.latched))
+                          .append("); acknowledge first"),
                       t);
     } else if (!is_engaged_or_clutched(a.state)) {
-      const std::string missing = why_not_engaging(arm, t);
+      const EventText missing = why_not_engaging(arm, t);
       if (!missing.empty()) {
-        emit_transition(transition_events::engage_waiting, arm,
-                        arm_name + " engage pending: " + missing, t);
+        emit_transition(transition_events::engage_waiting, arm, worded("engage pending: ").append(missing), t);
       }
     }
   }
@@ -284,32 +286,30 @@ void Supervisor::update_arm(Arm arm, double t) {
     if (a.measured_base_T_ee) a.last_published = std::make_pair(t, *a.measured_base_T_ee);
     for (RateLimitedReport& report : a.reports) report.ongoing = false;
     a.pending_edges.entered_engaged = true;
-    emit_transition(transition_events::engaged, arm, arm_name + " engaged", t);
+    emit_transition(transition_events::engaged, arm, worded("engaged"), t);
   }
 
   if (!is_engaged_or_clutched(a.state) && a.engage_requested && a.engage_requested_at &&
       t - *a.engage_requested_at > limits_.engage_request_timeout) {
     // A request that could not be met in time is dropped: nothing engages
     // long after the operator asked (the robot or the picture came back later).
-    const std::string missing = why_not_engaging(arm, t);
+    const EventText missing = why_not_engaging(arm, t);
     a.engage_requested = false;
     a.engage_requested_at.reset();
-    emit_transition(transition_events::engage_expired, arm,
-                    arm_name + printf_string(" engage request expired after %.1f s", limits_.engage_request_timeout) +
-                        (missing.empty() ? std::string() : ": " + missing) + "; ask again",
-                    t);
+    EventText message(arm_name);
+    message.append_format(" engage request expired after %.1f s", limits_.engage_request_timeout);
+    if (!missing.empty()) message.append(": ").append(missing);
+    emit_transition(transition_events::engage_expired, arm, message.append("; ask again"), t);
   }
 
   if (a.state == ArmState::engaged && pedals_.clutch) {
     a.state = ArmState::clutched;
     a.pending_edges.clutch_pressed = true;
-    emit_transition(transition_events::clutch_pressed, arm,
-                    arm_name + " clutch pressed: target frozen", t);
+    emit_transition(transition_events::clutch_pressed, arm, worded("clutch pressed: target frozen"), t);
   } else if (a.state == ArmState::clutched && !pedals_.clutch) {
     a.state = ArmState::engaged;
     a.pending_edges.clutch_released = true;
-    emit_transition(transition_events::clutch_released, arm,
-                    arm_name + " clutch released: re-anchored", t);
+    emit_transition(transition_events::clutch_released, arm, worded("clutch released: re-anchored"), t);
   }
 }
 
@@ -346,6 +346,15 @@ std::vector<FaultCause> Supervisor::active_latched_faults(Arm arm) const {
   return causes;
 }
 
-std::vector<Event> Supervisor::drain_events() { return std::exchange(events_, {}); }
+std::vector<Event> Supervisor::drain_events() {
+  std::vector<Event> drained(events_);
+  events_.clear();
+  return drained;
+}
+
+void Supervisor::drain_events_into(std::vector<Event>& out) {
+  out.assign(events_.begin(), events_.end());
+  events_.clear();
+}
 
 }  // namespace lapsurgie::teleop

@@ -28,8 +28,8 @@ constexpr double kFirstStepInterval = 0.002;
 
 }  // namespace
 
-void Supervisor::set_engage_geometry_problem(Arm arm, std::string problem) {
-  arm_data(arm).engage_geometry_problem = std::move(problem);
+void Supervisor::set_engage_geometry_problem(Arm arm, std::string_view problem) {
+  arm_data(arm).engage_geometry_problem = EventText(problem);
 }
 
 void Supervisor::set_video_supervision(std::optional<double> hold_after) {
@@ -60,7 +60,7 @@ void Supervisor::report_internal_error(std::string_view what, double t) {
   }
 }
 
-std::string Supervisor::engage_pose_problem(Arm arm) const {
+EventText Supervisor::engage_pose_problem(Arm arm) const {
   const ArmSupervision& a = arms_[index_of(arm)];
   // A robot side that reports no wrist pose at all (the offline replay, a
   // bare link in tests) cannot be checked here; the console's robot link
@@ -95,7 +95,7 @@ void Supervisor::check_video(Arm arm, double t) {
               last_frame_t_ ? printf_string("no new frame presented for %.0f ms (limit %.0f ms)",
                                             (t - *last_frame_t_) * kMillisecondsPerSecond,
                                             *video_hold_after_ * kMillisecondsPerSecond)
-                            : std::string("no frame presented yet"),
+                            : EventText("no frame presented yet"),
               t);
 }
 
@@ -138,16 +138,16 @@ bool Supervisor::check_gripper(Arm arm, double t) {
     return true;
   }
   report_rate_limited(arm, FaultCause::master_gripper_stale,
-                      !a.gripper_fresh ? std::string("no gripper reading")
+                      !a.gripper_fresh ? EventText("no gripper reading")
                       : a.gripper_t    ? printf_string("last reading %.1f ms old (limit %.1f ms)",
                                                        (t - *a.gripper_t) * kMillisecondsPerSecond,
                                                        limits_.master_staleness * kMillisecondsPerSecond)
-                                       : std::string("no gripper reading"),
+                                       : EventText("no gripper reading"),
                       t);
   return false;
 }
 
-std::optional<std::string> Supervisor::stamp_problem(const MasterSample& sample) const {
+std::optional<EventText> Supervisor::stamp_problem(const MasterSample& sample) const {
   if (sample.stamp_ns == 0) return std::nullopt;  // the source gives none: nothing to check
   constexpr double kSecondsPerNanosecond = 1e-9;
   if (sample.receive_wall_ns != 0) {

@@ -17,8 +17,8 @@ inline constexpr double kRotationTolerance = 1e-6;
 inline constexpr double kMillimetresPerMetre = 1000.0;
 inline constexpr double kMillisecondsPerSecond = 1000.0;
 
-/// printf into a std::string of at most 255 characters.
-__attribute__((format(printf, 1, 2))) std::string printf_string(const char* format, ...);
+/// printf into an event's text (no allocation; cut at its capacity).
+__attribute__((format(printf, 1, 2))) EventText printf_string(const char* format, ...);
 
 inline std::size_t index_of(FaultCause cause) { return static_cast<std::size_t>(cause); }
 
@@ -27,6 +27,6 @@ inline bool is_engaged_or_clutched(ArmState state) {
 }
 
 /// The subjects of the set causes, in table order, comma-separated.
-std::string list_subjects(const std::bitset<kFaultCauseCount>& causes);
+EventText list_subjects(const std::bitset<kFaultCauseCount>& causes);
 
 }  // namespace lapsurgie::teleop::detail

@@ -14,18 +14,17 @@ namespace lapsurgie::teleop {
 
 namespace detail {
 
-std::string printf_string(const char* format, ...) {
-  char buffer[256];
+EventText printf_string(const char* format, ...) {
+  EventText text;
   va_list arguments;
   va_start(arguments, format);
-  const int length = std::vsnprintf(buffer, sizeof buffer, format, arguments);
+  text.append_vformat(format, arguments);
   va_end(arguments);
-  if (length <= 0) return {};
-  return std::string(buffer, std::min(static_cast<std::size_t>(length), sizeof buffer - 1));
+  return text;
 }
 
-std::string list_subjects(const std::bitset<kFaultCauseCount>& causes) {
-  std::string text;
+EventText list_subjects(const std::bitset<kFaultCauseCount>& causes) {
+  EventText text;
   for (const FaultRow& row : kFaultTable) {
     if (!causes.test(index_of(row.cause))) continue;
     if (!text.empty()) text.append(", ");
@@ -42,7 +41,7 @@ using detail::printf_string;
 
 namespace {
 
-void append_reason(std::string& reasons, std::string_view reason) {
+void append_reason(EventText& reasons, std::string_view reason) {
   if (!reasons.empty()) reasons.append(", ");
   reasons.append(reason);
 }
@@ -62,10 +61,12 @@ std::string_view to_string(SampleRejection reason) {
   return "invalid";
 }
 
-std::string Supervisor::fault_message_or_plain(Arm arm, std::optional<FaultCause> cause,
-                                               std::string_view details) {
+EventText Supervisor::fault_message_or_plain(Arm arm, std::optional<FaultCause> cause,
+                                             std::string_view details) {
   if (cause) return fault_message(*cause, arm, details);
-  return std::string(to_string(arm)).append(" ").append(details);
+  EventText text(to_string(arm));
+  text.append(" ").append(details);
+  return text;
 }
 
 void Supervisor::report_stale(Arm arm, std::string_view details, double t) {
@@ -76,17 +77,27 @@ void Supervisor::report_stale(Arm arm, std::string_view details, double t) {
 }
 
 void Supervisor::emit_transition(std::string_view name, std::optional<Arm> arm,
-                                 std::string message, double t) {
-  push_event(Event{t, arm, std::string(name), std::move(message), false});
+                                 const EventText& message, double t) {
+  push_event(Event{t, arm, EventName(name), message, false});
+}
+
+void Supervisor::push_event(const Event& event) {
+  // Bounded (reserved at construction): a cycle that would report more
+  // drops the rest, counted, rather than allocate in the loop.
+  if (events_.size() == kMaxEventsPerCycle) {
+    ++dropped_events_;
+    return;
+  }
+  events_.push_back(event);
 }
 
 void Supervisor::report_rate_limited(Arm arm, FaultCause cause, std::string_view details,
                                      double t) {
   RateLimitedReport& report = arm_data(arm).reports[index_of(cause)];
   if (!report.ongoing || t - report.last_reported_t >= kRepeatReportInterval) {
-    std::string text(details);
+    EventText text(details);
     if (report.ongoing && report.suppressed > 0) {
-      text += printf_string(" (%ld more cycles since the last report)", report.suppressed);
+      text.append_format(" (%ld more cycles since the last report)", report.suppressed);
     }
     push_event(fault_event(cause, arm, text, t));
     report.last_reported_t = t;
@@ -101,11 +112,11 @@ void Supervisor::end_rate_limited(Arm arm, FaultCause cause) {
   arm_data(arm).reports[index_of(cause)].ongoing = false;
 }
 
-std::string Supervisor::why_not_engaging(Arm arm, double t) const {
-  std::string reasons;
+EventText Supervisor::why_not_engaging(Arm arm, double t) const {
+  EventText reasons;
   if (!robot_link_up(arm, t)) append_reason(reasons, "robot link down");
   if (robot_ != RobotOperatingState::enabled) {
-    append_reason(reasons, std::string("robot ") + std::string(to_string(robot_)));
+    append_reason(reasons, EventText("robot ").append(to_string(robot_)));
   }
   const ArmSupervision& a = arms_[index_of(arm)];
   if (!a.calibration_valid) append_reason(reasons, a.calibration_reason);
@@ -116,7 +127,7 @@ std::string Supervisor::why_not_engaging(Arm arm, double t) const {
   if (video_supervised() && !video_fresh(t)) {
     append_reason(reasons, last_frame_t_ ? "no picture (video stalled)" : "no picture yet");
   }
-  if (std::string pose = engage_pose_problem(arm); !pose.empty()) append_reason(reasons, pose);
+  if (const EventText pose = engage_pose_problem(arm); !pose.empty()) append_reason(reasons, pose);
   return reasons;
 }
 

@@ -28,7 +28,7 @@ SampleCheck Supervisor::check_master_sample(Arm arm, const MasterSample& sample,
                                     limits_.master_staleness * kMillisecondsPerSecond),
                  t);
   }
-  const auto reject = [&](SampleRejection reason, std::string details,
+  const auto reject = [&](SampleRejection reason, const EventText& details,
                           std::optional<FaultCause> fault) {
     if (fault) latch_fault(arm, *fault, details, t);
     return SampleCheck{false, reason, fault_message_or_plain(arm, fault, details)};
@@ -54,8 +54,8 @@ SampleCheck Supervisor::check_master_sample(Arm arm, const MasterSample& sample,
                                 (sample.t - t) * kMillisecondsPerSecond),
                   FaultCause::master_invalid_sample);
   }
-  if (std::optional<std::string> problem = stamp_problem(sample)) {
-    return reject(SampleRejection::invalid, std::move(*problem), FaultCause::master_invalid_sample);
+  if (const std::optional<EventText> problem = stamp_problem(sample)) {
+    return reject(SampleRejection::invalid, *problem, FaultCause::master_invalid_sample);
   }
   if (sample.gripper_valid && (sample.gripper < limits_.gripper_min || sample.gripper > limits_.gripper_max)) {
     return reject(SampleRejection::gripper_out_of_range,
@@ -66,7 +66,7 @@ SampleCheck Supervisor::check_master_sample(Arm arm, const MasterSample& sample,
   if (a.last_consistent && sample.t <= a.last_consistent->t) {
     return SampleCheck{false, SampleRejection::out_of_order,
                        printf_string("%s master sample at %.6f s not newer than %.6f s: ignored",
-                                     std::string(to_string(arm)).c_str(), sample.t,
+                                     to_string(arm).data(), sample.t,
                                      a.last_consistent->t)};
   }
   if (sample.stamp_ns != 0 && a.last_stamp_ns && sample.stamp_ns < *a.last_stamp_ns) {
@@ -74,13 +74,13 @@ SampleCheck Supervisor::check_master_sample(Arm arm, const MasterSample& sample,
     // (a master that keeps doing so goes stale and disengages).
     return SampleCheck{false, SampleRejection::out_of_order,
                        printf_string("%s master sample stamped %.3f ms before the previous one: ignored",
-                                     std::string(to_string(arm)).c_str(),
+                                     to_string(arm).data(),
                                      1e-6 * static_cast<double>(*a.last_stamp_ns - sample.stamp_ns))};
   }
   if (sample.stamp_ns != 0 && a.last_stamp_ns && sample.stamp_ns == *a.last_stamp_ns) {
     // The source sent the same sample again: not news, so not fresh either.
     return SampleCheck{false, SampleRejection::repeated_stamp,
-                       std::string(to_string(arm)) + " master sample with a repeated header stamp: ignored"};
+                       EventText(to_string(arm)).append(" master sample with a repeated header stamp: ignored")};
   }
   const std::optional<ReportedSample> previous = a.last_consistent;
   a.last_consistent = ReportedSample{sample.t, pose.translation()};
@@ -88,7 +88,7 @@ SampleCheck Supervisor::check_master_sample(Arm arm, const MasterSample& sample,
 
   const double age = t - sample.t;
   if (age > limits_.master_staleness) {
-    std::string details =
+    const EventText details =
         printf_string("sample %.1f ms old (limit %.1f ms)", age * kMillisecondsPerSecond,
                       limits_.master_staleness * kMillisecondsPerSecond);
     report_stale(arm, details, t);
@@ -173,10 +173,13 @@ PublishDecision Supervisor::decide(Arm arm, const kinematics::InverseResult& inv
   end_rate_limited(arm, FaultCause::command_step_clamped);  // a hold is no step
   end_rate_limited(arm, cause == FaultCause::inverse_unreachable ? FaultCause::inverse_invalid
                                                                   : FaultCause::inverse_unreachable);
-  std::string details = solved ? std::string("status ") + std::string(to_string(inverse.status)) +
-                                     " without a valid pose"
-                               : inverse.error;
-  if (!a.last_good) details += details.empty() ? "no last good command" : "; no last good command";
+  EventText details;
+  if (solved) {
+    details.append("status ").append(to_string(inverse.status)).append(" without a valid pose");
+  } else {
+    details.append(inverse.error);
+  }
+  if (!a.last_good) details.append(details.empty() ? "no last good command" : "; no last good command");
   report_rate_limited(arm, cause, details, t);
   return hold;
 }

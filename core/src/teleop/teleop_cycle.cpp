@@ -17,10 +17,13 @@ bool engaged_or_clutched(ArmState state) {
   return state == ArmState::engaged || state == ArmState::clutched;
 }
 
-kinematics::InverseResult not_solved() {
-  kinematics::InverseResult result;
-  result.status = kinematics::Status::invalid;
-  result.error = "not engaged: no inverse mapping this cycle";
+const kinematics::InverseResult& not_solved() {
+  static const kinematics::InverseResult result = [] {
+    kinematics::InverseResult r;
+    r.status = kinematics::Status::invalid;
+    r.error = "not engaged: no inverse mapping this cycle";
+    return r;
+  }();
   return result;
 }
 
@@ -106,8 +109,8 @@ void TeleopCycle::set_rcm_calibration(Arm arm, const RcmCalibration& calibration
   if (!calibration.valid || !calibration.base_p_rcm.allFinite()) {
     // Expired only: the port in use stays (an engaged arm keeps its RCM).
     supervisor_.set_calibration(arm, false,
-                                calibration.reason.empty() ? std::string("no valid RCM calibration")
-                                                           : calibration.reason,
+                                calibration.reason.empty() ? std::string_view("no valid RCM calibration")
+                                                           : std::string_view(calibration.reason),
                                 calibration.expired);
     return;
   }
@@ -167,17 +170,17 @@ void TeleopCycle::judge_measured_pose(Arm arm) {
   // The instrument's shaft passes the port by construction of the forward
   // map; what it checks is that the wrist can hold it there (the passive
   // angles within their limit, the tip inside the body).
-  std::string problem;
+  EventText problem;
   if (!measured.ok()) {
-    problem = "measured wrist does not hold the instrument through the port: " + measured.error;
+    problem.append("measured wrist does not hold the instrument through the port: ").append(measured.error);
   } else if (!measured.within_limits) {
     problem = "measured wrist bends the instrument beyond its 45 deg limit";
   } else if (measured.insertion < kMinimumEngageInsertion) {
     problem = "measured wrist puts the tip outside the port";
   }
-  if (problem != pipeline.engage_geometry_problem) {
+  if (!(problem == pipeline.engage_geometry_problem)) {
     pipeline.engage_geometry_problem = problem;
-    supervisor_.set_engage_geometry_problem(arm, std::move(problem));
+    supervisor_.set_engage_geometry_problem(arm, problem);
   }
 }
 
@@ -191,6 +194,17 @@ void TeleopCycle::track(const ArmPipeline& arm, ArmCycle& out) {
 
 CycleResult TeleopCycle::step(double t) {
   CycleResult result;
+  step(t, result);
+  return result;
+}
+
+CycleResult TeleopCycle::prepared_result() {
+  CycleResult result;
+  result.events.reserve(Supervisor::kMaxEventsPerCycle);
+  return result;
+}
+
+void TeleopCycle::step(double t, CycleResult& result) {
   result.t = t;
   for (Arm arm : kArms) {
     ArmPipeline& pipeline = arms_[index_of(arm)];
@@ -205,9 +219,8 @@ CycleResult TeleopCycle::step(double t) {
   }
   const CycleEdges edges = supervisor_.update(t);
   for (Arm arm : kArms) result.arms[index_of(arm)] = run_arm(arm, edges.arm(arm), t);
-  result.events = supervisor_.drain_events();
+  supervisor_.drain_events_into(result.events);
   result.console = supervisor_.console_state();
-  return result;
 }
 
 ArmCycle TeleopCycle::run_arm(Arm arm, const ArmEdges& edges, double t) {

@@ -226,8 +226,8 @@ void TeleopLoopThread::latch_internal_error(const std::string& what, double t) {
   cycle_.report_internal_error(what, t);
 }
 
-void TeleopLoopThread::hand_over_events(std::vector<Event>&& events) {
-  for (Event& event : events) unsent_events_.push_back(std::move(event));
+void TeleopLoopThread::hand_over_events(const std::vector<Event>& events) {
+  unsent_events_.insert(unsent_events_.end(), events.begin(), events.end());
   if (unsent_events_.empty()) return;
   const std::unique_lock lock(events_mutex_, std::try_to_lock);
   if (!lock.owns_lock()) {
@@ -272,13 +272,14 @@ void TeleopLoopThread::run_cycle_unguarded(const CycleTiming& timing) {
     cycle_.note_frame_presented(presented);
   }
   if (aligner_ && newest_arrival_) loop_.shift_phase(aligner_->correction(timing.started, *newest_arrival_));
-  CycleResult result = cycle_.step(timing.started);
+  CycleResult& result = result_;
+  cycle_.step(timing.started, result);
   if (sink_) {
     try {
       sink_(result);
     } catch (...) {
       // Telemetry and events of this cycle still go out, then the fault.
-      hand_over_events(std::move(result.events));
+      hand_over_events(result.events);
       throw;
     }
   }
@@ -290,7 +291,7 @@ void TeleopLoopThread::run_cycle_unguarded(const CycleTiming& timing) {
   record.scale = cycle_.config().scale;
   record.pedals = cycle_.pedals();
   telemetry_->push(record);
-  hand_over_events(std::move(result.events));
+  hand_over_events(result.events);
   last_compute_ = clock_.now() - timing.started;
 }
 

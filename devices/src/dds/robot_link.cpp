@@ -40,7 +40,7 @@ class RobotLinkImpl final : public RobotLink {
   RobotLinkImpl& operator=(const RobotLinkImpl&) = delete;
 
   Expected<bool> open();
-  void publish_commands(const teleop::CycleResult& result) override;
+  void publish_commands(const CommandFrame& frame) override;
   void publish_console_state(const ConsoleStateView& state) override;
   void publish_bridge_request(const std::string& request) override;
   [[nodiscard]] RobotLinkStatistics statistics() const override;
@@ -69,7 +69,7 @@ class RobotLinkImpl final : public RobotLink {
 
   std::array<fdds::DataWriter*, 2> servo_writers_{};
   std::array<fdds::DataWriter*, 2> jaw_writers_{};
-  /// Built once (name ["jaw"]): the loop thread only sets stamp and value,
+  /// Built once (name ["jaw"]): the publisher only sets stamp and value,
   /// so publishing allocates nothing per cycle.
   std::array<sensor_msgs::msg::JointState, 2> jaw_messages_;
   std::array<fdds::DataWriter*, 2> setpoint_writers_{};
@@ -174,21 +174,21 @@ void RobotLinkImpl::on_bridge_state(const lapsurgie_msgs::msg::BridgeState& msg)
   if (callbacks_.on_bridge_state) callbacks_.on_bridge_state(*view);
 }
 
-void RobotLinkImpl::publish_commands(const teleop::CycleResult& result) {
+void RobotLinkImpl::publish_commands(const CommandFrame& frame) {
   for (const teleop::Arm arm : teleop::kArms) {
-    const teleop::ArmCycle& cycle = result.arm(arm);
+    const ArmCommand& cycle = frame.arm(arm);
     if (!cycle.published) continue;
     const std::size_t i = teleop::index_of(arm);
     // The master sample's own stamp travels with the command (end-to-end latency).
     const builtin_interfaces::msg::Time stamp =
         to_time_ns(cycle.master_stamp_ns != 0 ? cycle.master_stamp_ns : wall_clock_now_ns());
-    PoseStamped servo = to_pose_stamped(cycle.base_T_ee, stamp, kBaseFrame);
+    PoseStamped servo = to_pose_stamped(cycle.base_T_ee.isometry(), stamp, kBaseFrame);
     if (servo_writers_[i]->write(&servo)) servo_published_.fetch_add(1);
     sensor_msgs::msg::JointState& jaw = jaw_messages_[i];
     jaw.header().stamp(stamp);
     jaw.position()[0] = cycle.jaw;
     jaw_writers_[i]->write(&jaw);
-    PoseStamped setpoint = to_pose_stamped(cycle.base_T_tt, stamp, kBaseFrame);
+    PoseStamped setpoint = to_pose_stamped(cycle.base_T_tt.isometry(), stamp, kBaseFrame);
     setpoint_writers_[i]->write(&setpoint);
   }
 }

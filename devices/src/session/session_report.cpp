@@ -86,6 +86,13 @@ std::string to_json(const SessionReport& report) {
   dds["matched_command_readers"] = report.link.matched_command_readers;
   dds["matched_measured_writers"] = report.link.matched_measured_writers;
   dds["rejected"] = report.rejected;
+  ordered_json publisher;
+  publisher["realtime"] = report.publisher.realtime;
+  publisher["frames_offered"] = report.publisher.offered;
+  publisher["frames_published"] = report.publisher.published;
+  publisher["frames_overwritten"] = report.publisher.overwritten;
+  publisher["console_states_published"] = report.publisher.console_states;
+  dds["publisher"] = publisher;
   out["dds"] = dds;
 
   ordered_json arms;

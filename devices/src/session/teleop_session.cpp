@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
+#include "command_publisher.hpp"
 #include "lapsurgie/devices/dds/messages.hpp"
 #include "lapsurgie/devices/internal_error.hpp"
 #include "lapsurgie/kinematics/status.hpp"
@@ -17,11 +19,13 @@ using teleop::ArmState;
 
 constexpr std::size_t kRejectedKept = 20;
 
-dds::ConsoleStateView console_state_view(const teleop::CycleResult& result) {
+/// The console state of a frame (publisher thread): the text of events
+/// only when events happened since the last state that went out.
+dds::ConsoleStateView console_state_view(const dds::CommandFrame& frame, bool with_status) {
   dds::ConsoleStateView view;
-  view.stamp = dds::wall_clock_now();
+  view.stamp = 1e-9 * static_cast<double>(frame.stamp_ns);
   for (Arm arm : teleop::kArms) {
-    const teleop::ArmCycle& in = result.arm(arm);
+    const dds::ArmCommand& in = frame.arm(arm);
     dds::ArmStatusView& out = view.arms[teleop::index_of(arm)];
     out.state = in.state;
     out.theta1 = in.theta1;
@@ -29,10 +33,10 @@ dds::ConsoleStateView console_state_view(const teleop::CycleResult& result) {
     out.insertion = in.insertion;
     if (in.inverse_status) out.ik_status = std::string(kinematics::to_string(*in.inverse_status));
   }
-  view.operator_present = result.console.operator_present;
-  view.clutch = result.console.clutch;
-  view.robot_state = std::string(teleop::to_string(result.console.robot));
-  if (!result.events.empty()) view.status_text = result.events.back().message;
+  view.operator_present = frame.operator_present;
+  view.clutch = frame.clutch;
+  view.robot_state = std::string(teleop::to_string(frame.robot));
+  if (with_status) view.status_text = std::string(std::string_view(frame.status_text));
   return view;
 }
 
@@ -94,6 +98,12 @@ TeleopSession::TeleopSession(SessionOptions options, std::unique_ptr<MasterInput
       clock_(options_.spin_margin),
       cycles_per_console_state_(static_cast<std::uint64_t>(
           std::max(1.0, std::round(options_.config.loop_rate / options_.console_state_rate_hz)))) {
+  CommandPublisher::Callbacks publish;
+  publish.commands = [this](const dds::CommandFrame& frame) { publish_frame(frame); };
+  publish.console_state = [this](const dds::CommandFrame& frame, bool with_status) {
+    link_->publish_console_state(console_state_view(frame, with_status));
+  };
+  publisher_ = std::make_unique<CommandPublisher>(std::move(publish));
   loop_ = std::make_unique<teleop::TeleopLoopThread>(
       options_.config, clock_, [this](const teleop::CycleResult& result) { on_cycle(result); },
       options_.align_to_master);
@@ -114,6 +124,7 @@ TeleopSession::~TeleopSession() {
 Expected<bool> TeleopSession::start() {
   if (started_) return Error{"teleop session already started"};
   started_ = true;
+  publisher_->start();  // before the first cycle offers a frame
   loop_->start();
   MasterSink sink;
   sink.sample = [this](Arm arm, const teleop::MasterSample& sample) {
@@ -139,6 +150,7 @@ Expected<bool> TeleopSession::start() {
   if (!started) {
     release_internal_error_handler();
     loop_->stop();
+    publisher_->stop();
     return started.error();
   }
   return true;
@@ -153,10 +165,12 @@ void TeleopSession::release_internal_error_handler() {
 void TeleopSession::stop() {
   if (!started_ || stopped_) return;
   stopped_ = true;
-  // Inputs first, then the loop (no more commands), then the link, whose
-  // callbacks post into the loop: once reset, none runs any more.
+  // Inputs first, then the loop (no more commands), then the publisher
+  // (it writes the last frame), then the link, whose callbacks post into
+  // the loop: once reset, none runs any more.
   master_->stop();
   loop_->stop();
+  publisher_->stop();
   final_link_statistics_ = link_->statistics();
   link_.reset();
   release_internal_error_handler();
@@ -276,12 +290,30 @@ void TeleopSession::apply_engage_policy() {
   }
 }
 
+// The loop thread: plain arithmetic and one copy into the publisher's slot;
+// no DDS call, no lock, no allocation.
 void TeleopSession::on_cycle(const teleop::CycleResult& result) {
-  link_->publish_commands(result);
   if (observations_.started == 0.0) observations_.started = result.t;
-  const std::int64_t now_ns = dds::wall_clock_now_ns();
+  dds::CommandFrame frame;
+  frame.cycle = ++cycles_;
+  frame.stamp_ns = dds::wall_clock_now_ns();
   for (Arm arm : teleop::kArms) {
     const teleop::ArmCycle& in = result.arm(arm);
+    dds::ArmCommand& command = frame.arm(arm);
+    command.published = in.published;
+    command.fresh = in.fresh;
+    if (in.published) {
+      command.base_T_ee = dds::FramePose::from(in.base_T_ee);
+      command.base_T_tt = dds::FramePose::from(in.base_T_tt);
+      command.jaw = in.jaw;
+      command.master_stamp_ns = in.master_stamp_ns;
+    }
+    command.state = in.state;
+    command.theta1 = in.theta1;
+    command.theta2 = in.theta2;
+    command.insertion = in.insertion;
+    command.inverse_status = in.inverse_status;
+
     ArmObservations& out = observations_.arms[teleop::index_of(arm)];
     const auto state = static_cast<std::size_t>(in.state);
     ++out.cycles_in_state[state];
@@ -290,15 +322,7 @@ void TeleopSession::on_cycle(const teleop::CycleResult& result) {
       ++out.published;
       out.max_theta = std::max({out.max_theta, std::abs(in.theta1), std::abs(in.theta2)});
     }
-    if (in.published && in.fresh) {
-      ++out.fresh;
-      // Once per master sample: a cycle that re-solves the same sample is
-      // not that sample's latency again.
-      if (in.master_stamp_ns > out.last_master_stamp_ns) {
-        out.last_master_stamp_ns = in.master_stamp_ns;
-        out.end_to_end.add(std::max(0.0, 1e-9 * static_cast<double>(now_ns - in.master_stamp_ns)));
-      }
-    }
+    if (in.published && in.fresh) ++out.fresh;
     if (in.inverse_status == kinematics::Status::limited) ++out.limited;
     if (in.speed_clamped) ++out.speed_clamped;
     if (in.tracking_position_error) {
@@ -309,9 +333,30 @@ void TeleopSession::on_cycle(const teleop::CycleResult& result) {
           std::max(out.tracking_orientation_max, in.tracking_orientation_error.value_or(0.0));
     }
   }
-  if (++cycles_since_state_ >= cycles_per_console_state_ || !result.events.empty()) {
+  frame.operator_present = result.console.operator_present;
+  frame.clutch = result.console.clutch;
+  frame.robot = result.console.robot;
+  frame.new_status = !result.events.empty();
+  if (frame.new_status) frame.status_text = std::string_view(result.events.back().message);
+  if (++cycles_since_state_ >= cycles_per_console_state_ || frame.new_status) {
     cycles_since_state_ = 0;
-    link_->publish_console_state(console_state_view(result));
+    frame.console_state_due = true;
+  }
+  publisher_->offer(frame);
+}
+
+void TeleopSession::publish_frame(const dds::CommandFrame& frame) {
+  link_->publish_commands(frame);
+  const std::int64_t now_ns = dds::wall_clock_now_ns();
+  for (Arm arm : teleop::kArms) {
+    const dds::ArmCommand& command = frame.arm(arm);
+    const std::size_t i = teleop::index_of(arm);
+    // Once per master sample: a cycle that re-solves the same sample is not
+    // that sample's latency again.
+    if (command.published && command.fresh && command.master_stamp_ns > last_published_master_stamp_ns_[i]) {
+      last_published_master_stamp_ns_[i] = command.master_stamp_ns;
+      end_to_end_[i].add(std::max(0.0, 1e-9 * static_cast<double>(now_ns - command.master_stamp_ns)));
+    }
   }
 }
 
@@ -324,7 +369,13 @@ SessionReport TeleopSession::report() const {
   report.dds_domain = options_.dds.domain_id;
   report.loop = loop_->statistics();
   report.observations = observations_;
+  for (Arm arm : teleop::kArms) {
+    report.observations.arms[teleop::index_of(arm)].end_to_end = end_to_end_[teleop::index_of(arm)];
+    report.observations.arms[teleop::index_of(arm)].last_master_stamp_ns =
+        last_published_master_stamp_ns_[teleop::index_of(arm)];
+  }
   report.link = link_statistics();
+  report.publisher = publisher_->statistics();
   report.master_samples = master_samples_;
   report.deadline_missed = deadline_missed_;
   for (Arm arm : teleop::kArms) {

@@ -12,7 +12,7 @@ namespace lapsurgie::kinematics {
 
 struct ForwardResult {
   Status status = Status::invalid;   ///< ok, unreachable or invalid
-  std::string error;                 ///< why, when not ok
+  StatusText error;                  ///< why, when not ok
   Eigen::Isometry3d base_T_tt = Eigen::Isometry3d::Identity();
   Eigen::Vector3d base_p_h2 = Eigen::Vector3d::Zero();
   double theta1 = 0.0;               ///< rad

@@ -15,7 +15,7 @@ namespace lapsurgie::kinematics {
 
 struct InverseResult {
   Status status = Status::invalid;
-  std::string error;  ///< why, for unreachable and invalid; what bound, for limited
+  StatusText error;  ///< why, for unreachable and invalid; what bound, for limited
   /// Present only for ok and limited, and then verified with the forward map.
   std::optional<Eigen::Isometry3d> base_T_h1;
   std::optional<Eigen::Isometry3d> base_T_ee;

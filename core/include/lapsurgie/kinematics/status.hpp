@@ -2,7 +2,13 @@
 
 #include <string_view>
 
+#include "lapsurgie/common/bounded_text.hpp"
+
 namespace lapsurgie::kinematics {
+
+/// Why a map failed or what bound: fixed capacity, so that the loop's
+/// solves never allocate (docs/teleop.md "The loop thread").
+using StatusText = BoundedText<256>;
 
 /// Outcome of a kinematic map, as reported by every solve (kinematics.md).
 enum class Status {

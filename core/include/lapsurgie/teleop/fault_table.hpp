@@ -140,10 +140,9 @@ constexpr std::string_view to_string(FaultAction action) {
 
 /// "<arm> <subject>: <details>; <consequence>", e.g.
 /// "left master sample stale: last sample 32.0 ms old (limit 20.0 ms); holding, disengaged".
-inline std::string fault_message(FaultCause cause, Arm arm, std::string_view details) {
+inline EventText fault_message(FaultCause cause, Arm arm, std::string_view details) {
   const FaultRow& row = fault_row(cause);
-  std::string message;
-  message.reserve(96 + details.size());
+  EventText message;
   message.append(to_string(arm)).append(" ").append(row.subject);
   if (!details.empty()) message.append(": ").append(details);
   message.append("; ").append(row.consequence);
@@ -153,8 +152,7 @@ inline std::string fault_message(FaultCause cause, Arm arm, std::string_view det
 /// An Event for a row of the table at time t.
 inline Event fault_event(FaultCause cause, Arm arm, std::string_view details, double t) {
   const FaultRow& row = fault_row(cause);
-  return Event{t, arm, std::string(row.event_name), fault_message(cause, arm, details),
-               row.latches};
+  return Event{t, arm, EventName(row.event_name), fault_message(cause, arm, details), row.latches};
 }
 
 }  // namespace lapsurgie::teleop

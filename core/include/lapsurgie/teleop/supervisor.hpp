@@ -83,7 +83,7 @@ std::string_view to_string(SampleRejection reason);
 struct SampleCheck {
   bool accepted = false;
   SampleRejection reason = SampleRejection::none;
-  std::string message;  ///< empty when accepted
+  EventText message;  ///< empty when accepted
 };
 
 /// Per-arm edges of one update(); the caller re-anchors the mapping on them.
@@ -152,11 +152,11 @@ class Supervisor {
   /// disables the arm; "why not engaging" and the refusal events say why.
   /// `expired`: not valid only by age. An engaged arm stays engaged (a
   /// warning event); the next engage is refused.
-  void set_calibration(Arm arm, bool valid, std::string reason, bool expired = false);
+  void set_calibration(Arm arm, bool valid, std::string_view reason, bool expired = false);
   /// Why the measured wrist pose cannot be engaged from on a first engage
   /// (the caller's kinematic check against the port; empty: fine). Call
   /// when it changes.
-  void set_engage_geometry_problem(Arm arm, std::string problem);
+  void set_engage_geometry_problem(Arm arm, std::string_view problem);
   /// Video supervision: while an arm is engaged, no frame presented for
   /// `hold_after` s latches video_lost. nullopt: off (the console says so).
   void set_video_supervision(std::optional<double> hold_after);
@@ -207,6 +207,12 @@ class Supervisor {
   }
   /// Events since the last drain, in order.
   std::vector<Event> drain_events();
+  /// The same into `out` (cleared first): with out's capacity at least
+  /// kMaxEventsPerCycle, nothing is allocated (the loop's way).
+  void drain_events_into(std::vector<Event>& out);
+  /// At most this many events are kept between drains; more are dropped, counted.
+  static constexpr std::size_t kMaxEventsPerCycle = 64;
+  [[nodiscard]] std::uint64_t dropped_events() const { return dropped_events_; }
   [[nodiscard]] const LimitsConfig& limits() const { return limits_; }
 
  private:
@@ -239,11 +245,11 @@ class Supervisor {
     std::optional<double> engage_requested_at;
     bool calibration_expired = false;
     bool calibration_expiry_warned = false;
-    std::string engage_geometry_problem;
+    EventText engage_geometry_problem;
     std::optional<double> link_lost_at;  ///< reported by the transport
     bool link_was_up = false;
     bool calibration_valid = false;
-    std::string calibration_reason = "calibration invalid";  ///< when not valid
+    EventText calibration_reason = "calibration invalid";  ///< when not valid
     bool engage_requested = false;
     bool engage_request_new = false;
     std::bitset<kFaultCauseCount> latched;  ///< awaiting acknowledge
@@ -255,11 +261,11 @@ class Supervisor {
 
   ArmSupervision& arm_data(Arm arm) { return arms_[index_of(arm)]; }
   // Not "emit": Qt defines that word as a macro and the GUI includes this header.
-  void push_event(Event event) { events_.push_back(std::move(event)); }
-  void emit_transition(std::string_view name, std::optional<Arm> arm, std::string message,
+  void push_event(const Event& event);
+  void emit_transition(std::string_view name, std::optional<Arm> arm, const EventText& message,
                        double t);
-  static std::string fault_message_or_plain(Arm arm, std::optional<FaultCause> cause,
-                                            std::string_view details);
+  static EventText fault_message_or_plain(Arm arm, std::optional<FaultCause> cause,
+                                          std::string_view details);
   void latch_fault(Arm arm, FaultCause cause, std::string_view details, double t);
   void clear_cause(Arm arm, FaultCause cause, double t);
   /// Moves the arm to `next`, consuming the engage request; from engaged or
@@ -270,17 +276,17 @@ class Supervisor {
   void report_stale(Arm arm, std::string_view details, double t);
   [[nodiscard]] bool ready_conditions_hold(Arm arm, double t) const;
   /// Empty when the measured wrist may be engaged from; else why not.
-  [[nodiscard]] std::string engage_pose_problem(Arm arm) const;
+  [[nodiscard]] EventText engage_pose_problem(Arm arm) const;
   [[nodiscard]] bool engage_conditions_hold(Arm arm, double t) const;
   void check_video(Arm arm, double t);
   void check_tracking(Arm arm, double t);
   /// Engaged: whether the gripper is fresh (else reported, the jaw holds).
   bool check_gripper(Arm arm, double t);
   /// A header stamp from the future (beyond master_stamp_future): why.
-  [[nodiscard]] std::optional<std::string> stamp_problem(const MasterSample& sample) const;
+  [[nodiscard]] std::optional<EventText> stamp_problem(const MasterSample& sample) const;
   /// The last stage: clamps `decision` towards the previous published pose.
   void limit_step(Arm arm, PublishDecision& decision, double t);
-  [[nodiscard]] std::string why_not_engaging(Arm arm, double t) const;
+  [[nodiscard]] EventText why_not_engaging(Arm arm, double t) const;
   void process_acknowledge(Arm arm, double t);
   void update_arm(Arm arm, double t);
 
@@ -293,7 +299,8 @@ class Supervisor {
   std::optional<double> last_frame_t_;
   bool acknowledge_pending_ = false;
   std::array<ArmSupervision, 2> arms_;
-  std::vector<Event> events_;
+  std::vector<Event> events_;  ///< reserved to kMaxEventsPerCycle
+  std::uint64_t dropped_events_ = 0;
 };
 
 }  // namespace lapsurgie::teleop

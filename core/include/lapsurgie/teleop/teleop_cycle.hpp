@@ -122,6 +122,12 @@ class TeleopCycle {
 
   /// Runs one cycle at loop time t.
   CycleResult step(double t);
+  /// The same into `out`, which keeps its events' capacity: with a result
+  /// from prepared_result() the cycle allocates nothing (docs/teleop.md
+  /// "The loop thread"; the loop thread's way).
+  void step(double t, CycleResult& out);
+  /// A result whose events can hold a cycle's worth without allocating.
+  [[nodiscard]] static CycleResult prepared_result();
 
   [[nodiscard]] const Supervisor& supervisor() const { return supervisor_; }
   [[nodiscard]] const TeleopConfig& config() const { return config_; }
@@ -147,7 +153,7 @@ class TeleopCycle {
     std::optional<Eigen::Isometry3d> base_T_ee;   ///< last published wrist pose
     std::optional<Eigen::Isometry3d> measured_base_T_ee;  ///< latest measured wrist pose
     bool measured_pose_judged = true;             ///< judge_measured_pose saw the latest
-    std::string engage_geometry_problem;          ///< what the supervisor was last told
+    EventText engage_geometry_problem;            ///< what the supervisor was last told
     double jaw = 0.0;                             ///< last published jaw
     std::int64_t master_stamp_ns = 0;             ///< source stamp of the last fresh command
   };

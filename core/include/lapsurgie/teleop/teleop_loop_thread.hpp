@@ -129,7 +129,7 @@ class TeleopLoopThread {
   void run_cycle(const CycleTiming& timing);
   void run_cycle_unguarded(const CycleTiming& timing);
   void take_inputs();
-  void hand_over_events(std::vector<Event>&& events);
+  void hand_over_events(const std::vector<Event>& events);
   void apply_pedals(double t);
   void latch_internal_error(const std::string& what, double t);
 
@@ -147,6 +147,7 @@ class TeleopLoopThread {
   PriorityInheritanceMutex events_mutex_;
   std::deque<Event> events_;
   std::vector<Event> unsent_events_;  ///< loop thread only
+  CycleResult result_ = TeleopCycle::prepared_result();  ///< loop thread only: reused every cycle
   double last_compute_ = 0.0;         ///< loop thread only
   std::atomic<bool> stop_{false};
   std::atomic<bool> realtime_{false};

@@ -10,6 +10,8 @@
 #include <string>
 #include <string_view>
 
+#include "lapsurgie/common/bounded_text.hpp"
+
 namespace lapsurgie::teleop {
 
 enum class Arm { left = 0, right = 1 };
@@ -58,12 +60,18 @@ constexpr std::string_view to_string(ArmState state) {
   return "fault";
 }
 
+/// Event names and messages are text of a fixed capacity: the loop writes
+/// them without allocating (docs/teleop.md "The loop thread"); a longer message is
+/// cut and ends with "...".
+using EventName = BoundedText<48>;
+using EventText = BoundedText<320>;
+
 /// Something the supervisor reports: a name for machines, a message for people.
 struct Event {
   double t = 0.0;
   std::optional<Arm> arm;  ///< none for console-wide events
-  std::string name;        ///< e.g. "master_stale"
-  std::string message;     ///< e.g. "left master sample 32 ms old (limit 20 ms): holding"
+  EventName name;          ///< e.g. "master_stale"
+  EventText message;       ///< e.g. "left master sample 32 ms old (limit 20 ms): holding"
   bool latches = false;    ///< a fault that needs an acknowledge
 };
 

@@ -5,9 +5,11 @@
 // forwards operator actions; it never runs the loop or decides what goes
 // out (the supervisor does).
 //
-// Threads: the loop thread publishes commands; DDS and master threads post
-// inputs; the owner's thread calls poll() periodically (≥ 20 Hz) for events
-// and the engage policy.
+// Threads: the loop thread hands each cycle's commands to the session's
+// publisher thread (lock-free, never waiting), which alone writes them and
+// the console state to DDS; DDS and master threads post inputs; the owner's
+// thread calls poll() periodically (≥ 20 Hz) for events and the engage
+// policy.
 
 #include <array>
 #include <atomic>
@@ -77,6 +79,8 @@ struct SessionOptions {
   std::optional<Eigen::Isometry3d> registered_base_T_cam;
 };
 
+class CommandPublisher;  // devices/src/session/command_publisher.hpp
+
 class TeleopSession final : public ConsoleControl {
  public:
   /// Creates the robot link; the master input is owned from now on.
@@ -133,6 +137,7 @@ class TeleopSession final : public ConsoleControl {
  private:
   TeleopSession(SessionOptions options, std::unique_ptr<MasterInput> master);
   void on_cycle(const teleop::CycleResult& result);  ///< loop thread
+  void publish_frame(const dds::CommandFrame& frame);  ///< publisher thread
   void apply_engage_policy();
   void release_internal_error_handler();
 
@@ -152,6 +157,12 @@ class TeleopSession final : public ConsoleControl {
   teleop::MonotonicClock clock_;
   std::unique_ptr<teleop::TeleopLoopThread> loop_;
   LoopObservations observations_;  ///< written by the loop thread only, read after stop
+  /// Owns the publisher thread; stopped after the loop, before link_ goes.
+  std::unique_ptr<CommandPublisher> publisher_;
+  std::uint64_t cycles_ = 0;  ///< loop thread
+  /// Master stamp → write(), per arm: the publisher thread's, read after stop.
+  std::array<teleop::LatencyHistogram, 2> end_to_end_{};
+  std::array<std::int64_t, 2> last_published_master_stamp_ns_{0, 0};
   std::vector<teleop::Event> events_;
   std::array<bool, 2> engage_requested_in_ready_{false, false};  ///< whenever_ready
   std::array<bool, 2> engage_once_pending_{true, true};          ///< once: not requested yet

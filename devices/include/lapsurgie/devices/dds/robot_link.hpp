@@ -22,6 +22,7 @@
 #include <string>
 
 #include "lapsurgie/common/expected.hpp"
+#include "lapsurgie/devices/dds/command_frame.hpp"
 #include "lapsurgie/devices/dds/dds_settings.hpp"
 #include "lapsurgie/devices/dds/messages.hpp"
 #include "lapsurgie/teleop/teleop_cycle.hpp"
@@ -70,12 +71,15 @@ class RobotLink {
                                                      RobotLinkCallbacks callbacks);
   virtual ~RobotLink() = default;
 
-  /// Publishes the commands of one cycle: for each arm whose decision is
-  /// `published`, servo_cp (header stamp = the arm's `master_stamp`, the
+  /// Publishes the commands of one cycle: for each arm whose command is
+  /// `published`, servo_cp (header stamp = the arm's `master_stamp_ns`, the
   /// source time of the master sample it realises; frame "base"),
-  /// jaw/servo_jp and tool/setpoint_cp. Called in the loop thread; never
-  /// blocks on the network.
-  virtual void publish_commands(const teleop::CycleResult& result) = 0;
+  /// jaw/servo_jp and tool/setpoint_cp. Called by one thread at a time: the
+  /// session's publisher thread, never the real-time loop (write() on a
+  /// RELIABLE writer takes locks Fast DDS's own threads hold, without
+  /// priority inheritance).
+  virtual void publish_commands(const CommandFrame& frame) = 0;
+  /// The same thread as publish_commands.
   virtual void publish_console_state(const ConsoleStateView& state) = 0;
   /// An operator request to the robot bridge: "release" or "takeover"
   /// (lapsurgie_msgs/BridgeRequest, reliable). Any thread.
