@@ -209,7 +209,8 @@ void TeleopLoopThread::apply_pedals(double t) {
   }
   const bool changed = !applied_pedals_ || applied_pedals_->clutch != effective.clutch ||
                        applied_pedals_->operator_present != effective.operator_present ||
-                       applied_pedals_->camera != effective.camera;
+                       applied_pedals_->camera != effective.camera ||
+                       applied_pedals_->clutch_taps != effective.clutch_taps;
   if (!changed) return;
   applied_pedals_ = effective;
   cycle_.set_pedals(effective);
