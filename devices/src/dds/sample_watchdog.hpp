@@ -7,6 +7,7 @@
 // the readers request none and this watches the samples instead
 // (docs/interfaces.md "Quality of service").
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
