@@ -78,7 +78,7 @@ TEST(TeleopConfig, ShippedDefaultParsesAndEqualsTheResourceFile) {
   EXPECT_EQ(shipped.loop_rate, 500.0);
   EXPECT_EQ(shipped.scale, 0.2);
   EXPECT_FALSE(shipped.absolute_orientation);
-  EXPECT_DOUBLE_EQ(shipped.limits.master_staleness, 0.040);
+  EXPECT_DOUBLE_EQ(shipped.limits.master_staleness, 0.020);
   EXPECT_DOUBLE_EQ(shipped.limits.master_jump, 0.020);
   EXPECT_DOUBLE_EQ(shipped.limits.tip_speed, 0.15);
   EXPECT_NEAR(shipped.limits.tip_angular_speed, 3.0, 1e-12);

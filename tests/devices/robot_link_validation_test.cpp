@@ -43,8 +43,8 @@ TEST(RobotLinkValidation, NonUnitQuaternionAndWrongFrameAreRejectedNotDelivered)
   };
   auto link = RobotLink::create(settings, callbacks);
   ASSERT_TRUE(link) << link.error().message;
-  // A foreign robot bridge (that offers a Deadline; one that offers none
-  // matches as well, below).
+  // A foreign robot bridge. It must offer a deadline ≤ the requested 50 ms,
+  // or DEADLINE's request/offered rule refuses the match.
   RawPeer bridge(settings.domain_id);
   auto* writer = bridge.writer<geometry_msgs::msg::PoseStampedPubSubType>(
       topic_names(settings).measured_cp[0], 0.010);
@@ -135,40 +135,9 @@ TEST(RobotLinkValidation, DeadlineMissedAfterPatientSideStopsPublishing) {
   // The patient side goes silent; the watchdog must say so.
   ASSERT_TRUE(wait_until([&] { return missed.get()[0] >= 1; }));
   EXPECT_GE((*link)->statistics().deadline_missed, 1u);
-  // The watchdog starts with an arm's first sample, as a Deadline QoS
-  // timer does: the right arm, never heard from, does not miss one (link-up
-  // is the supervisor's business, not the deadline's).
-  EXPECT_EQ(missed.get()[1], 0);
-}
-
-// A ROS 2 robot bridge publishing measured_cp with rclcpp's default
-// publisher QoS (RELIABLE, VOLATILE, KEEP_LAST 10, no Deadline offered):
-// the console matches it (a requested Deadline QoS would refuse it), and its
-// own watchdog still reports the silence once the bridge stops.
-TEST(RobotLinkValidation, AWriterOfferingNoDeadlineMatchesAndItsSilenceIsStillCaught) {
-  DdsSettings settings = settings_for(9);
-  settings.measured_deadline = 0.050;
-  std::atomic<int> delivered{0};
-  Locked<std::array<int, 2>> missed;
-  RobotLinkCallbacks callbacks;
-  callbacks.on_measured = [&](Arm, const MeasuredArm&) { delivered.fetch_add(1); };
-  callbacks.on_deadline_missed = [&](Arm arm) { missed.with([&](auto& m) { ++m[teleop::index_of(arm)]; }); };
-  auto link = RobotLink::create(settings, callbacks);
-  ASSERT_TRUE(link) << link.error().message;
-  RawPeer bridge(settings.domain_id);
-  auto* writer = bridge.writer<geometry_msgs::msg::PoseStampedPubSubType>(topic_names(settings).measured_cp[0]);
-  ASSERT_NE(writer, nullptr);
-  ASSERT_NE(bridge.reader<geometry_msgs::msg::PoseStampedPubSubType>(topic_names(settings).servo_cp[0]), nullptr);
-  auto valid = raw_pose("base", 0.0, 1.0, 1);
-  ASSERT_TRUE(wait_until([&] {
-    writer->write(&valid);
-    return delivered.load() >= 3;
-  })) << "a writer that offers no Deadline must match the console's measured_cp reader";
-  EXPECT_GE((*link)->statistics().matched_measured_writers, 1u);
-  EXPECT_EQ(missed.get()[0], 0) << "no silence yet";
-  // The bridge goes silent: reported, for that arm only.
-  ASSERT_TRUE(wait_until([&] { return missed.get()[0] >= 1; }));
-  EXPECT_GE((*link)->statistics().deadline_missed, 1u);
+  // Fast DDS starts a reader's deadline timer with its first sample: the
+  // right arm, never heard from, does not miss one (link-up is the
+  // supervisor's business, not the deadline's).
   EXPECT_EQ(missed.get()[1], 0);
 }
 

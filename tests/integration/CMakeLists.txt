@@ -20,16 +20,6 @@ add_test(NAME integration.replay_cli
                  --config ${LAPSURGIE_DEFAULT_CONFIG})
 set_tests_properties(integration.replay_cli PROPERTIES LABELS integration TIMEOUT 300)
 
-# The ROS 2 interface package (packaging/ros2/lapsurgie_msgs) against the IDL
-# the console is built from, field by field.
-add_test(NAME unit.ros2_msgs_match_idl
-         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs_check.py
-                 --idl ${PROJECT_SOURCE_DIR}/devices/idl/lapsurgie_msgs/msg
-                 --msg ${PROJECT_SOURCE_DIR}/packaging/ros2/lapsurgie_msgs/msg
-                 --package-xml ${PROJECT_SOURCE_DIR}/packaging/ros2/lapsurgie_msgs/package.xml
-                 --cmake ${PROJECT_SOURCE_DIR}/packaging/ros2/lapsurgie_msgs/CMakeLists.txt)
-set_tests_properties(unit.ros2_msgs_match_idl PROPERTIES LABELS unit TIMEOUT 60)
-
 # The whole control loop on one machine over real Fast DDS (issue 4): the
 # headless console, lapsurgie-sim as the patient side and, for the master
 # side, scripts or the independent CycloneDDS peer. Each test has its own

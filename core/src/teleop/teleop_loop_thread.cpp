@@ -209,8 +209,7 @@ void TeleopLoopThread::apply_pedals(double t) {
   }
   const bool changed = !applied_pedals_ || applied_pedals_->clutch != effective.clutch ||
                        applied_pedals_->operator_present != effective.operator_present ||
-                       applied_pedals_->camera != effective.camera ||
-                       applied_pedals_->clutch_taps != effective.clutch_taps;
+                       applied_pedals_->camera != effective.camera;
   if (!changed) return;
   applied_pedals_ = effective;
   cycle_.set_pedals(effective);

@@ -69,13 +69,12 @@ Expected<DdsSettings> validate(DdsSettings settings) {
   if (!std::isfinite(settings.measured_deadline) || settings.measured_deadline <= 0.0) {
     return Error{"measured deadline must be a positive number of seconds"};
   }
-  // The patient side promises a sample at least every kMeasuredOfferedDeadline
-  // (its offered Deadline): a shorter watchdog period would report a link
-  // loss between two samples that were on time.
+  // DEADLINE is request/offered: the patient side offers qos::kMeasuredOfferedDeadline,
+  // a shorter requested period would refuse the match with our own patient side.
   if (settings.measured_deadline < qos::kMeasuredOfferedDeadline) {
     return Error{"measured deadline " + std::to_string(settings.measured_deadline * 1e3) +
                  " ms is below the " + std::to_string(qos::kMeasuredOfferedDeadline * 1e3) +
-                 " ms period the patient side offers: the watchdog would fire between samples on time"};
+                 " ms the patient side offers: the readers would never match"};
   }
   if (!std::isfinite(settings.command_deadline) || settings.command_deadline <= 0.0) {
     return Error{"command deadline must be a positive number of seconds"};

@@ -139,13 +139,11 @@ Expected<bool> DvrkMaster::open(Session& session) {
     session.pedals[k] = std::make_unique<ReaderListener<Joy>>(
         gate, [this, field, &topic](const Joy& msg) { on_pedal(field, topic, msg); }, nullptr,
         [this, field] { on_pedal_lost(field); });
-    // As dVRK publishes them: the pedal states from before the console started come in.
-    auto reader = session.endpoints.add_reader<sensor_msgs::msg::JoyPubSubType>(topic, qos::event_reader(),
+    auto reader = session.endpoints.add_reader<sensor_msgs::msg::JoyPubSubType>(topic, reader_qos,
                                                                                session.pedals[k].get());
     if (!reader) return reader.error();
   }
   // dVRK's console takes it as a request: the owner decides (sink.teleop_enable).
-  // Volatile (reader_qos): an old request must never replay at start.
   session.teleop_enable = std::make_unique<ReaderListener<RawBool>>(
       gate, [this](const RawBool& msg) { on_teleop_enable(msg); });
   auto enable = session.endpoints.add_reader<RawBoolPubSubType>(names_.teleop_enable, reader_qos,
@@ -218,19 +216,12 @@ void DvrkMaster::on_pedal(PedalField field, const std::string& topic, const Joy&
                       " is not a dVRK button event (0 released, 1 pressed, 2 quick tap)");
     return;
   }
+  // A quick tap is dVRK's CLICKED: sent instead of a press and a release, the
+  // pedal's level never changed (docs/dvrk.md).
+  if (*button == DvrkButton::quick_tap) return;
+  const bool pressed = *button == DvrkButton::pressed;
   // Under the lock so that the sink sees the pedal states in the order they changed.
   std::lock_guard state(state_mutex_);
-  // A quick tap is dVRK's CLICKED: sent instead of a press and a release, the
-  // pedal's level never changed. Of the released clutch it is a momentary
-  // press (counted: the engaged arms re-anchor); otherwise nothing
-  // (docs/dvrk.md).
-  if (*button == DvrkButton::quick_tap) {
-    if (field != &teleop::Pedals::clutch || pedals_.clutch) return;
-    ++pedals_.clutch_taps;
-    if (sink_.pedals) sink_.pedals(pedals_);
-    return;
-  }
-  const bool pressed = *button == DvrkButton::pressed;
   if (pedals_.*field == pressed) return;
   pedals_.*field = pressed;
   if (sink_.pedals) sink_.pedals(pedals_);

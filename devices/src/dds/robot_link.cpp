@@ -16,7 +16,6 @@
 #include "lapsurgie_msgs/msg/BridgeStatePubSubTypes.h"
 #include "lapsurgie_msgs/msg/ConsoleStatePubSubTypes.h"
 #include "qos.hpp"
-#include "sample_watchdog.hpp"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
 
 namespace lapsurgie::devices::dds {
@@ -33,16 +32,10 @@ class RobotLinkImpl final : public RobotLink {
       : settings_(settings),
         names_(topic_names(settings)),
         callbacks_(std::move(callbacks)),
-        endpoints_(std::move(participant)),
-        watchdog_(settings.measured_deadline,
-                  [this](std::size_t i) { on_deadline_missed(i == 0 ? teleop::Arm::left : teleop::Arm::right); }) {}
+        endpoints_(std::move(participant)) {}
 
-  // The watchdog and the entities first (no callback after this), then the
-  // listeners they used.
-  ~RobotLinkImpl() override {
-    watchdog_.stop();
-    endpoints_.close();
-  }
+  // Entities first (no callback after this), then the listeners they used.
+  ~RobotLinkImpl() override { endpoints_.close(); }
   RobotLinkImpl(const RobotLinkImpl&) = delete;
   RobotLinkImpl& operator=(const RobotLinkImpl&) = delete;
 
@@ -73,8 +66,6 @@ class RobotLinkImpl final : public RobotLink {
   std::array<std::unique_ptr<ReaderListener<sensor_msgs::msg::JointState>>, 2> jaw_listeners_;
   std::unique_ptr<ReaderListener<lapsurgie_msgs::msg::BridgeState>> bridge_listener_;
   Endpoints endpoints_;  // after the listeners: destroyed (closed) before them
-  /// measured_cp's link-loss deadline, per arm (by teleop::index_of).
-  SampleWatchdog<2> watchdog_;
 
   std::array<fdds::DataWriter*, 2> servo_writers_{};
   std::array<fdds::DataWriter*, 2> jaw_writers_{};
@@ -119,11 +110,11 @@ Expected<bool> RobotLinkImpl::open() {
     setpoint_writers_[i] = *setpoint;
 
     measured_listeners_[i] = std::make_unique<ReaderListener<PoseStamped>>(
-        endpoints_.gate(), [this, arm](const PoseStamped& msg) { on_measured(arm, msg); });
-    // No Deadline QoS requested: it would refuse a writer that offers none
-    // (a stock rclcpp publisher); watchdog_ watches the samples instead.
-    auto measured = endpoints_.add_reader<PoseStampedPubSubType>(names_.measured_cp[i], qos::reader(),
-                                                                 measured_listeners_[i].get());
+        endpoints_.gate(), [this, arm](const PoseStamped& msg) { on_measured(arm, msg); },
+        [this, arm] { on_deadline_missed(arm); });
+    auto measured = endpoints_.add_reader<PoseStampedPubSubType>(
+        names_.measured_cp[i], qos::deadline_reader(settings_.measured_deadline),
+        measured_listeners_[i].get());
     if (!measured) return measured.error();
 
     // Joints and jaw: plain stream readers (the link-loss deadline is measured_cp's).
@@ -228,7 +219,6 @@ RobotLinkStatistics RobotLinkImpl::statistics() const {
 }
 
 void RobotLinkImpl::on_measured(teleop::Arm arm, const PoseStamped& msg) {
-  watchdog_.note(teleop::index_of(arm));  // any sample, as a Deadline QoS counts them
   const ReceivedPose received = to_received_pose(msg);
   const std::string& topic = names_.measured_cp[teleop::index_of(arm)];
   if (auto problem = received.problem(kBaseFrame)) {

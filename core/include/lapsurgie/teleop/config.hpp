@@ -31,7 +31,7 @@ struct GrasperConfig {
 };
 
 struct LimitsConfig {
-  double master_staleness = 0.040;            ///< s: 4 periods of the stock dVRK (100 Hz; docs/dvrk.md)
+  double master_staleness = 0.020;            ///< s
   double master_jump = 0.020;                 ///< m between consecutive samples
   double tip_speed = 0.15;                    ///< m/s
   double tip_angular_speed = 3.0;             ///< rad/s

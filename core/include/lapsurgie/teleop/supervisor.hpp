@@ -56,7 +56,6 @@ inline constexpr std::string_view arm_ready = "arm_ready";                   ///
 inline constexpr std::string_view engaged = "engaged";                       ///< ready → engaged (re-anchor)
 inline constexpr std::string_view clutch_pressed = "clutch_pressed";         ///< engaged → clutched
 inline constexpr std::string_view clutch_released = "clutch_released";       ///< clutched → engaged (re-anchor)
-inline constexpr std::string_view clutch_tapped = "clutch_tapped";           ///< a quick tap while engaged (re-anchor)
 inline constexpr std::string_view disengaged = "disengaged";                 ///< operator's disengage request
 inline constexpr std::string_view operator_left = "operator_left";           ///< operator no longer present
 inline constexpr std::string_view calibration_invalid = "calibration_invalid";  ///< → disabled
@@ -293,7 +292,6 @@ class Supervisor {
 
   LimitsConfig limits_;
   Pedals pedals_;
-  bool clutch_tapped_ = false;  ///< a new quick tap since the last update()
   RobotOperatingState robot_ = RobotOperatingState::disabled;
   bool robot_homed_ = true;
   bool robot_busy_ = false;
