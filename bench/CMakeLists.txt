@@ -37,3 +37,10 @@ lapsurgie_strict_warnings(bench_gui_plots)
 add_executable(bench_video_replay bench_video_replay.cpp)
 target_link_libraries(bench_video_replay PRIVATE lapsurgie::devices)
 lapsurgie_strict_warnings(bench_video_replay)
+
+# DDS-Security's cost on the master → servo_cp path, plain and secured side
+# by side in one run (docs/security.md): `bench_secure_link [--seconds S]`.
+add_executable(bench_secure_link bench_secure_link.cpp)
+target_include_directories(bench_secure_link PRIVATE ${PROJECT_SOURCE_DIR}/devices/src)
+target_link_libraries(bench_secure_link PRIVATE lapsurgie::devices lapsurgie_dds_types fastrtps fastcdr)
+lapsurgie_strict_warnings(bench_secure_link)

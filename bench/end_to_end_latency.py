@@ -35,7 +35,7 @@ def run_once(args, exes, aligned, work):
     seconds = args.samples / args.rate + 8.0
     domain = ["--domain", str(args.domain)]
     sim = start([sim_exe, *domain, "--quiet", "--report", f"{work}/sim.json"], f"{work}/sim.log")
-    console = start([console_exe, "--headless", *domain, "--master", "dvrk", "--quiet",
+    console = start([console_exe, "--headless", *domain, "--master", "dvrk", "--insecure", "--quiet",
                      "--loop-rate", str(args.rate), "--run-for", str(seconds + 5),
                      "--report", f"{work}/console.json"] + ([] if aligned else ["--free-running-loop"]),
                     f"{work}/console.log")

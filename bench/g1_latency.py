@@ -66,7 +66,7 @@ def main():
                "--report", f"{work}/sim.json"], f"{work}/sim.log"),
         start([bridge, "--console-domain", domain, "--robot-domain", robot, "--quiet",
                "--report", f"{work}/bridge.json"], f"{work}/bridge.log"),
-        start([console, "--headless", "--domain", domain, "--master", "dvrk", "--quiet", "--calibration-dir",
+        start([console, "--headless", "--domain", domain, "--master", "dvrk", "--insecure", "--quiet", "--calibration-dir",
                calibration, "--loop-rate", str(args.rate), "--run-for", str(args.seconds + 6),
                "--report", f"{work}/console.json"], f"{work}/console.log"),
     ]

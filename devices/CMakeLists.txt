@@ -15,6 +15,7 @@ add_library(lapsurgie_devices STATIC
   src/dds/dds_settings.cpp
   src/dds/messages.cpp
   src/dds/participant.cpp
+  src/dds/security_qos.cpp
   src/dds/endpoints.cpp
   src/dds/qos.cpp
   src/dds/conversions.cpp
@@ -41,3 +42,4 @@ target_link_libraries(lapsurgie_devices
   PUBLIC lapsurgie::core
   PRIVATE lapsurgie_dds_types fastrtps fastcdr PkgConfig::GSTREAMER)
 lapsurgie_strict_warnings(lapsurgie_devices)
+include(src/security/security.cmake)

@@ -10,5 +10,7 @@ target_sources(lapsurgie_devices PRIVATE
   src/video/stereo_source.cpp
   src/video/h264_sender.cpp
   src/video/h264_replay.cpp
+  src/video/srtp_key.cpp
+  src/video/srtp_session.cpp
 )
 target_link_libraries(lapsurgie_devices PRIVATE PkgConfig::GSTREAMER_VIDEO)

@@ -22,6 +22,12 @@ struct SessionArguments {
   std::optional<std::string> calibration_dir;  ///< --calibration-dir (calibration_setup.hpp)
   /// --robot g1 (with --demo): lapsurgie-g1-bridge and lapsurgie-sim --robot g1 instead of the task-space simulator.
   bool robot_g1 = false;
+  /// --security KEYSTORE: DDS-Security (and SRTP video) with this SROS2
+  /// keystore's console enclave; overrides the configuration's security.keystore.
+  std::optional<std::string> security_keystore;
+  /// --insecure: plain DDS knowingly (UNSECURED LINK in the window, HUD and
+  /// report); without it a dVRK master needs a keystore (docs/security.md).
+  bool insecure = false;
 };
 
 }  // namespace lapsurgie::app

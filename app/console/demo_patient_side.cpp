@@ -11,7 +11,8 @@ DemoPatientSide::DemoPatientSide()
 int demo_robot_domain(int console_domain) { return console_domain + kDemoDomainCount; }
 
 Expected<bool> DemoPatientSide::start(int console_domain, bool g1,
-                                      const std::vector<std::string>& simulator_arguments) {
+                                      const std::vector<std::string>& simulator_arguments,
+                                      const std::vector<std::string>& bridge_arguments) {
   g1_ = g1;
   const std::string console = std::to_string(console_domain);
   const std::string robot = std::to_string(demo_robot_domain(console_domain));
@@ -20,7 +21,10 @@ Expected<bool> DemoPatientSide::start(int console_domain, bool g1,
   words.insert(words.end(), simulator_arguments.begin(), simulator_arguments.end());
   if (auto started = simulator_.start(words); !started) return started;
   if (!g1) return true;
-  return bridge_.start({"--console-domain", console, "--robot-domain", robot, "--loopback-only", "--quiet"});
+  std::vector<std::string> bridge_words{"--console-domain", console, "--robot-domain", robot, "--loopback-only",
+                                        "--quiet"};
+  bridge_words.insert(bridge_words.end(), bridge_arguments.begin(), bridge_arguments.end());
+  return bridge_.start(bridge_words);
 }
 
 void DemoPatientSide::stop() {

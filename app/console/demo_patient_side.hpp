@@ -22,7 +22,9 @@ class DemoPatientSide {
 
   /// Starts the simulator (its video and calibration-camera `simulator_arguments`)
   /// and, with `g1`, the bridge; the robot's domain is demo_robot_domain(console_domain).
-  Expected<bool> start(int console_domain, bool g1, const std::vector<std::string>& simulator_arguments);
+  /// `bridge_arguments` are added to the bridge's (its --security).
+  Expected<bool> start(int console_domain, bool g1, const std::vector<std::string>& simulator_arguments,
+                       const std::vector<std::string>& bridge_arguments = {});
   /// The bridge first (it releases the arms over its ramp), then the simulator.
   void stop();
   /// How a started program ended, if one did.

@@ -31,6 +31,7 @@
 #include "console_application.hpp"
 #include "gui_calibration.hpp"
 #include "gui_video.hpp"
+#include "security_setup.hpp"
 #include "session_setup.hpp"
 #include "demo_patient_side.hpp"
 #include "robot_bridge_report.hpp"
@@ -88,8 +89,9 @@ ConfigurationSource load_configuration(const GuiOptions& options) {
 /// False (with the reason printed) when the report could not be written.
 bool write_report(const std::string& file, const devices::SessionReport& report, double gui_cpu_s, double wall_s,
                   nlohmann::json video, nlohmann::json calibration, nlohmann::json robot_bridge,
-                  nlohmann::json video_supervision) {
+                  nlohmann::json video_supervision, nlohmann::json security) {
   nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
+  document["security"] = std::move(security);
   document["robot_bridge"] = std::move(robot_bridge);
   document["video_supervision"] = std::move(video_supervision);
   if (!video.is_null()) document["video"] = std::move(video);
@@ -156,6 +158,7 @@ int run_gui(const GuiOptions& options) {
   }
   ui::ConsolePanels* panels = nullptr;
   std::optional<VideoSupervision> video_supervision;  // with a session
+  std::optional<SecurityPlan> security;              // with a session
   if (source.config) {
     devices::SessionOptions session_options = session_options_for(*source.config, options.session);
     // The demo plays the operator too: an arm the supervisor disengaged (a
@@ -172,6 +175,18 @@ int run_gui(const GuiOptions& options) {
     }
     calibration = std::move(prepared).value();
     calibration->apply_to(session_options);
+    auto planned_security = plan_security(options.session, session_options);
+    if (!planned_security) {
+      std::cerr << "lapsurgie-console: " << planned_security.error().message << "\n";
+      return 1;
+    }
+    security = std::move(planned_security).value();
+    if (security->secured) {  // SRTP, keyed from the keystore (docs/security.md)
+      if (auto secured = secure_video_plan(video_plan.value(), security->keystore); !secured) {
+        std::cerr << "lapsurgie-console: " << secured.error().message << "\n";
+        return 1;
+      }
+    }
     auto master = make_master(master_spec(options.session), session_options.config, session_options.dds, true);
     if (!master) {
       std::cerr << "lapsurgie-console: " << master.error().message << "\n";
@@ -181,7 +196,11 @@ int run_gui(const GuiOptions& options) {
       std::vector<std::string> simulator_arguments = video_plan->simulator_arguments();
       simulator_arguments.insert(simulator_arguments.end(), calibration->simulator_arguments().begin(),
                                  calibration->simulator_arguments().end());
-      if (auto started = simulator.start(session_options.dds.domain_id, options.session.robot_g1, simulator_arguments); !started) {
+      const std::vector<std::string> security_words = patient_side_security_arguments(*security);
+      simulator_arguments.insert(simulator_arguments.end(), security_words.begin(), security_words.end());
+      if (auto started = simulator.start(session_options.dds.domain_id, options.session.robot_g1,
+                                         simulator_arguments, security_words);
+          !started) {
         std::cerr << "lapsurgie-console: " << started.error().message << "\n";
         return 1;
       }
@@ -224,6 +243,17 @@ int run_gui(const GuiOptions& options) {
                                            "padding: 4px; }"));
       window.statusBar()->addPermanentWidget(banner);
     }
+    if (const std::string warning = security_warning(*security); !warning.empty()) {
+      std::cerr << "lapsurgie-console: " << warning << "\n";
+      auto* banner = new QLabel(QObject::tr("UNSECURED LINK: %1. Any computer on the DDS domain can command the "
+                                            "robot or fake its state.")
+                                    .arg(QString::fromStdString(security->why_unsecured)),
+                                &window);
+      banner->setObjectName(QStringLiteral("unsecuredLinkBanner"));
+      banner->setStyleSheet(QStringLiteral("QLabel { background: #b00020; color: white; font-weight: bold; "
+                                           "padding: 4px; }"));
+      window.statusBar()->addPermanentWidget(banner);
+    }
     window.attach_console(*panels);
     panels->start();
     const devices::LinkStatus status = session->link_status();
@@ -256,6 +286,7 @@ int run_gui(const GuiOptions& options) {
   }
   GuiVideo video(*video_plan, preferences, window);
   if (panels && source.config) video.follow_session(*panels, *source.config);
+  if (security) video.set_unsecured_link(!security->secured);
   if (calibration && session) calibration->attach(window, *session, video);
   if (calibration && session && options.calibrate) calibration->open_wizard(*options.calibrate);
   ui::Preferences& live_preferences = preferences;
@@ -309,7 +340,8 @@ int run_gui(const GuiOptions& options) {
     if (options.session.report_file) {
       report_written = write_report(*options.session.report_file, report, gui_cpu_s, wall_s, video.report(),
                    calibration ? calibration->report() : nlohmann::json(), robot_bridge_json(session->bridge_state()),
-                   video_supervision ? video_supervision_json(*video_supervision) : nlohmann::json());
+                   video_supervision ? video_supervision_json(*video_supervision) : nlohmann::json(),
+                   security ? security_json(*security) : nlohmann::json());
     }
   }
   simulator.stop();

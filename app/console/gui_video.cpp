@@ -52,6 +52,10 @@ GuiVideo::GuiVideo(const VideoPlan& plan, const ui::Preferences& preferences, ui
 
 GuiVideo::~GuiVideo() { QObject::disconnect(events_connection_); }
 
+void GuiVideo::set_unsecured_link(bool unsecured) {
+  if (panels_) panels_->set_unsecured_link(unsecured);
+}
+
 void GuiVideo::follow_session(ui::ConsolePanels& panels, const teleop::TeleopConfig& config) {
   if (!panels_) return;
   panels_->follow_session(panels, {config.arms[0].profile.theta_max, config.arms[1].profile.theta_max});

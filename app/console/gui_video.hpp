@@ -37,6 +37,8 @@ class GuiVideo {
 
   /// The HUD follows this session (θ against each arm's θmax).
   void follow_session(ui::ConsolePanels& panels, const teleop::TeleopConfig& config);
+  /// The HUD's UNSECURED LINK (plain DDS: security_setup.hpp).
+  void set_unsecured_link(bool unsecured);
   void apply_preferences(const ui::Preferences& preferences);
   void open_hmd();
   /// The endoscope's feed (the calibration wizards watch it); null without video.

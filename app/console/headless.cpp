@@ -16,6 +16,7 @@
 #include "lapsurgie/teleop/config_file.hpp"
 #include "calibration_setup.hpp"
 #include "demo_calibration.hpp"
+#include "security_setup.hpp"
 #include "session_setup.hpp"
 #include "demo_patient_side.hpp"
 #include "robot_bridge_report.hpp"
@@ -71,6 +72,18 @@ int run_headless(const HeadlessOptions& options) {
   apply_to_options(calibration, session_options);
   print_calibration(directory.value(), calibration);
 
+  // Before the master: a dVRK master joins the (secured) domain too.
+  auto security = plan_security(arguments, session_options);
+  if (!security) {
+    std::cerr << "lapsurgie-console: " << security.error().message << "\n";
+    return 1;
+  }
+  if (const std::string warning = security_warning(*security); !warning.empty()) {
+    std::cerr << "lapsurgie-console: " << warning << "\n";
+  } else {
+    std::cerr << "lapsurgie-console: DDS-Security: enclave '" << security->enclave << "' of " << security->keystore
+              << "\n";
+  }
   auto master = make_master(master_name, session_options.config, session_options.dds, false);
   if (!master) {
     std::cerr << "lapsurgie-console: " << master.error().message << "\n";
@@ -80,6 +93,12 @@ int run_headless(const HeadlessOptions& options) {
   if (!video_plan) {
     std::cerr << "lapsurgie-console: " << video_plan.error().message << "\n";
     return 1;
+  }
+  if (security->secured) {  // SRTP, keyed from the keystore (docs/security.md)
+    if (auto secured = secure_video_plan(video_plan.value(), security->keystore); !secured) {
+      std::cerr << "lapsurgie-console: " << secured.error().message << "\n";
+      return 1;
+    }
   }
   const VideoSupervision video_supervision = supervise_video(*video_plan, session_options);
   DemoPatientSide simulator;  // before the session: it outlives it
@@ -93,7 +112,11 @@ int run_headless(const HeadlessOptions& options) {
     std::vector<std::string> simulator_arguments = video_plan->simulator_arguments();
     simulator_arguments.insert(simulator_arguments.end(), calibration_camera->simulator_arguments.begin(),
                                calibration_camera->simulator_arguments.end());
-    if (auto started = simulator.start(session_options.dds.domain_id, arguments.robot_g1, simulator_arguments); !started) {
+    const std::vector<std::string> security_words = patient_side_security_arguments(*security);
+    simulator_arguments.insert(simulator_arguments.end(), security_words.begin(), security_words.end());
+    if (auto started = simulator.start(session_options.dds.domain_id, arguments.robot_g1, simulator_arguments,
+                                       security_words);
+        !started) {
       std::cerr << "lapsurgie-console: " << started.error().message << "\n";
       return 1;
     }
@@ -188,6 +211,7 @@ int run_headless(const HeadlessOptions& options) {
     nlohmann::json document = nlohmann::json::parse(devices::to_json(report));
     if (video) document["video"] = video->report();
     document["video_supervision"] = video_supervision_json(video_supervision);
+    document["security"] = security_json(*security);
     document["calibration"] = calibration_report(watcher, demo_rcm_outcome);
     document["robot_bridge"] = robot_bridge_json(session.bridge_state());
     // replace: peer text is sanitised at the devices edge; this is the last line of defence.

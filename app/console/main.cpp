@@ -107,6 +107,17 @@ const QCommandLineOption kRobotOption(
                    "(lapsurgie-g1-bridge driving lapsurgie-sim as a Unitree G1 at the joint level, over rt/arm_sdk "
                    "and rt/lowstate on a second private domain)."),
     QStringLiteral("ROBOT"));
+const QCommandLineOption kSecurityOption(
+    QStringLiteral("security"),
+    QStringLiteral("DDS-Security with this SROS2 keystore (lapsurgie-pki init), as its 'console' enclave: only "
+                   "authenticated, permitted participants read or write the robot link, and the video is SRTP. "
+                   "Overrides the configuration's security.keystore. --demo makes a private keystore itself."),
+    QStringLiteral("KEYSTORE"));
+const QCommandLineOption kInsecureOption(
+    QStringLiteral("insecure"),
+    QStringLiteral("Plain DDS without a keystore. HAZARD: any computer on the network can then command the robot "
+                   "or fake the master; shown as UNSECURED LINK. A dVRK master refuses to start without "
+                   "--security or this."));
 const QCommandLineOption kHmdOption(
     QStringLiteral("hmd"),
     QStringLiteral("Open the head-mounted display's window at start, on the screen and in the side-by-side mode "
@@ -129,7 +140,8 @@ void add_options(QCommandLineParser& parser) {
   for (const QCommandLineOption* option :
        {&kHeadlessOption, &kDemoOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
         &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kAutoEngageOption, &kFreeRunningOption, &kQuietOption,
-        &kVideoOption, &kHmdOption, &kCalibrationDirOption, &kCalibrateOption, &kRobotOption}) {
+        &kVideoOption, &kHmdOption, &kCalibrationDirOption, &kCalibrateOption, &kRobotOption, &kSecurityOption,
+        &kInsecureOption}) {
     parser.addOption(*option);
   }
 }
@@ -160,7 +172,13 @@ bool session_arguments(const QCommandLineParser& parser, SessionArguments& out) 
   out.config_file = file_option(parser, kConfigOption);
   out.report_file = file_option(parser, kReportOption);
   out.calibration_dir = file_option(parser, kCalibrationDirOption);
+  out.security_keystore = file_option(parser, kSecurityOption);
+  out.insecure = parser.isSet(kInsecureOption);
   bool bad = false;
+  if (out.security_keystore && out.insecure) {
+    std::cerr << "lapsurgie-console: --security and --insecure: give one of them\n";
+    bad = true;
+  }
   // Refused now, not after the session: a report that cannot be written would be lost at the end.
   if (out.report_file) {
     if (const auto target = lapsurgie::io::check_atomic_target(*out.report_file); !target) {

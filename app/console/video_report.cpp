@@ -37,7 +37,9 @@ nlohmann::json video_report_json(const VideoReportInputs& inputs) {
             {"losses", inputs.counters.losses},
             {"restarts", inputs.counters.restarts},
             {"format_changes", inputs.counters.format_changes},
-            {"rtp_packets", inputs.counters.rtp_packets}}},
+            {"rtp_packets", inputs.counters.rtp_packets},
+            {"srtp", inputs.counters.srtp},
+            {"srtp_rejected_packets", inputs.counters.srtp_rejected_packets}}},
           {"events", events}};
 }
 

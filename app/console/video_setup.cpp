@@ -8,6 +8,8 @@
 #include <charconv>
 #include <cstring>
 
+#include "lapsurgie/devices/video/srtp_key.hpp"
+
 namespace lapsurgie::app {
 namespace {
 
@@ -29,7 +31,12 @@ Error refused(const std::string& spec) { return Error{std::string(kSpecRule) + "
 
 std::vector<std::string> VideoPlan::simulator_arguments() const {
   if (!enabled || !simulator_port) return {};
-  return {"--video-port", std::to_string(*simulator_port)};
+  std::vector<std::string> arguments{"--video-port", std::to_string(*simulator_port)};
+  if (source.srtp) {
+    arguments.emplace_back("--srtp-key");
+    arguments.push_back(source.srtp_key_file);
+  }
+  return arguments;
 }
 
 std::string VideoPlan::describe() const {
@@ -39,6 +46,7 @@ std::string VideoPlan::describe() const {
                     std::to_string(s.eye_height) + " per eye";
   if (s.kind == video::SourceKind::rtp_h264 || s.kind == video::SourceKind::simulator) {
     out += " on UDP " + s.address + ":" + std::to_string(s.port);
+    if (s.srtp) out += " (SRTP)";
   }
   return out;
 }
@@ -88,6 +96,15 @@ Expected<VideoPlan> plan_video(const video::VideoConfig& configured, const std::
     plan.simulator_port = *port;
   }
   return plan;
+}
+
+Expected<bool> secure_video_plan(VideoPlan& plan, const std::string& keystore_dir) {
+  if (!plan.enabled) return false;
+  auto key_file = devices::video::ensure_keystore_srtp_key(keystore_dir);
+  if (!key_file) return Error{"--security: " + key_file.error().message};
+  plan.source.srtp = true;
+  plan.source.srtp_key_file = std::move(key_file).value();
+  return true;
 }
 
 Expected<int> free_udp_port() {

@@ -1,7 +1,7 @@
 #pragma once
 // What the DDS threads leave for the bridge's loop: every rt/lowstate sample
 // (the controller checks and counts each one), every servo_cp and operator
-// request, with their receive times (app/common/bounded_queue.hpp).
+// request, with their receive times, and the console link's rejections (app/common/bounded_queue.hpp).
 
 #include <string>
 
@@ -27,9 +27,12 @@ struct BridgeMailbox {
   BoundedQueue<ReceivedLowState, 64> lowstate;
   BoundedQueue<ReceivedServo, 64> servo;
   BoundedQueue<std::string, 16> requests;
+  /// The console link's rejections ("<topic>: <problem>", e.g. a second
+  /// servo_cp writer refused), for the event lines and the report.
+  BoundedQueue<std::string, 16> rejected;
 
   [[nodiscard]] std::uint64_t dropped() const {
-    return lowstate.dropped() + servo.dropped() + requests.dropped();
+    return lowstate.dropped() + servo.dropped() + requests.dropped() + rejected.dropped();
   }
 };
 

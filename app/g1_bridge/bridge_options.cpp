@@ -12,7 +12,8 @@ namespace {
 
 constexpr std::string_view kUsage =
     "usage: lapsurgie-g1-bridge [--config FILE] [--urdf FILE] [--console-domain N] [--robot-domain N]\n"
-    "                           [--run-for SECONDS] [--report FILE] [--loopback-only] [--quiet]\n"
+    "                           [--base-frame NAME] [--run-for SECONDS] [--report FILE] [--loopback-only]\n"
+    "                           [--quiet]\n"
     "Drives a Unitree G1's arms from the console (docs/g1.md): on the console's DDS domain it reads\n"
     "/lapsurgie/<arm>/servo_cp and publishes measured_cp, measured_js, /lapsurgie/robot/operating_state\n"
     "and /lapsurgie/robot/bridge_state; on the robot's domain it reads rt/lowstate and writes rt/arm_sdk\n"
@@ -27,12 +28,17 @@ constexpr std::string_view kUsage =
     "  --urdf FILE            the robot's URDF (default: the configuration's, else the shipped G1)\n"
     "  --console-domain N     the console's DDS domain, 0-232 (default: the configuration's, 0)\n"
     "  --robot-domain N       the robot's DDS domain, 0-232 (default: the configuration's, 0)\n"
+    "  --base-frame NAME      frame_id of servo_cp and measured_cp, the console's dds.base_frame\n"
+    "                         (default: the configuration's, \"base\")\n"
     "  --run-for SECONDS      release and stop after this long (default: until SIGINT/SIGTERM)\n"
     "  --report FILE          write a JSON report at exit: cycles, commands, IK statuses and solve\n"
     "                         times, holds with causes, rt/lowstate age and CRC failures, latency\n"
     "                         (written atomically; a link, a device or a file in /dev is\n"
     "                         refused at start; a failed write exits 1)\n"
     "  --loopback-only        DDS on this machine only (UDP 127.0.0.1, shared memory)\n"
+    "  --security KEYSTORE    DDS-Security on the console's domain with this SROS2 keystore\n"
+    "                         (lapsurgie-pki init; docs/security.md); rt/arm_sdk stays plain\n"
+    "  --enclave NAME         with --security: the keystore's enclave to be (default robot)\n"
     "  --quiet                no event lines on stderr (errors are still printed)\n"
     "  --version              print versions and exit\n"
     "  --help                 this text\n";
@@ -77,6 +83,11 @@ Expected<BridgeCommand> parse_bridge_arguments(int argc, const char* const* argv
       command.action = BridgeCommand::Action::version;
     } else if (arg == "--loopback-only") {
       o.loopback_only = true;
+    } else if (arg == "--security" || arg == "--enclave") {
+      auto text = value();
+      if (!text) return text.error();
+      if (**text == '\0') return Error{std::string(arg) + ": needs a value"};
+      (arg == "--security" ? o.security_keystore.emplace() : o.enclave) = *text;
     } else if (arg == "--quiet") {
       o.quiet = true;
     } else if (arg == "--config" || arg == "--urdf" || arg == "--report") {
@@ -96,6 +107,12 @@ Expected<BridgeCommand> parse_bridge_arguments(int argc, const char* const* argv
       auto parsed = domain(arg, *text);
       if (!parsed) return parsed.error();
       (arg == "--console-domain" ? o.console_domain : o.robot_domain) = parsed.value();
+    } else if (arg == "--base-frame") {
+      auto text = value();
+      if (!text) return text.error();
+      // The whole rule is the DDS settings' (checked when the console link opens); here only presence.
+      if (**text == '\0') return Error{"--base-frame: needs a frame name (e.g. \"pelvis\")"};
+      o.base_frame = std::string(*text);
     } else if (arg == "--run-for") {
       auto text = value();
       if (!text) return text.error();

@@ -16,9 +16,14 @@ struct BridgeOptions {
   std::optional<std::filesystem::path> urdf;         ///< overrides the configuration's "urdf"
   std::optional<int> console_domain;
   std::optional<int> robot_domain;
+  std::optional<std::string> base_frame;  ///< overrides the configuration's "base_frame"
   std::optional<double> run_for;  ///< s; none: until SIGINT/SIGTERM (then a release ramp)
   std::optional<std::filesystem::path> report_file;
   bool loopback_only = false;  ///< both domains on this machine only (overrides to true)
+  /// --security KEYSTORE: DDS-Security on the console's domain as enclave
+  /// `enclave` (docs/security.md); the G1's domain stays plain (the G1 has none).
+  std::optional<std::string> security_keystore;
+  std::string enclave = "robot";
   bool quiet = false;
 };
 

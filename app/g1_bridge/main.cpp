@@ -51,6 +51,7 @@ lapsurgie::Expected<robot::G1BridgeConfig> configuration(const app::BridgeOption
   if (options.console_domain) c.console_domain = *options.console_domain;
   if (options.robot_domain) c.robot_domain = *options.robot_domain;
   if (options.loopback_only) c.loopback_only = true;
+  if (options.base_frame) c.base_frame = *options.base_frame;
   return c;
 }
 
@@ -82,6 +83,10 @@ int run(const app::BridgeOptions& options) {
   dds::DdsSettings console_settings;
   console_settings.domain_id = c.console_domain;
   console_settings.loopback_only = c.loopback_only;
+  // The console's side secured (docs/security.md); the G1's rt/* stays plain.
+  console_settings.security_keystore = options.security_keystore.value_or("");
+  console_settings.security_enclave = options.enclave;
+  console_settings.base_frame = c.base_frame;
   dds::PatientSideCallbacks console_callbacks;
   console_callbacks.on_servo_cp = [&mailbox, &clock](Arm arm, const dds::ServoCommand& received) {
     app::ReceivedServo servo;
@@ -94,6 +99,10 @@ int run(const app::BridgeOptions& options) {
     mailbox.servo.post(std::move(servo));
   };
   console_callbacks.on_bridge_request = [&mailbox](const std::string& request) { mailbox.requests.post(request); };
+  // A second console's writer refused, a console state that cannot be read (DDS thread).
+  console_callbacks.on_rejected = [&mailbox](const std::string& topic, const std::string& problem) {
+    mailbox.rejected.post(topic + ": " + problem);
+  };
   dds::PatientSideTopics topics;
   topics.jaws = false;  // the servo fingers are not the G1's
   topics.bridge = true;
@@ -124,11 +133,22 @@ int run(const app::BridgeOptions& options) {
   }
   loop.start();
   std::vector<lapsurgie::teleop::Event> kept;
+  std::vector<std::string> rejected;
   const auto handle_events = [&] {
     for (auto& event : loop.take_events()) {
       if (!options.quiet) print_event(event, t0);
       if (kept.size() < kKeptEvents) kept.push_back(std::move(event));
     }
+    if (!mailbox.rejected.take(rejected)) return;  // a poster holds it: next time
+    for (std::string& text : rejected) {
+      lapsurgie::teleop::Event event;
+      event.t = clock.now();
+      event.name = "message_rejected";
+      event.message = std::move(text);
+      if (!options.quiet) print_event(event, t0);
+      if (kept.size() < kKeptEvents) kept.push_back(std::move(event));
+    }
+    rejected.clear();
   };
   std::string stop_reason = "run-for";
   while (!loop.finished()) {

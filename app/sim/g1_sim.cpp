@@ -91,6 +91,9 @@ int run_g1(const SimOptions& options, const SimInputs& inputs) {
   dds::DdsSettings console_settings;
   console_settings.domain_id = options.domain;
   console_settings.loopback_only = options.loopback_only;
+  console_settings.security_keystore = options.security_keystore.value_or("");
+  console_settings.security_enclave = options.enclave;
+  console_settings.base_frame = options.base_frame.value_or(placement.value().base_frame);  // tool/measured_cp
   dds::PatientSideCallbacks jaw_callbacks;
   jaw_callbacks.on_jaw = [&jaw_commands, &clock](Arm arm, double stamp, double jaw) {
     jaw_commands.post_jaw(arm, sim::JawCommand{clock.now(), stamp, jaw});
@@ -185,6 +188,9 @@ int run_g1(const SimOptions& options, const SimInputs& inputs) {
     summary.realtime = loop.realtime();
     summary.mailbox_dropped = jaw_commands.dropped() + arm_sdk.dropped();
     summary.link_rejected = jaw_link.value()->statistics().rejected;
+    summary.base_frame = console_settings.base_frame;
+    summary.second_writers_refused = jaw_link.value()->statistics().second_writers_refused;
+    summary.second_writer_samples_dropped = jaw_link.value()->statistics().second_writer_samples_dropped;
     summary.video = video.get();
     summary.calib_camera = calib.get();
     nlohmann::ordered_json report = make_sim_report(simulator.patient(), summary);

@@ -10,11 +10,13 @@
 #include <sstream>
 #include <string>
 
+
 #include "calibration_views_writer.hpp"
 #include "command_mailbox.hpp"
 #include "lapsurgie/build_info.hpp"
 #include "lapsurgie/devices/dds/patient_side_link.hpp"
 #include "lapsurgie/devices/runtime_info.hpp"
+#include "lapsurgie/devices/video/srtp_key.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
 #include "lapsurgie/sim/patient_simulator.hpp"
 #include "lapsurgie/sim/stereo_camera.hpp"
@@ -86,7 +88,10 @@ int run(const app::SimOptions& options) {
   dds::DdsSettings settings;
   settings.domain_id = options.domain;
   settings.loopback_only = options.loopback_only;
+  settings.security_keystore = options.security_keystore.value_or("");  // docs/security.md
+  settings.security_enclave = options.enclave;
   settings.command_deadline = options.follower.command_timeout;
+  settings.base_frame = options.base_frame.value_or(settings.base_frame);
   auto valid = dds::validate(settings);
   if (!valid) {
     std::cerr << kName << ": " << valid.error().message << "\n";
@@ -104,6 +109,7 @@ int run(const app::SimOptions& options) {
   const double t0 = clock.now();
   sim::SimulatorOptions simulator_options;
   simulator_options.arm.follower = options.follower;
+  simulator_options.arm.base_frame = valid.value().base_frame;
   simulator_options.start_disabled = options.start_disabled;
   auto created = sim::PatientSimulator::create(inputs->box, inputs->profile, simulator_options, t0);
   if (!created) {
@@ -217,6 +223,9 @@ int run(const app::SimOptions& options) {
     summary.matched_command_writers = link_statistics.matched_command_writers;
     summary.matched_measured_readers = link_statistics.matched_measured_readers;
     summary.link_rejected = link_statistics.rejected;
+    summary.base_frame = valid.value().base_frame;
+    summary.second_writers_refused = link_statistics.second_writers_refused;
+    summary.second_writer_samples_dropped = link_statistics.second_writer_samples_dropped;
     summary.video = video.get();
     summary.calib_camera = calib.get();
     const auto written =
@@ -250,5 +259,16 @@ int main(int argc, char** argv) {
     case app::SimCommand::Action::run:
       break;
   }
-  return run(command->options);
+  app::SimOptions options = command->options;
+  // Secured, the endoscope stream is SRTP too, keyed from the keystore
+  // unless --srtp-key names a key (docs/security.md).
+  if (options.security_keystore && options.video.enabled() && !options.video.srtp_key_file) {
+    auto key = lapsurgie::devices::video::ensure_keystore_srtp_key(*options.security_keystore);
+    if (!key) {
+      std::cerr << kName << ": --security: " << key.error().message << "\n";
+      return 1;
+    }
+    options.video.srtp_key_file = *key;
+  }
+  return run(options);
 }

@@ -40,6 +40,11 @@ constexpr std::string_view kUsage =
     "  --max-angular-speed RAD_S  wrist angular speed limit, (0, 20] rad/s (default 4)\n"
     "  --start-disabled         report operating_state DISABLED and follow nothing\n"
     "  --loopback-only          DDS on this machine only (UDP 127.0.0.1, shared memory)\n"
+    "  --security KEYSTORE      DDS-Security on the console's domain with this SROS2 keystore\n"
+    "                           (lapsurgie-pki init; docs/security.md)\n"
+    "  --enclave NAME           with --security: the keystore's enclave to be (default robot)\n"
+    "  --base-frame NAME        frame_id of servo_cp (others refused) and measured_cp, the console's\n"
+    "                           dds.base_frame (default \"base\"; with --robot g1 the bridge configuration's)\n"
     "  --run-for SECONDS        stop after this long (default: until SIGINT/SIGTERM)\n"
     "  --report FILE            write a JSON report at exit: commands received/refused per arm\n"
     "                           (first refusal messages), hold episodes, measured samples\n"
@@ -59,6 +64,8 @@ constexpr std::string_view kUsage =
     "  --camera FILE            stereo camera: eye size, fps, intrinsics, baseline (default\n"
     "                           1280x720 per eye, 60 fps, ~70 deg horizontal FOV, 5 mm)\n"
     "  --video-fps HZ           frame rate, (0, 240] Hz (default: the camera's)\n"
+    "  --srtp-key FILE          send the endoscope stream as SRTP (AES-128-ICM, HMAC-SHA1-80) keyed by\n"
+    "                           FILE: one line of 60 hex digits, mode 0600 or stricter (docs/security.md)\n"
     "  --calibration-targets    draw the ChArUco target rigid with the right instrument's tip\n"
     "                           (DICT_4X4_50, 5x4 squares of 6 mm) in the endoscope stream\n"
     "  --calib-camera-port N    also stream the calibration camera (the trainer box's head\n"
@@ -122,6 +129,11 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
       o.loopback_only = true;
       continue;
     }
+    if (arg == "--security" || arg == "--enclave") {
+      if (i + 1 >= argc || argv[i + 1][0] == '\0') return Error{std::string(arg) + ": needs a value"};
+      (arg == "--security" ? o.security_keystore.emplace() : o.enclave) = argv[++i];
+      continue;
+    }
     if (arg == "--start-disabled") {
       o.start_disabled = true;
       arms_only = "--start-disabled";
@@ -135,6 +147,12 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
       o.calibration_targets = true;
       continue;
     }
+    if (arg == "--base-frame") {
+      // The whole rule is the DDS settings' (checked before the link opens); here only presence.
+      if (i + 1 >= argc || *argv[i + 1] == '\0') return Error{"--base-frame: needs a frame name (e.g. \"pelvis\")"};
+      o.base_frame = argv[++i];
+      continue;
+    }
     const bool takes_value = arg == "--domain" || arg == "--trainer" || arg == "--profile" ||
                              arg == "--rate" || arg == "--tau" || arg == "--command-timeout" ||
                              arg == "--max-speed" || arg == "--max-angular-speed" ||
@@ -143,7 +161,7 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
                              arg == "--calib-camera-port" || arg == "--calib-camera-fps" ||
                              arg == "--write-calibration-views" || arg == "--robot" ||
                              arg == "--robot-domain" || arg == "--g1-config" || arg == "--urdf" ||
-                             arg == "--joint-tau";
+                             arg == "--joint-tau" || arg == "--srtp-key";
     if (!takes_value) return Error{"unexpected argument '" + std::string(arg) + "'"};
     if (i + 1 >= argc) return Error{std::string(arg) + ": needs a value"};
     const char* value = argv[++i];
@@ -183,6 +201,9 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
       if (std::string_view(value).empty()) return Error{"--video-host: must not be empty"};
       o.video.host = value;
       video_host_given = true;
+    } else if (arg == "--srtp-key") {
+      if (std::string_view(value).empty()) return Error{"--srtp-key: must name a key file"};
+      o.video.srtp_key_file = value;
     } else if (arg == "--camera") {
       o.video.camera_file = value;
     } else if (arg == "--video-port") {
@@ -250,6 +271,7 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
                             : o.calib_camera.fps       ? "--calib-camera-fps"
                             : video_host_given         ? "--video-host"
                             : o.video.fps              ? "--video-fps"
+                            : o.video.srtp_key_file    ? "--srtp-key"
                                                        : nullptr;
     if (streaming != nullptr) {
       return Error{std::string(streaming) +
@@ -270,9 +292,10 @@ Expected<SimCommand> parse_sim_arguments(int argc, const char* const* argv) {
                  "stream)"};
   }
   if (!o.video.enabled()) {
-    const char* orphan = o.video.camera_file ? "--camera"
-                         : o.video.fps       ? "--video-fps"
-                                             : nullptr;
+    const char* orphan = o.video.camera_file     ? "--camera"
+                         : o.video.fps           ? "--video-fps"
+                         : o.video.srtp_key_file ? "--srtp-key"
+                                                 : nullptr;
     if (orphan != nullptr) {
       return Error{std::string(orphan) + ": only with --video-port N (N > 0: there is no stream)"};
     }

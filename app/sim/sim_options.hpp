@@ -16,6 +16,8 @@ struct SimVideoOptions {
   std::string host = "127.0.0.1";
   std::optional<std::string> camera_file;   ///< none: sim::kDefaultStereoCamera
   std::optional<double> fps;                ///< Hz; overrides the camera's fps
+  /// --srtp-key FILE: the stream is SRTP keyed by FILE (docs/security.md "Video (SRTP)").
+  std::optional<std::string> srtp_key_file;
   [[nodiscard]] bool enabled() const { return port != 0; }
 };
 
@@ -49,6 +51,13 @@ struct SimOptions {
   sim::FollowerLimits follower;             ///< τ, speeds, command timeout
   bool start_disabled = false;
   bool loopback_only = false;  ///< DDS stays on this machine (the console's demo)
+  /// --security KEYSTORE: DDS-Security on the console's domain as enclave
+  /// `enclave` (docs/security.md); the G1's own domain stays plain, as a real G1's.
+  std::optional<std::string> security_keystore;
+  std::string enclave = "robot";
+  /// --base-frame: frame_id of servo_cp and measured_cp (the console's
+  /// dds.base_frame); none: "base" (with --robot g1: the bridge configuration's).
+  std::optional<std::string> base_frame;
   std::optional<double> run_for;            ///< s; none: until SIGINT/SIGTERM
   std::optional<std::string> report_file;
   bool quiet = false;

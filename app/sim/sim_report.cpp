@@ -103,6 +103,7 @@ ordered_json make_sim_report(const sim::PatientSimulator& simulator, const RunSu
                         {"command_timeout_s", o.follower.command_timeout},
                         {"max_speed_m_s", o.follower.max_linear_speed},
                         {"max_angular_speed_rad_s", o.follower.max_angular_speed},
+                        {"base_frame", run.base_frame},
                         {"start_disabled", o.start_disabled},
                         {"calibration_targets", o.calibration_targets},
                         {"joint_names", {"theta1", "theta2", "insertion", "jaw"}}};
@@ -121,6 +122,8 @@ ordered_json make_sim_report(const sim::PatientSimulator& simulator, const RunSu
                     {"matched_command_writers", run.matched_command_writers},
                     {"matched_measured_readers", run.matched_measured_readers},
                     {"messages_rejected", run.link_rejected},
+                    {"second_writers_refused", run.second_writers_refused},
+                    {"second_writer_samples_dropped", run.second_writer_samples_dropped},
                     {"mailbox_dropped", run.mailbox_dropped}};
   ordered_json arms;
   for (teleop::Arm arm : teleop::kArms) {

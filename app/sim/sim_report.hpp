@@ -29,6 +29,9 @@ struct RunSummary {
   int matched_command_writers = 0;
   int matched_measured_readers = 0;
   std::uint64_t link_rejected = 0;         ///< messages the link could not pass on
+  std::string base_frame = "base";                  ///< frame_id of servo_cp and measured_cp
+  std::uint64_t second_writers_refused = 0;         ///< writers not of the commanding console
+  std::uint64_t second_writer_samples_dropped = 0;  ///< their samples
   const VideoStream* video = nullptr;      ///< stopped; none: no stream ("video": null)
   const VideoStream* calib_camera = nullptr;  ///< stopped; none: "calibration_camera_video": null
 };

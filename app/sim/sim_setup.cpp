@@ -99,6 +99,7 @@ Expected<std::unique_ptr<VideoStream>> endoscope_stream(const SimOptions& option
   stream.camera = inputs.camera;
   stream.camera_source = inputs.camera_source;
   stream.content.tip_target = options.calibration_targets;
+  stream.srtp_key_file = options.video.srtp_key_file.value_or("");
   return VideoStream::create(stream, scenes);
 }
 

@@ -62,6 +62,7 @@ Expected<std::unique_ptr<VideoStream>> VideoStream::create(const VideoStreamSett
   options.width = width;
   options.height = settings.camera.eye_height;
   options.fps = settings.camera.fps;
+  options.srtp_key_file = settings.srtp_key_file;
   auto sender = devices::video::H264Sender::create(options);
   if (!sender) return sender.error();
   return std::unique_ptr<VideoStream>(

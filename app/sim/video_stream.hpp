@@ -31,6 +31,7 @@ struct VideoStreamSettings {
   sim::StereoCamera camera;     ///< its fps is the stream's
   std::string camera_source;    ///< file or "default", for the report
   sim::RenderContent content;   ///< the endoscope's view (with the tip target) or the calibration camera's
+  std::string srtp_key_file;    ///< non-empty: SRTP keyed by this file (--srtp-key)
 };
 
 /// Final after stop().

@@ -31,7 +31,11 @@ GSTREAMER_PLUGINS = {
     "libgstx264.so": "x264enc",
     "libgstvideoparsersbad.so": "h264parse",
     "libgstlibav.so": "avdec_h264",
+    "libgstsrtp.so": "srtpenc, srtpdec (docs/security.md)",
 }
+
+# Libraries NSS (under libsrtp2) loads with dlopen, so no NEEDED entry names them.
+NSS_DLOPENED_MODULES = ["libsoftokn3.so", "libfreeblpriv3.so"]
 
 HOST_LIBRARY_DIRECTORIES = ["/lib/x86_64-linux-gnu", "/usr/lib/x86_64-linux-gnu", "/lib64", "/usr/lib64",
                             "/lib", "/usr/lib"]
@@ -109,6 +113,14 @@ class Deployer:
             _copy(source, os.path.join(self.lib, "gstreamer-1.0", name), self.host_sources)
         _copy(os.path.join(scanner_dir, "gst-plugin-scanner"),
               os.path.join(self.usr, "libexec", "gstreamer-1.0", "gst-plugin-scanner"), self.host_sources)
+        # srtpenc/srtpdec use libsrtp2, which uses NSS; NSS dlopens its
+        # crypto modules from the directory libnss3 came from (the bundle's).
+        host_lib = os.path.dirname(os.path.realpath(self.host_cache.get("libnss3.so", "/usr/lib/x86_64-linux-gnu/libnss3.so")))
+        for name in NSS_DLOPENED_MODULES:
+            source = os.path.join(host_lib, name)
+            if not os.path.exists(source):
+                raise RuntimeError(f"{source}: NSS module missing (libnss3), needed by the SRTP plugin")
+            _copy(source, os.path.join(self.lib, name), self.host_sources)
         # GIO_MODULE_DIR (AppRun) points here: no host GIO modules.
         os.makedirs(os.path.join(self.lib, "gio", "modules"), exist_ok=True)
 

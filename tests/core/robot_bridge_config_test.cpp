@@ -73,6 +73,18 @@ TEST(G1BridgeConfigFile, SoftLimitsKeepTheArmsFromTheirSingularPoses) {
             std::string::npos);
 }
 
+TEST(G1BridgeConfigFile, TheBaseFrameIsOptionalAndAFrameName) {
+  EXPECT_EQ(default_bridge_config().base_frame, "base");
+  auto parsed = parse(R"({"base_frame": "pelvis"})");
+  ASSERT_TRUE(parsed) << parsed.error().message;
+  EXPECT_EQ(parsed.value().base_frame, "pelvis");
+  for (const char* bad : {R"({"base_frame": "a/b"})", R"({"base_frame": ""})", R"({"base_frame": 3})",
+                          R"({"base_frame": "1st"})"}) {
+    EXPECT_NE(refusal(bad).find("bridge.json: key 'base_frame': must be a frame name"), std::string::npos)
+        << bad << ": " << refusal(bad);
+  }
+}
+
 TEST(G1BridgeConfigFile, RefusesWithTheFileTheKeyAndTheRule) {
   EXPECT_EQ(refusal(R"({"rate": 500})"), "bridge.json: key 'rate': is not a key of this object");
   EXPECT_NE(refusal(R"({"release_ramp_s": 1.0})").find("key 'release_ramp_s': must be a number in [2, 60] s"),

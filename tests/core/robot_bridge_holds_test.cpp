@@ -107,6 +107,26 @@ TEST(G1BridgeHolds, InvalidTargetsHold) {
   }
 }
 
+// base_frame "pelvis" (the console's dds.base_frame): servo_cp in "pelvis"
+// is followed, one in "base" holds with both frames named.
+TEST(G1BridgeHolds, TheBaseFrameIsTheConfiguredOne) {
+  G1BridgeConfig config = default_bridge_config();
+  config.base_frame = "pelvis";
+  BridgeRig rig(config);
+  rig.take_over();
+  ServoTarget target = test::servo(test::ee_target(rig.bridge(), Arm::left, rig.robot().arm(Arm::left)), rig.t());
+  target.frame_id = "pelvis";
+  rig.bridge().on_servo_cp(Arm::left, target);
+  EXPECT_TRUE(rig.cycle().arms[0].following);
+  const std::size_t from = rig.commands().size();
+  target.frame_id = "base";
+  target.t = rig.t();
+  rig.bridge().on_servo_cp(Arm::left, target);
+  EXPECT_EQ(rig.cycle().arms[0].cause, HoldCause::invalid_command);
+  EXPECT_EQ(rig.bridge().output().arms[0].message, "servo_cp in frame \"base\", not \"pelvis\"");
+  expect_held(rig, from - 1);
+}
+
 TEST(G1BridgeHolds, AFarTargetHoldsUntilTheConsoleReanchorsAtTheArm) {
   BridgeRig rig = following_rig();
   const std::size_t from = rig.commands().size();

@@ -111,7 +111,7 @@ TEST(SimPatientSimulator, RefusedCommandsLeaveTheArmUnchangedAndSayWhy) {
 
   EXPECT_EQ(sim.submit_servo_cp(Arm::left, nan), "position is not finite");
   EXPECT_TRUE(contains(*sim.submit_servo_cp(Arm::left, non_unit), "quaternion is not unit (|q| = 1.01"));
-  EXPECT_EQ(sim.submit_servo_cp(Arm::left, wrong_frame), "frame_id 'world' is not 'base'");
+  EXPECT_EQ(sim.submit_servo_cp(Arm::left, wrong_frame), "servo_cp in frame \"world\", not \"base\"");
   EXPECT_EQ(sim.submit_servo_cp(Arm::left, nan_q), "quaternion is not finite");
   for (int k = 1; k <= 50; ++k) sim.step(k * 0.002);
 
@@ -122,7 +122,7 @@ TEST(SimPatientSimulator, RefusedCommandsLeaveTheArmUnchangedAndSayWhy) {
   EXPECT_EQ(stats.commands_refused, 4u);
   ASSERT_EQ(stats.first_refusals.size(), 4u);
   EXPECT_EQ(stats.first_refusals[0], "servo_cp refused: left arm: position is not finite");
-  EXPECT_EQ(stats.first_refusals[2], "servo_cp refused: left arm: frame_id 'world' is not 'base'");
+  EXPECT_EQ(stats.first_refusals[2], "servo_cp refused: left arm: servo_cp in frame \"world\", not \"base\"");
   const auto events = sim.take_events();
   ASSERT_EQ(events.size(), 4u);
   for (const auto& event : events) {
@@ -130,6 +130,27 @@ TEST(SimPatientSimulator, RefusedCommandsLeaveTheArmUnchangedAndSayWhy) {
     EXPECT_EQ(event.arm, Arm::left);
   }
   EXPECT_EQ(sim.statistics(Arm::right).commands_received, 0u);
+}
+
+// lapsurgie-sim --base-frame pelvis: servo_cp in "pelvis" is followed, one
+// in "base" refused with both frames named.
+TEST(SimPatientSimulator, TheBaseFrameIsTheConfiguredOne) {
+  SimulatorOptions options;
+  options.arm.base_frame = "pelvis";
+  PatientSimulator sim = make_simulator(options);
+  const Isometry3d start = sim.output(Arm::left).instrument.base_T_ee;
+  Isometry3d elsewhere = start;
+  elsewhere.translation() += Vector3d(0.0, 0.0, -0.005);
+  ServoCpCommand in_base = servo(elsewhere, 0.001);  // frame "base"
+  EXPECT_EQ(sim.submit_servo_cp(Arm::left, in_base), "servo_cp in frame \"base\", not \"pelvis\"");
+  ServoCpCommand in_pelvis = servo(elsewhere, 0.002);
+  in_pelvis.frame_id = "pelvis";
+  EXPECT_EQ(sim.submit_servo_cp(Arm::left, in_pelvis), std::nullopt);
+  for (int k = 2; k <= 20; ++k) sim.step(k * 0.002);
+  EXPECT_FALSE(sim.output(Arm::left).holding);
+  EXPECT_EQ(sim.statistics(Arm::left).commands_refused, 1u);
+  options.arm.base_frame.clear();
+  EXPECT_FALSE(PatientSimulator::create(shipped_trainer_box(), shipped_profile(), options, 0.0));
 }
 
 TEST(SimPatientSimulator, ManyRefusalsAreCountedButNotAllTold) {

@@ -78,7 +78,7 @@ TEST(TeleopConfig, ShippedDefaultParsesAndEqualsTheResourceFile) {
   EXPECT_EQ(shipped.loop_rate, 500.0);
   EXPECT_EQ(shipped.scale, 0.2);
   EXPECT_FALSE(shipped.absolute_orientation);
-  EXPECT_DOUBLE_EQ(shipped.limits.master_staleness, 0.020);
+  EXPECT_DOUBLE_EQ(shipped.limits.master_staleness, 0.040);
   EXPECT_DOUBLE_EQ(shipped.limits.master_jump, 0.020);
   EXPECT_DOUBLE_EQ(shipped.limits.tip_speed, 0.15);
   EXPECT_NEAR(shipped.limits.tip_angular_speed, 3.0, 1e-12);
@@ -371,6 +371,12 @@ TEST(TeleopConfig, TheDdsSectionIsOptionalAndEachNameIsChecked) {
   EXPECT_EQ(parsed->link.topic_prefix, "/g1/tools");
   EXPECT_EQ(parsed->link.master_names[index_of(Arm::left)], "MTML2");
   EXPECT_EQ(parsed->link.arm_names[index_of(Arm::left)], "left");
+  EXPECT_EQ(parsed->link.base_frame, "base") << "the default";
+  EXPECT_EQ(shipped.link.base_frame, "base");
+  custom["dds"] = json{{"base_frame", "pelvis"}};
+  const auto pelvis = parse_config(custom.dump(), "ok.json", resources_dir());
+  ASSERT_TRUE(pelvis) << pelvis.error().message;
+  EXPECT_EQ(pelvis->link.base_frame, "pelvis");
 
   struct Case {
     json dds;
@@ -388,6 +394,9 @@ TEST(TeleopConfig, TheDdsSectionIsOptionalAndEachNameIsChecked) {
       {json{{"arm_names", {{"left", "same"}, {"right", "same"}}}}, "'dds.arm_names'", "must differ"},
       {json{{"master_names", {{"left", "MTML"}}}}, "'dds.master_names.right'", "missing"},
       {json{{"qos", "fast"}}, "'dds.qos'", "unknown key"},
+      {json{{"base_frame", "a/b"}}, "'dds.base_frame'", "ROS name token"},
+      {json{{"base_frame", ""}}, "'dds.base_frame'", "ROS name token"},
+      {json{{"base_frame", 3}}, "'dds.base_frame'", "ROS name token"},
   };
   for (const Case& c : cases) {
     json document = reference_document();

@@ -153,6 +153,8 @@ TEST(TeleopCycleAllocation, StepAllocatesNothingOverTwelveThousandCyclesWithEver
       off_track = 400;
     }
     if (chance(0.0002)) cycle.report_internal_error("injected failure outside the cycle", t);
+    // On fixed cycles, not from the engine: the seeded fault sequence stays as it was.
+    if (k % 3000 == 1500) cycle.report_master_second_writer(std::nullopt, "injected second writer of a pedal", t);
     if (chance(0.005)) pedals.clutch = !pedals.clutch;
     if (chance(pedals.operator_present ? 0.0005 : 0.01)) pedals.operator_present = !pedals.operator_present;
     cycle.set_pedals(pedals);
@@ -233,7 +235,7 @@ TEST(TeleopCycleAllocation, StepAllocatesNothingOverTwelveThousandCyclesWithEver
   SCOPED_TRACE("events seen: " + names);
   for (const char* name : {"engaged", "master_invalid_sample", "master_jump", "master_gripper_out_of_range",
                            "master_stale", "master_gripper_stale", "video_lost", "robot_link_lost",
-                           "robot_fault", "tracking_error", "internal_error", "clutch_pressed",
+                           "robot_fault", "tracking_error", "internal_error", "master_second_writer", "clutch_pressed",
                            "fault_acknowledged", "engage_waiting"}) {
     EXPECT_GT(seen[name], 0) << name;
   }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <optional>
 #include <cmath>
 #include <thread>
 #include <vector>
@@ -229,6 +230,39 @@ TEST(TeleopLoopThread, RunsTheCycleInItsOwnThreadOnTheMonotonicClock) {
   EXPECT_EQ(sunk.load(), loop.statistics().cycles);
   for (std::size_t i = 1; i < records.size(); ++i) EXPECT_GT(records[i].cycle, records[i - 1].cycle);
   EXPECT_EQ(records.back().arms[0].state, ArmState::ready);
+}
+
+// A quick tap of the clutch changes no pedal level, only the tap count: the
+// loop must hand it on all the same (each new tap re-anchors).
+TEST(TeleopLoopThread, AClutchTapWithNoLevelChangeReachesTheCycle) {
+  MonotonicClock clock;
+  TeleopLoopThread loop(default_config(), clock, [](const CycleResult&) {});
+  loop.post_pedals(Pedals{false, true, false});
+  loop.start();
+  std::uint64_t cursor = 0;
+  std::vector<TelemetryRecord> records;
+  std::optional<Pedals> applied;
+  const double give_up = clock.now() + 10.0;  // a hang, not a timing limit
+  const auto wait_for = [&](auto&& done) {
+    while (!(applied && done(*applied)) && clock.now() < give_up) {
+      records.clear();
+      loop.telemetry().read_since(cursor, records);
+      if (!records.empty()) applied = records.back().pedals;
+      clock.sleep_until(clock.now() + 0.002);
+    }
+  };
+  // First the levels alone are in use, then the same levels with a tap.
+  wait_for([](const Pedals& p) { return p.operator_present; });
+  ASSERT_TRUE(applied && applied->operator_present && applied->clutch_taps == 0);
+  Pedals tapped{false, true, false};
+  tapped.clutch_taps = 1;
+  loop.post_pedals(tapped);
+  wait_for([](const Pedals& p) { return p.clutch_taps == 1; });
+  loop.stop();
+  ASSERT_TRUE(applied.has_value());
+  EXPECT_EQ(applied->clutch_taps, 1u);
+  EXPECT_FALSE(applied->clutch);
+  EXPECT_TRUE(applied->operator_present);
 }
 
 // What the loop thread got is known when start() returns: the console warns

@@ -129,6 +129,11 @@ TEST(TeleopSupervisor, PropertyRandomCyclesPublishOnlyValidatedPosesAndReportEve
     }
     const bool internal_error = chance(0.0001);
     if (internal_error) sup.report_internal_error("injected", t);
+    // A second master writer: of one arm's topics, or of a pedal (both arms).
+    const bool second_writer = chance(0.0001);
+    const std::optional<Arm> second_writer_arm =
+        !second_writer || chance(0.5) ? std::nullopt : std::optional<Arm>(chance(0.5) ? Arm::left : Arm::right);
+    if (second_writer) sup.report_master_second_writer(second_writer_arm, "injected", t);
 
     for (Arm arm : kArms) {
       ArmModel& m = models[index_of(arm)];
@@ -278,6 +283,9 @@ TEST(TeleopSupervisor, PropertyRandomCyclesPublishOnlyValidatedPosesAndReportEve
         ASSERT_TRUE(now == ArmState::disabled || now == ArmState::fault) << where;
       }
       if (internal_error && !acknowledged) ASSERT_EQ(now, ArmState::fault) << where;
+      if (second_writer && (!second_writer_arm || *second_writer_arm == arm) && !acknowledged) {
+        ASSERT_EQ(now, ArmState::fault) << where;
+      }
       // Tracking: the model's own account of how long the robot has been away from its command.
       if (was_engaged && m.last_published && m.measured_sent &&
           (m.measured_sent->translation() - m.last_published->second.translation()).norm() >

@@ -85,18 +85,48 @@ TEST(TeleopSupervisor, ClutchFreezesTheCommandAndReleaseReanchors) {
   EXPECT_TRUE(has_event(events, transition_events::clutch_released, Arm::left));
 }
 
+TEST(TeleopSupervisor, AClutchTapReanchorsAnEngagedArmAndNeverLeavesItClutched) {
+  Bench b;
+  b.engage(Arm::left);
+  b.take();
+  // dVRK's quick tap (CLICKED) arrives as a new tap count, the clutch level released.
+  b.pedals.clutch_taps = 1;
+  CycleEdges edges = b.step();
+  EXPECT_EQ(b.sup.state(Arm::left), ArmState::engaged);
+  EXPECT_TRUE(edges.arm(Arm::left).needs_reanchor());
+  EXPECT_FALSE(edges.arm(Arm::left).clutch_pressed);
+  EXPECT_FALSE(edges.arm(Arm::right).needs_reanchor()) << "the right arm is not engaged";
+  std::vector<Event> events = b.take();
+  EXPECT_TRUE(has_event(events, transition_events::clutch_tapped, Arm::left));
+  EXPECT_FALSE(has_event(events, transition_events::clutch_tapped, Arm::right));
+  // The same count again is no new tap.
+  edges = b.step();
+  EXPECT_FALSE(edges.arm(Arm::left).needs_reanchor());
+  EXPECT_TRUE(b.take().empty());
+  // While the clutch is held a tap changes nothing: the arm stays clutched.
+  b.pedals.clutch = true;
+  b.step();
+  ASSERT_EQ(b.sup.state(Arm::left), ArmState::clutched);
+  b.take();
+  b.pedals.clutch_taps = 2;
+  edges = b.step();
+  EXPECT_EQ(b.sup.state(Arm::left), ArmState::clutched);
+  EXPECT_FALSE(edges.arm(Arm::left).needs_reanchor());
+  EXPECT_FALSE(has_event(b.take(), transition_events::clutch_tapped, Arm::left));
+}
+
 TEST(TeleopSupervisor, StaleMasterHoldsAndDisengagesWithoutLatching) {
   Bench b;
   b.engage(Arm::left);
   b.take();
   b.streaming[index_of(Arm::left)] = false;
-  for (int i = 0; i < 11; ++i) b.step();  // 22 ms without a sample
+  for (int i = 0; i < 21; ++i) b.step();  // 42 ms without a sample (the limit: 40 ms)
   EXPECT_EQ(b.sup.state(Arm::left), ArmState::ready);
   EXPECT_EQ(b.sup.state(Arm::right), ArmState::ready);
   const std::vector<Event> events = b.take();
   ASSERT_TRUE(has_event(events, "master_stale", Arm::left));
   EXPECT_EQ(count_events(events, "master_stale"), 1);
-  EXPECT_NE(events.front().message.find("limit 20.0 ms"), std::string::npos) << events.front().message;
+  EXPECT_NE(events.front().message.find("limit 40.0 ms"), std::string::npos) << events.front().message;
   EXPECT_FALSE(b.decide(Arm::left, solved(Status::ok, kGood)).publish);
   EXPECT_TRUE(b.sup.latched_faults(Arm::left).empty());
   b.streaming[index_of(Arm::left)] = true;
@@ -113,7 +143,7 @@ TEST(TeleopSupervisor, StaleSampleIsRejected) {
   b.t += 0.015;
   MasterSample late = b.sample(Arm::left);
   late.t = b.t + 0.001;
-  b.t += 0.025;
+  b.t += 0.045;  // the sample is 44 ms old (the limit: 40 ms)
   const SampleCheck check = b.send(Arm::left, late);
   EXPECT_FALSE(check.accepted);
   EXPECT_EQ(check.reason, SampleRejection::stale);

@@ -43,7 +43,9 @@ void expect_defaults(const VideoConfig& config) {
   EXPECT_EQ(config.source.left_device, "/dev/video0");
   EXPECT_EQ(config.source.right_device, "/dev/video2");
   EXPECT_EQ(config.source.device, "/dev/video0");
-  EXPECT_EQ(config.source.address, "0.0.0.0");
+  EXPECT_EQ(config.source.address, "127.0.0.1");
+  EXPECT_FALSE(config.source.srtp);
+  EXPECT_EQ(config.source.srtp_key_file, "");
   EXPECT_EQ(config.source.port, 5600);
   EXPECT_EQ(config.source.pipeline, "");
   EXPECT_DOUBLE_EQ(config.source.stall_timeout, 0.25);
@@ -88,6 +90,20 @@ TEST(VideoConfig, EveryKeyIsRead) {
   EXPECT_NE(one_sink.source.pipeline.find("appsink name=sink"), std::string::npos);
 }
 
+TEST(VideoConfig, SrtpAndItsKeyFileAreRead) {
+  const VideoConfig config =
+      read_video_config(json{{"srtp", true}, {"srtp_key_file", "/etc/lapsurgie/video/srtp.key"}}, "video");
+  EXPECT_TRUE(config.source.srtp);
+  EXPECT_EQ(config.source.srtp_key_file, "/etc/lapsurgie/video/srtp.key");
+  EXPECT_EQ(find_srtp_violation(config.source), "");
+  VideoSourceConfig secured;  // what the console's --security sets after reading
+  secured.srtp = true;
+  EXPECT_NE(find_srtp_violation(secured).find("srtp_key_file: required"), std::string::npos);
+  secured.srtp_key_file = "/keystore/video/srtp.key";
+  EXPECT_EQ(find_srtp_violation(secured), "");
+  EXPECT_FALSE(read_video_config(json{{"srtp", false}}, "video").source.srtp);
+}
+
 TEST(VideoConfig, SourceKindNamesRoundTrip) {
   for (SourceKind kind : {SourceKind::test_pattern, SourceKind::v4l2_pair, SourceKind::v4l2_side_by_side,
                           SourceKind::rtp_h264, SourceKind::simulator}) {
@@ -121,6 +137,11 @@ TEST(VideoConfig, BadValuesAreRefusedNamingKeyAndRule) {
       {json{{"source", "v4l2_pair"}, {"left_device", "/dev/video0"}, {"right_device", "/dev/video0"}},
        "key 'video.right_device': must differ from left_device"},
       {json{{"address", ""}}, "key 'video.address': must be a non-empty string"},
+      {json{{"srtp", "yes"}}, "key 'video.srtp': must be true or false (got string)"},
+      {json{{"srtp", true}}, "key 'video.srtp_key_file': required when srtp is true (a file of 60 hex digits, "
+                             "mode 0600; the console's --security KEYSTORE supplies KEYSTORE/video/srtp.key"},
+      {json{{"srtp", true}, {"srtp_key_file", ""}}, "key 'video.srtp_key_file': must be a non-empty string"},
+      {json{{"srtp_key_file", "/etc/lapsurgie/srtp.key"}}, "key 'video.srtp_key_file': only with srtp true"},
       {json{{"pipeline", "videotestsrc ! autovideosink"}}, "key 'video.pipeline': must end in \"appsink name=sink\""},
       {json{{"pipeline", "videotestsrc ! appsink name=left"}}, "key 'video.pipeline': must end in"},
       {json{{"pipeline", 3}}, "key 'video.pipeline': must be a string"},

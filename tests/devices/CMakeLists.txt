@@ -9,6 +9,7 @@ add_executable(lapsurgie_devices_tests
   dds_settings_test.cpp
   robot_link_test.cpp
   robot_link_validation_test.cpp
+  single_writer_test.cpp
   dvrk_master_test.cpp
   dvrk_master_safety_test.cpp
   fake_dvrk.hpp
@@ -16,11 +17,13 @@ add_executable(lapsurgie_devices_tests
   dds_participant_test.cpp
   scripted_master_test.cpp
   interactive_master_test.cpp
+  security_link_test.cpp
 )
 include(video.cmake)
 include(g1.cmake)
 include(peer_text.cmake)
 include(command_publisher.cmake)
+include(security.cmake)
 # lapsurgie_dds_types and Fast DDS directly: the tests play the other side
 # (dVRK, a robot bridge, ros2 topic echo) with plain generated types.
 target_link_libraries(lapsurgie_devices_tests PRIVATE

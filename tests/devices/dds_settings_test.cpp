@@ -61,7 +61,7 @@ TEST(DdsSettings, RefusesDeadlinesTheLinkCannotMeet) {
   DdsSettings command;
   command.command_deadline = -0.05;
   EXPECT_FALSE(validate(command));
-  // Below the patient side's offered 10 ms the readers would never match.
+  // Below the patient side's offered 10 ms the watchdog would fire between samples on time.
   DdsSettings tight;
   tight.measured_deadline = 0.005;
   const auto valid = validate(tight);

@@ -18,6 +18,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/rtps/attributes/PropertyPolicy.h>
 #include <functional>
 #include <map>
 #include <memory>
@@ -86,8 +87,9 @@ struct SeenEndpoint {
 /// volatile, keep last 10).
 class RawPeer final : public fdds::DomainParticipantListener {
  public:
-  explicit RawPeer(int domain_id) {
+  explicit RawPeer(int domain_id, const eprosima::fastrtps::rtps::PropertyPolicy& security = {}) {
     fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+    qos.properties() = security;  // empty: plain DDS
     qos.transport().use_builtin_transports = false;
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->interfaceWhiteList.emplace_back("127.0.0.1");
@@ -144,6 +146,8 @@ class RawPeer final : public fdds::DomainParticipantListener {
     return subscriber_->create_datareader(topic<PubSubType>(ros_name), qos);
   }
 
+  /// This participant's own GUID prefix (its own endpoints are "seen" too).
+  std::string own_prefix() const { return prefix_of(participant_->guid()); }
   std::vector<SeenEndpoint> writers_seen() { return writers_.get(); }
   std::vector<SeenEndpoint> readers_seen() { return readers_.get(); }
   /// GUID prefixes of the remote participants alive now.

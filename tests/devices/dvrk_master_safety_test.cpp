@@ -1,5 +1,5 @@
 // DvrkMaster's safety edge over real Fast DDS on loopback: a
-// pedal whose writer goes (destroyed with its console) reads released; dVRK's quick tap (buttons[0] = 2) changes no level; the gripper
+// pedal whose writer goes (destroyed with its console) reads released; dVRK's quick tap (buttons[0] = 2) changes no level and of the released clutch is counted as a momentary press; the gripper
 // is invalid until its first reading and carries its own receive time; every
 // pose carries its wall-clock receive time; /console/teleop/enable requests
 // reach the sink and a byte that is not a boolean is refused; an exception
@@ -78,6 +78,32 @@ TEST(DvrkMasterSafety, PedalsReadReleasedWhenTheConsoleThatPressedThemGoes) {
   master->stop();
 }
 
+// cisst-ros publishes the console's events "latched" (RELIABLE,
+// TRANSIENT_LOCAL, KEEP_LAST 100): a console that starts after the surgeon
+// sat down learns the pedal levels from the events dVRK kept.
+TEST(DvrkMasterSafety, PedalLevelsFromBeforeTheStartAreKnown) {
+  const DdsSettings settings = settings_for(16);
+  FakeDvrk dvrk(settings);
+  auto press = FakeDvrk::joy({1});
+  auto release = FakeDvrk::joy({0});
+  dvrk.operator_present->write(&press);
+  dvrk.clutch->write(&press);
+  dvrk.clutch->write(&release);  // the newest clutch event: released
+  dvrk.camera->write(&press);
+  Recorder rec;
+  auto master = started_master(settings, rec);
+  ASSERT_TRUE(master);
+  ASSERT_TRUE(wait_until([&] {
+    const auto p = last_pedals(rec);
+    return p && p->operator_present && p->camera && !p->clutch;
+  })) << "the pedal states dVRK kept from before the start never arrived";
+  // In the order dVRK sent them: the clutch was pressed, then released.
+  bool clutch_seen_pressed = false;
+  for (const teleop::Pedals& p : rec.pedals.get()) clutch_seen_pressed = clutch_seen_pressed || p.clutch;
+  EXPECT_TRUE(clutch_seen_pressed);
+  master->stop();
+}
+
 TEST(DvrkMasterSafety, LosingTheClutchWriterAlsoDropsOperatorPresent) {
   const DdsSettings settings = settings_for(15);
   Recorder rec;
@@ -85,9 +111,13 @@ TEST(DvrkMasterSafety, LosingTheClutchWriterAlsoDropsOperatorPresent) {
   ASSERT_TRUE(master);
   FakeDvrk dvrk(settings);
   auto press = FakeDvrk::joy({1});
+  // Written once, as dVRK does (on change): the pedal readers are RELIABLE +
+  // TRANSIENT_LOCAL, so a press written before the match still arrives.
+  // Writing in a loop would leave presses in flight that may legitimately
+  // arrive after the clutch's loss and raise operator_present again.
+  dvrk.operator_present->write(&press);
+  dvrk.clutch->write(&press);
   ASSERT_TRUE(wait_until([&] {
-    dvrk.operator_present->write(&press);
-    dvrk.clutch->write(&press);
     const auto p = last_pedals(rec);
     return p && p->operator_present && p->clutch;
   }));
@@ -102,7 +132,7 @@ TEST(DvrkMasterSafety, LosingTheClutchWriterAlsoDropsOperatorPresent) {
   master->stop();
 }
 
-TEST(DvrkMasterSafety, QuickTapChangesNoLevelAndUnknownValuesAreRefused) {
+TEST(DvrkMasterSafety, QuickTapIsAMomentaryClutchPressAndUnknownValuesAreRefused) {
   const DdsSettings settings = settings_for(17);
   Recorder rec;
   auto master = started_master(settings, rec);
@@ -113,22 +143,40 @@ TEST(DvrkMasterSafety, QuickTapChangesNoLevelAndUnknownValuesAreRefused) {
   auto tap = FakeDvrk::joy({2});
   auto bogus = FakeDvrk::joy({7});
   // A quick tap while released: dVRK sends it instead of a press and a
-  // release, so the clutch stays released (today's code read it as pressed).
-  // One writer's samples arrive in order: once the unknown value written
-  // after it is refused, the taps before it have been handled.
+  // release, so the clutch stays released and the tap is counted (each new
+  // one re-anchors the engaged arms). One writer's samples arrive in order:
+  // once the unknown value written after it is refused, the taps before it
+  // have been handled.
+  std::uint32_t taps_written = 0;
   ASSERT_TRUE(wait_until([&] {
     dvrk.clutch->write(&tap);
+    ++taps_written;
     dvrk.clutch->write(&bogus);
     return rejected_on(rec, "/console/clutch");
   }));
-  EXPECT_TRUE(rec.pedals.get().empty()) << "a quick tap or an unknown value changed a pedal";
+  const std::vector<teleop::Pedals> after_taps = rec.pedals.get();
+  ASSERT_FALSE(after_taps.empty()) << "a quick tap of the released clutch must reach the loop";
+  for (const teleop::Pedals& p : after_taps) {
+    EXPECT_FALSE(p.clutch) << "a tap never latches the clutch";
+    EXPECT_FALSE(p.operator_present);
+    EXPECT_FALSE(p.camera);
+  }
+  EXPECT_GE(after_taps.back().clutch_taps, 1u);
+  EXPECT_LE(after_taps.back().clutch_taps, taps_written);
+  // Taps of the other pedals change nothing.
+  auto tap_again = FakeDvrk::joy({2});
+  for (int i = 0; i < 5; ++i) {
+    dvrk.operator_present->write(&tap_again);
+    dvrk.camera->write(&tap_again);
+  }
   ASSERT_TRUE(wait_until([&] {
     dvrk.clutch->write(&press);
     const auto p = last_pedals(rec);
     return p && p->clutch;
   }));
-  // While pressed, a tap leaves it pressed; a release releases.
+  // While pressed, a tap leaves it pressed and is not counted; a release releases.
   const std::size_t seen = rec.pedals.get().size();
+  const std::uint32_t taps_before = last_pedals(rec)->clutch_taps;
   for (int i = 0; i < 20; ++i) dvrk.clutch->write(&tap);
   ASSERT_TRUE(wait_until([&] {
     dvrk.clutch->write(&release);
@@ -137,6 +185,11 @@ TEST(DvrkMasterSafety, QuickTapChangesNoLevelAndUnknownValuesAreRefused) {
   }));
   const auto all = rec.pedals.get();
   ASSERT_EQ(all.size(), seen + 1) << "taps must not toggle the pedal";
+  EXPECT_EQ(all.back().clutch_taps, taps_before);
+  for (const teleop::Pedals& p : all) {
+    EXPECT_FALSE(p.operator_present) << "an operator-presence tap changed its level";
+    EXPECT_FALSE(p.camera) << "a camera tap changed its level";
+  }
   EXPECT_GE(master->rejected(), 1u);
   master->stop();
 }
@@ -283,6 +336,51 @@ TEST(DvrkMasterSafety, ExceptionInTheSinkIsReportedAndDeliveryGoesOn) {
   EXPECT_NE(messages[0].find("sink exploded"), std::string::npos) << messages[0];
   EXPECT_NE(messages[0].find("rt/MTML/measured_cp"), std::string::npos) << messages[0];
   EXPECT_EQ(internal_error_count(), count_before + 1);
+}
+
+TEST(DvrkMasterSafety, ASecondDvrkIsRefusedReportedOnceAndItsSamplesDropped) {
+  const DdsSettings settings = settings_for(44);
+  Recorder rec;
+  auto master = started_master(settings, rec);
+  ASSERT_TRUE(master);
+  FakeDvrk first(settings);
+  auto pose = FakeDvrk::pose_msg(0.01, {0.0, 0.0, 0.0, 1.0}, 1'700'000'000, 0);
+  ASSERT_TRUE(wait_until([&] {
+    first.pose[0]->write(&pose);
+    return rec.last_of(Arm::left).has_value();
+  }));
+  // Another "dVRK" on the network: every topic of it is refused.
+  FakeDvrk second(settings);
+  auto forged = FakeDvrk::pose_msg(0.09, {0.0, 0.0, 0.0, 1.0}, 1'700'000'000, 0);
+  auto press = FakeDvrk::joy({1});
+  second.clutch->write(&press);
+  ASSERT_TRUE(wait_until([&] {
+    first.pose[0]->write(&pose);
+    second.pose[0]->write(&forged);
+    const auto reports = rec.second_writers.get();
+    bool left = false, pedal = false;
+    for (const auto& [arm, what] : reports) {
+      left = left || (arm == Arm::left && what.find("rt/MTML/measured_cp") != std::string::npos);
+      pedal = pedal || (!arm && what.find("rt/console/clutch") != std::string::npos);
+    }
+    return left && pedal;
+  }));
+  // A few more of each: still only the first dVRK's pose is delivered, and
+  // each refused writer was reported once.
+  for (int i = 0; i < 20; ++i) {
+    first.pose[0]->write(&pose);
+    second.pose[0]->write(&forged);
+  }
+  ASSERT_TRUE(wait_until([&] { return rec.samples.with([](auto& all) { return all.size() > 20; }); }));
+  rec.samples.with([](auto& all) {
+    for (const auto& d : all) EXPECT_DOUBLE_EQ(d.sample.master_T_m.translation().x(), 0.01);
+  });
+  int left_reports = 0;
+  for (const auto& [arm, what] : rec.second_writers.get()) left_reports += arm == Arm::left ? 1 : 0;
+  EXPECT_EQ(left_reports, 1);
+  const auto p = last_pedals(rec);
+  EXPECT_FALSE(p && p->clutch) << "the second dVRK's clutch press was applied";
+  master->stop();
 }
 
 }  // namespace

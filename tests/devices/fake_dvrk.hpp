@@ -31,6 +31,8 @@ struct Recorder {
   Locked<std::vector<Delivered>> samples;
   Locked<std::vector<teleop::Pedals>> pedals;
   Locked<std::vector<std::pair<std::string, std::string>>> rejected;
+  /// second_writer reports: arm (nullopt: both) and text.
+  Locked<std::vector<std::pair<std::optional<teleop::Arm>, std::string>>> second_writers;
   MasterSink sink() {
     MasterSink s;
     s.sample = [this](teleop::Arm arm, const teleop::MasterSample& m) {
@@ -39,6 +41,9 @@ struct Recorder {
     s.pedals = [this](const teleop::Pedals& p) { pedals.with([&](auto& all) { all.push_back(p); }); };
     s.teleop_enable = [this](bool on) { teleop_enable.with([&](auto& all) { all.push_back(on); }); };
     s.now = [this] { return loop_now.load(); };
+    s.second_writer = [this](std::optional<teleop::Arm> arm, const std::string& what) {
+      second_writers.with([&](auto& all) { all.emplace_back(arm, what); });
+    };
     return s;
   }
   auto on_rejected() {

@@ -41,13 +41,13 @@ TEST(PeerText, AFrameIdIsSanitisedAndStillRefusedWhenWrong) {
   msg.pose().orientation().w(1.0);
   const ReceivedPose pose = to_received_pose(msg);
   expect_dumpable(pose.frame_id);
-  const auto problem = pose.problem(kBaseFrame);
+  const auto problem = pose.problem("base");
   ASSERT_TRUE(problem) << "a frame id that is not 'base' is refused, sanitised or not";
   expect_dumpable(*problem);
 
   msg.header().frame_id("base");
   EXPECT_EQ(to_received_pose(msg).frame_id, "base") << "valid text is unchanged";
-  EXPECT_FALSE(to_received_pose(msg).problem(kBaseFrame));
+  EXPECT_FALSE(to_received_pose(msg).problem("base"));
 }
 
 TEST(PeerText, ConsoleAndBridgeStateTextIsSanitised) {

@@ -2,7 +2,9 @@
 // on; a silent patient side trips the deadline; destruction stops callbacks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <optional>
 
 #include "dds_test_support.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
@@ -15,6 +17,7 @@ namespace {
 using testing::Locked;
 using testing::RawPeer;
 using testing::settings_for;
+using testing::take_latest;
 using testing::wait_until;
 using teleop::Arm;
 
@@ -43,8 +46,8 @@ TEST(RobotLinkValidation, NonUnitQuaternionAndWrongFrameAreRejectedNotDelivered)
   };
   auto link = RobotLink::create(settings, callbacks);
   ASSERT_TRUE(link) << link.error().message;
-  // A foreign robot bridge. It must offer a deadline ≤ the requested 50 ms,
-  // or DEADLINE's request/offered rule refuses the match.
+  // A foreign robot bridge (that offers a Deadline; one that offers none
+  // matches as well, below).
   RawPeer bridge(settings.domain_id);
   auto* writer = bridge.writer<geometry_msgs::msg::PoseStampedPubSubType>(
       topic_names(settings).measured_cp[0], 0.010);
@@ -135,10 +138,98 @@ TEST(RobotLinkValidation, DeadlineMissedAfterPatientSideStopsPublishing) {
   // The patient side goes silent; the watchdog must say so.
   ASSERT_TRUE(wait_until([&] { return missed.get()[0] >= 1; }));
   EXPECT_GE((*link)->statistics().deadline_missed, 1u);
-  // Fast DDS starts a reader's deadline timer with its first sample: the
-  // right arm, never heard from, does not miss one (link-up is the
-  // supervisor's business, not the deadline's).
+  // The watchdog starts with an arm's first sample, as a Deadline QoS
+  // timer does: the right arm, never heard from, does not miss one (link-up
+  // is the supervisor's business, not the deadline's).
   EXPECT_EQ(missed.get()[1], 0);
+}
+
+// A ROS 2 robot bridge publishing measured_cp with rclcpp's default
+// publisher QoS (RELIABLE, VOLATILE, KEEP_LAST 10, no Deadline offered):
+// the console matches it (a requested Deadline QoS would refuse it), and its
+// own watchdog still reports the silence once the bridge stops.
+TEST(RobotLinkValidation, AWriterOfferingNoDeadlineMatchesAndItsSilenceIsStillCaught) {
+  DdsSettings settings = settings_for(9);
+  settings.measured_deadline = 0.050;
+  std::atomic<int> delivered{0};
+  Locked<std::array<int, 2>> missed;
+  RobotLinkCallbacks callbacks;
+  callbacks.on_measured = [&](Arm, const MeasuredArm&) { delivered.fetch_add(1); };
+  callbacks.on_deadline_missed = [&](Arm arm) { missed.with([&](auto& m) { ++m[teleop::index_of(arm)]; }); };
+  auto link = RobotLink::create(settings, callbacks);
+  ASSERT_TRUE(link) << link.error().message;
+  RawPeer bridge(settings.domain_id);
+  auto* writer = bridge.writer<geometry_msgs::msg::PoseStampedPubSubType>(topic_names(settings).measured_cp[0]);
+  ASSERT_NE(writer, nullptr);
+  ASSERT_NE(bridge.reader<geometry_msgs::msg::PoseStampedPubSubType>(topic_names(settings).servo_cp[0]), nullptr);
+  auto valid = raw_pose("base", 0.0, 1.0, 1);
+  ASSERT_TRUE(wait_until([&] {
+    writer->write(&valid);
+    return delivered.load() >= 3;
+  })) << "a writer that offers no Deadline must match the console's measured_cp reader";
+  EXPECT_GE((*link)->statistics().matched_measured_writers, 1u);
+  EXPECT_EQ(missed.get()[0], 0) << "no silence yet";
+  // The bridge goes silent: reported, for that arm only.
+  ASSERT_TRUE(wait_until([&] { return missed.get()[0] >= 1; }));
+  EXPECT_GE((*link)->statistics().deadline_missed, 1u);
+  EXPECT_EQ(missed.get()[1], 0);
+}
+
+// dds.base_frame "pelvis" on both sides: the console's servo_cp carries it on
+// the wire and the patient side's measured_cp in it is accepted; a robot
+// still in "base" is refused with both frames named.
+TEST(RobotLinkValidation, AConfiguredBaseFrameIsUsedBothWaysAndAnyOtherRefused) {
+  DdsSettings settings = settings_for(62);
+  settings.base_frame = "pelvis";
+  Locked<std::optional<ServoCommand>> servo;
+  PatientSideCallbacks patient_callbacks;
+  patient_callbacks.on_servo_cp = [&](Arm arm, const ServoCommand& c) {
+    if (arm == Arm::left) servo.with([&](auto& s) { s = c; });
+  };
+  auto patient = PatientSideLink::create(settings, patient_callbacks);
+  ASSERT_TRUE(patient) << patient.error().message;
+  std::atomic<int> delivered{0};
+  Locked<std::vector<std::string>> rejected;
+  RobotLinkCallbacks callbacks;
+  callbacks.on_measured = [&](Arm, const MeasuredArm&) { delivered.fetch_add(1); };
+  callbacks.on_rejected = [&](const std::string& topic, const std::string& problem) {
+    rejected.with([&](auto& all) { all.push_back(topic + ": " + problem); });
+  };
+  auto link = RobotLink::create(settings, callbacks);
+  ASSERT_TRUE(link) << link.error().message;
+  RawPeer logger(settings.domain_id);  // sees measured_cp as it is on the wire
+  auto* wire = logger.reader<geometry_msgs::msg::PoseStampedPubSubType>(topic_names(settings).measured_cp[0]);
+  ASSERT_NE(wire, nullptr);
+
+  CommandFrame frame;
+  frame.arms[0].published = true;
+  frame.arms[0].master_stamp_ns = 1'000'000'000;
+  MeasuredArmOutput measured;
+  geometry_msgs::msg::PoseStamped on_wire;
+  bool seen_on_wire = false;
+  ASSERT_TRUE(wait_until([&] {
+    (*link)->publish_commands(frame);
+    (*patient)->publish_measured(Arm::left, measured);
+    seen_on_wire = take_latest(wire, on_wire) || seen_on_wire;
+    return servo.get().has_value() && delivered.load() > 0 && seen_on_wire;
+  }));
+  EXPECT_EQ(servo.get()->pose.frame_id, "pelvis");
+  EXPECT_FALSE(servo.get()->pose.problem("pelvis"));
+  EXPECT_EQ(on_wire.header().frame_id(), "pelvis");
+  EXPECT_TRUE(rejected.get().empty()) << rejected.get().front();
+
+  // A robot that still names its base "base".
+  RawPeer bridge(settings.domain_id);
+  auto* writer = bridge.writer<geometry_msgs::msg::PoseStampedPubSubType>(topic_names(settings).measured_cp[0]);
+  ASSERT_NE(writer, nullptr);
+  auto in_base = raw_pose("base", 0.0, 1.0, 7);
+  const std::string expected =
+      "/lapsurgie/left/measured_cp: frame_id is \"base\", expected \"pelvis\"";
+  ASSERT_TRUE(wait_until([&] {
+    writer->write(&in_base);
+    const auto all = rejected.get();
+    return std::find(all.begin(), all.end(), expected) != all.end();
+  })) << (rejected.get().empty() ? std::string("nothing rejected") : rejected.get().front());
 }
 
 TEST(RobotLinkValidation, NoCallbackAfterDestruction) {

@@ -38,7 +38,7 @@ TEST(VideoPipeline, DescribesAndBuildsEveryKind) {
                                "appsink name=left", "appsink name=right"}},
       {SourceKind::v4l2_side_by_side, {"v4l2src name=src device=/dev/video0", "width=2560,height=720",
                                        "appsink name=sink"}},
-      {SourceKind::rtp_h264, {"udpsrc name=udp address=0.0.0.0 port=5600", "encoding-name=H264", "rtph264depay",
+      {SourceKind::rtp_h264, {"udpsrc name=udp address=127.0.0.1 port=5600", "encoding-name=H264", "rtph264depay",
                               "h264parse", "avdec_h264", "appsink name=sink sync=false max-buffers=1 drop=true"}},
       {SourceKind::simulator, {"udpsrc name=udp", "port=5600", "rtph264depay", "avdec_h264", "appsink name=sink"}},
   };

@@ -20,6 +20,16 @@ add_test(NAME integration.replay_cli
                  --config ${LAPSURGIE_DEFAULT_CONFIG})
 set_tests_properties(integration.replay_cli PROPERTIES LABELS integration TIMEOUT 300)
 
+# The ROS 2 interface package (packaging/ros2/lapsurgie_msgs) against the IDL
+# the console is built from, field by field.
+add_test(NAME unit.ros2_msgs_match_idl
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs_check.py
+                 --idl ${PROJECT_SOURCE_DIR}/devices/idl/lapsurgie_msgs/msg
+                 --msg ${PROJECT_SOURCE_DIR}/packaging/ros2/lapsurgie_msgs/msg
+                 --package-xml ${PROJECT_SOURCE_DIR}/packaging/ros2/lapsurgie_msgs/package.xml
+                 --cmake ${PROJECT_SOURCE_DIR}/packaging/ros2/lapsurgie_msgs/CMakeLists.txt)
+set_tests_properties(unit.ros2_msgs_match_idl PROPERTIES LABELS unit TIMEOUT 60)
+
 # The whole control loop on one machine over real Fast DDS (issue 4): the
 # headless console, lapsurgie-sim as the patient side and, for the master
 # side, scripts or the independent CycloneDDS peer. Each test has its own
@@ -80,6 +90,18 @@ list(APPEND lapsurgie_dds_tests integration.console_not_realtime)
 # serialise them all; PROCESSORS lets CTest -j plan for it).
 set_tests_properties(${lapsurgie_dds_tests} PROPERTIES LABELS integration TIMEOUT 180 PROCESSORS 2
                      FIXTURES_REQUIRED calibration)
+
+# An unauthenticated participant (the Cyclone peer's --rogue, no DDS-Security)
+# against a secured simulator and console: nothing in, nothing out; then the
+# same rogue against plain DDS, which it does reach (docs/security.md).
+# Domains 73 (secured), 74 and 75 (the plain controls). No calibration: the
+# console never engages.
+add_test(NAME integration.security_rogue
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/security_rogue_check.py
+                 --sim $<TARGET_FILE:lapsurgie-sim> --console $<TARGET_FILE:lapsurgie-console>
+                 --peer $<TARGET_FILE:lapsurgie-cyclone-peer> --pki $<TARGET_FILE:lapsurgie-pki>
+                 --domain 73)
+set_tests_properties(integration.security_rogue PROPERTIES LABELS integration TIMEOUT 120 PROCESSORS 2)
 
 # lapsurgie-console --demo, headless and with an offscreen window: the
 # console starts and stops lapsurgie-sim itself on a private domain.

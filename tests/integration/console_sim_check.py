@@ -87,6 +87,10 @@ def main():
     for extra, code, text in ((["--master", "script:/nonexistent.jsonl"], 1, "/nonexistent.jsonl"),
                               (["--master", "mouse"], 1, "must be 'dvrk', 'script:FILE'"),
                               (["--domain", "300"], 2, "--domain"),
+                              # A dVRK master (the default) over plain DDS, not asked for knowingly.
+                              ([], 1, "refusing to start a dVRK master over plain DDS"),
+                              (["--security", "/nonexistent", "--insecure"], 2, "give one of them"),
+                              (["--security", "/nonexistent"], 1, "/nonexistent"),
                               (["--run-for", "-1"], 2, "--run-for")):
         refused = subprocess.run([args.console, "--headless", *extra], capture_output=True, timeout=30)
         if refused.returncode != code or text not in refused.stderr.decode():

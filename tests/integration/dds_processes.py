@@ -86,6 +86,10 @@ class Harness:
                    "--calibration-dir", self.args.calibration_dir]
         if "--video" not in extra:
             command += ["--video", "none"]
+        # The CycloneDDS peer plays dVRK without DDS-Security (it has none):
+        # the console then runs plain DDS knowingly (docs/security.md).
+        if master == "dvrk" and "--security" not in extra:
+            command += ["--insecure"]
         if run_for is not None:
             command += ["--run-for", str(run_for)]
         return self._start(label, command + list(extra))

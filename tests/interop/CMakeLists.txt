@@ -55,7 +55,8 @@ add_executable(lapsurgie-cyclone-peer
   peer/peer_record.c
   peer/peer_report.c
   peer/peer_scenario.c
-  peer/peer_echo.c)
+  peer/peer_echo.c
+  peer/peer_rogue.c)
 target_link_libraries(lapsurgie-cyclone-peer PRIVATE lapsurgie_cyclone_types CycloneDDS::ddsc
                                                      Threads::Threads m)
 target_compile_definitions(lapsurgie-cyclone-peer PRIVATE _POSIX_C_SOURCE=200809L

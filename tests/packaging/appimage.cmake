@@ -8,5 +8,8 @@ add_test(NAME integration.appimage
                  --build-dir ${CMAKE_BINARY_DIR}
                  --runtime $<TARGET_FILE:lapsurgie-appimage-runtime>
                  --workdir ${CMAKE_BINARY_DIR}/test-artifacts/appimage)
-# mksquashfs and the demo's real-time processes take both cores.
-set_tests_properties(integration.appimage PROPERTIES LABELS "integration;slow" TIMEOUT 900 PROCESSORS 2)
+# mksquashfs and the demo's real-time processes take both cores; alone
+# (RUN_SERIAL): the secured demo (DDS-Security, SRTP) in three window
+# systems must not share the machine with other tests' simulators.
+set_tests_properties(integration.appimage PROPERTIES LABELS "integration;slow" TIMEOUT 900 PROCESSORS 2
+                     RUN_SERIAL TRUE)

@@ -2,6 +2,7 @@
 // GStreamer test-pattern source (BGRx for the offscreen raster view) into
 // the preview, and the HMD window opened from the preview's button with a
 // HUD that follows the session's telemetry and faults.
+#include <QPainter>
 #include <QPushButton>
 #include <QtTest>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "lapsurgie/ui/instrument_panel_controller.hpp"
 #include "lapsurgie/ui/main_window.hpp"
 #include "lapsurgie/ui/video/hmd_window.hpp"
+#include "lapsurgie/ui/video/hud.hpp"
 #include "lapsurgie/ui/video/video_feed.hpp"
 #include "lapsurgie/ui/video/video_panels.hpp"
 #include "lapsurgie/ui/video/video_preview.hpp"
@@ -110,6 +112,37 @@ class ConsoleVideoTest : public QObject {
     QTRY_VERIFY(!video->hmd()->hudState().faults.isEmpty());
     QVERIFY(video->hmd()->hudState().faults.join(QLatin1Char(' ')).contains(QStringLiteral("robot link lost")));
     QTRY_VERIFY(!video->hmd()->warning().has_value());  // live frames: no FROZEN warning
+
+    // Plain DDS (--insecure): UNSECURED LINK stays in the HUD through later telemetry.
+    QVERIFY(!video->hmd()->hudState().unsecured_link);
+    video->set_unsecured_link(true);
+    QVERIFY(video->hmd()->hudState().unsecured_link);
+    control.push(record_with(ArmState::engaged, ArmState::fault, 0.0));
+    QTRY_COMPARE(video->hmd()->hudState().arms[0].state, ArmState::engaged);
+    QVERIFY(video->hmd()->hudState().unsecured_link);
+    {
+      // Drawn: the top centre of the eye turns red where the words are.
+      const QRect eye(0, 0, 640, 360);
+      const auto red_pixels = [&](bool unsecured) {
+        QImage image(eye.size(), QImage::Format_RGB32);
+        image.fill(Qt::black);
+        QPainter painter(&image);
+        ui::video::HudState state;
+        state.unsecured_link = unsecured;
+        ui::video::paint_hud(painter, eye, 0, 1.0, state, ui::video::HudVideo{});
+        painter.end();
+        int red = 0;
+        for (int y = 0; y < eye.height() / 5; ++y) {
+          for (int x = eye.width() / 3; x < 2 * eye.width() / 3; ++x) {
+            const QColor c = image.pixelColor(x, y);
+            if (c.red() > 150 && c.green() < 60) ++red;
+          }
+        }
+        return red;
+      };
+      QCOMPARE(red_pixels(false), 0);
+      QVERIFY(red_pixels(true) > 100);
+    }
 
     const QImage screenshot = window.grab().toImage();
     QVERIFY(screenshot.save(QDir(lapsurgie::gui_test::artifacts_dir()).filePath(QStringLiteral("main_window_video.png"))));

@@ -105,10 +105,12 @@ void G1BridgeController::step_arm(Arm arm, double t) {
     return;
   }
   auto base_T_ee_target = math::make_pose(target.base_p_ee, target.q_xyzw);
-  if (target.frame_id != "base" || !base_T_ee_target) {
+  const std::string& base_frame = config_.base_frame;
+  if (target.frame_id != base_frame || !base_T_ee_target) {
     hold(arm, HoldCause::invalid_command, [&] {
-      return target.frame_id != "base" ? "servo_cp in frame \"" + target.frame_id + "\", not \"base\""
-                                       : "servo_cp refused: " + base_T_ee_target.error().message;
+      return target.frame_id != base_frame
+                 ? "servo_cp in frame \"" + target.frame_id + "\", not \"" + base_frame + "\""
+                 : "servo_cp refused: " + base_T_ee_target.error().message;
     }, t);
     return;
   }

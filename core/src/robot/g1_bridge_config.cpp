@@ -1,5 +1,6 @@
 #include "lapsurgie/robot/g1_bridge_config.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -17,7 +18,7 @@ using nlohmann::json;
 namespace rules = io::rules;
 
 constexpr const char* kTopKeys[] = {
-    "note", "urdf", "console_domain", "robot_domain", "loopback_only", "rate_hz", "base_T_pelvis",
+    "note", "urdf", "console_domain", "robot_domain", "loopback_only", "base_frame", "rate_hz", "base_T_pelvis",
     "mount", "gains", "servo_timeout_ms", "lowstate_timeout_ms", "takeover_ramp_s", "release_ramp_s",
     "joint_limit_margin_deg", "joint_at_limit_deg", "max_joint_speed_deg_s", "max_target_offset_mm",
     "max_target_offset_deg", "posture_gain", "state_rate_hz", "max_ik_residual_mm", "max_ik_residual_deg", "soft_limits_deg"};
@@ -70,6 +71,14 @@ void read_soft_limits(const json& doc, G1BridgeConfig& config) {
   }
 }
 
+// A frame name as the console's dds.base_frame takes it (one ROS name token).
+bool is_frame_name(const std::string& name) {
+  if (name.empty() || (name.front() >= '0' && name.front() <= '9')) return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
 G1BridgeConfig parse_into(const json& doc, G1BridgeConfig config, const std::filesystem::path& base_dir) {
   check_known(doc, "", kTopKeys);
   rules::optional_string(doc, "", "note");
@@ -83,6 +92,13 @@ G1BridgeConfig parse_into(const json& doc, G1BridgeConfig config, const std::fil
   if (doc.contains("loopback_only")) {
     if (!doc.at("loopback_only").is_boolean()) rules::refuse("loopback_only", "must be true or false");
     config.loopback_only = doc.at("loopback_only").get<bool>();
+  }
+  if (doc.contains("base_frame")) {
+    const char* rule = "must be a frame name such as \"base\" or \"pelvis\" (letters, digits, '_', not "
+                       "starting with a digit)";
+    if (!doc.at("base_frame").is_string()) rules::refuse("base_frame", rule);
+    config.base_frame = doc.at("base_frame").get<std::string>();
+    if (!is_frame_name(config.base_frame)) rules::refuse("base_frame", rule);
   }
   read_number(doc, "", "rate_hz", 50.0, 1000.0, false, "Hz", 1.0, config.rate_hz);
   if (doc.contains("base_T_pelvis")) config.base_T_pelvis = rules::pose(doc, "", "base_T_pelvis");

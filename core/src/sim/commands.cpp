@@ -8,9 +8,9 @@
 
 namespace lapsurgie::sim {
 
-Expected<Eigen::Isometry3d> validate_servo_cp(const ServoCpCommand& command) {
-  if (command.frame_id != kBaseFrame) {
-    return Error{"frame_id '" + command.frame_id + "' is not '" + kBaseFrame + "'"};
+Expected<Eigen::Isometry3d> validate_servo_cp(const ServoCpCommand& command, const std::string& base_frame) {
+  if (command.frame_id != base_frame) {
+    return Error{"servo_cp in frame \"" + command.frame_id + "\", not \"" + base_frame + "\""};
   }
   return math::make_pose(command.base_p_ee, command.q_xyzw);
 }

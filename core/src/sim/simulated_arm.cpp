@@ -28,6 +28,7 @@ Expected<SimulatedArm> SimulatedArm::create(teleop::Arm arm,
   if (!(std::isfinite(options.jaw_speed) && options.jaw_speed > 0.0)) {
     return Error{name + " arm: jaw_speed: must be a finite number > 0 rad/s"};
   }
+  if (options.base_frame.empty()) return Error{name + " arm: base_frame: must name the robot's base frame"};
   if (auto violation = kinematics::find_profile_violation(profile)) {
     return Error{name + " arm: bad instrument profile: " + *violation};
   }
@@ -50,7 +51,8 @@ SimulatedArm::SimulatedArm(teleop::Arm arm, SimulatedInstrument instrument,
     : arm_(arm),
       instrument_(std::move(instrument)),
       follower_(arm, start.base_T_ee, options.follower, t),
-      jaw_(instrument_.profile().jaw_max, options.jaw_speed) {
+      jaw_(instrument_.profile().jaw_max, options.jaw_speed),
+      base_frame_(options.base_frame) {
   output_.t = t;
   output_.instrument = start;
   output_.jaw = jaw_.value();
@@ -80,7 +82,7 @@ void SimulatedArm::report_refusal(double t, const std::string& what, const std::
 std::optional<std::string> SimulatedArm::command(const ServoCpCommand& command,
                                                  std::vector<teleop::Event>& events) {
   count_servo(command);
-  auto target = validate_servo_cp(command);
+  auto target = validate_servo_cp(command, base_frame_);
   if (!target) {
     ++statistics_.commands_refused;
     report_refusal(command.t, "servo_cp", target.error().message, events);

@@ -221,7 +221,8 @@ std::string ros_string(const json& object, const std::string& path, const char* 
 
 LinkConfig read_link(const json& object) {
   const std::string path = "dds";
-  check_object(object, path, {}, {"domain_id", "topic_prefix", "arm_names", "master_names", "console_namespace"});
+  check_object(object, path, {},
+               {"domain_id", "topic_prefix", "arm_names", "master_names", "console_namespace", "base_frame"});
   LinkConfig out;
   if (object.contains("domain_id")) {
     const double domain = ranged(object, path, "domain_id", {0.0, 232.0, true, true, ""});
@@ -232,6 +233,7 @@ LinkConfig read_link(const json& object) {
   if (object.contains("console_namespace")) {
     out.console_namespace = ros_string(object, path, "console_namespace", true);
   }
+  if (object.contains("base_frame")) out.base_frame = ros_string(object, path, "base_frame", false);
   for (const char* key : {"arm_names", "master_names"}) {
     if (!object.contains(key)) continue;
     const std::string here = join(path, key);
@@ -245,11 +247,26 @@ LinkConfig read_link(const json& object) {
   return out;
 }
 
+SecurityConfig read_security(const json& object, const std::filesystem::path& base_dir) {
+  const std::string path = "security";
+  check_object(object, path, {}, {"keystore", "enclave"});
+  SecurityConfig out;
+  if (object.contains("keystore")) {
+    const json& value = object.at("keystore");
+    if (!value.is_string()) refuse(join(path, "keystore"), "must be a directory path (a string)");
+    const std::string text = value.get<std::string>();
+    // Relative to the configuration file, like the other paths in it.
+    out.keystore = text.empty() ? text : (base_dir / text).lexically_normal().string();
+  }
+  if (object.contains("enclave")) out.enclave = ros_string(object, path, "enclave", false);
+  return out;
+}
+
 TeleopConfig config_from_json(const json& document, const std::filesystem::path& base_dir) {
   check_object(document, "",
                {"loop_rate_hz", "scale", "absolute_orientation", "base_T_cam", "view_R_master",
                 "arms", "grasper", "limits"},
-               {"note", "dds", "video", "calibration", "pedals"});
+               {"note", "dds", "video", "calibration", "pedals", "security"});
   if (document.contains("note") && !document.at("note").is_string()) {
     refuse("note", "must be a string");
   }
@@ -264,6 +281,7 @@ TeleopConfig config_from_json(const json& document, const std::filesystem::path&
   out.limits = read_limits(document.at("limits"));
   out.grasper = read_grasper(document.at("grasper"), out.limits);
   if (document.contains("dds")) out.link = read_link(document.at("dds"));
+  if (document.contains("security")) out.security = read_security(document.at("security"), base_dir);
   if (document.contains("pedals")) {
     const json& value = document.at("pedals");
     const std::string text = value.is_string() ? value.get<std::string>() : std::string();

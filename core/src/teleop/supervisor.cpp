@@ -36,7 +36,10 @@ Supervisor::Supervisor(LimitsConfig limits) : limits_(limits) { events_.reserve(
 
 // ---- inputs -----------------------------------------------------------------
 
-void Supervisor::set_pedals(const Pedals& pedals) { pedals_ = pedals; }
+void Supervisor::set_pedals(const Pedals& pedals) {
+  if (pedals.clutch_taps != pedals_.clutch_taps) clutch_tapped_ = true;
+  pedals_ = pedals;
+}
 
 void Supervisor::note_measured_state(Arm arm, double measured_t,
                                      const std::optional<Eigen::Isometry3d>& base_T_ee) {
@@ -174,6 +177,7 @@ CycleEdges Supervisor::update(double t) {
     edges.arms[index_of(arm)] = std::exchange(a.pending_edges, ArmEdges{});
   }
   acknowledge_pending_ = false;
+  clutch_tapped_ = false;
   return edges;
 }
 
@@ -310,6 +314,11 @@ void Supervisor::update_arm(Arm arm, double t) {
     a.state = ArmState::engaged;
     a.pending_edges.clutch_released = true;
     emit_transition(transition_events::clutch_released, arm, worded("clutch released: re-anchored"), t);
+  } else if (a.state == ArmState::engaged && clutch_tapped_) {
+    // A momentary press: clutched and released within one cycle, so the
+    // target does not move and the master re-anchors (docs/dvrk.md).
+    a.pending_edges.clutch_released = true;
+    emit_transition(transition_events::clutch_tapped, arm, worded("clutch tapped: re-anchored"), t);
   }
 }
 

@@ -60,6 +60,14 @@ void Supervisor::report_internal_error(std::string_view what, double t) {
   }
 }
 
+void Supervisor::report_master_second_writer(std::optional<Arm> arm, std::string_view what, double t) {
+  for (Arm each : kArms) {
+    if (arm && *arm != each) continue;
+    latch_fault(each, FaultCause::master_second_writer, what, t);
+    clear_cause(each, FaultCause::master_second_writer, t);
+  }
+}
+
 EventText Supervisor::engage_pose_problem(Arm arm) const {
   const ArmSupervision& a = arms_[index_of(arm)];
   // A robot side that reports no wrist pose at all (the offline replay, a

@@ -87,6 +87,10 @@ void TeleopCycle::set_robot_readiness(bool is_homed, bool is_busy) {
 
 void TeleopCycle::note_frame_presented(double t) { supervisor_.note_frame_presented(t); }
 
+void TeleopCycle::report_master_second_writer(std::optional<Arm> arm, std::string_view what, double t) {
+  supervisor_.report_master_second_writer(arm, what, t);
+}
+
 void TeleopCycle::report_internal_error(std::string_view what, double t) {
   supervisor_.report_internal_error(what, t);
 }

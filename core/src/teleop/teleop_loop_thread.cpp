@@ -94,6 +94,15 @@ void TeleopLoopThread::post_internal_error(const std::string& what) {
   if (!inputs_.internal_error) inputs_.internal_error = what;
 }
 
+void TeleopLoopThread::post_master_second_writer(std::optional<Arm> arm, const std::string& what) {
+  const std::lock_guard lock(inputs_mutex_);
+  for (Arm each : kArms) {
+    if (arm && *arm != each) continue;
+    auto& slot = inputs_.second_writer[index_of(each)];
+    if (!slot) slot = what;
+  }
+}
+
 void TeleopLoopThread::post_engage(Arm arm, bool engage) {
   const std::lock_guard lock(inputs_mutex_);
   inputs_.engage[index_of(arm)] = engage;
@@ -170,6 +179,9 @@ void TeleopLoopThread::take_inputs() {
   if (taken.robot) cycle_.set_robot_operating_state(*taken.robot);
   if (taken.readiness) cycle_.set_robot_readiness(taken.readiness->first, taken.readiness->second);
   if (taken.internal_error) latch_internal_error(*taken.internal_error, clock_.now());
+  for (Arm arm : kArms) {
+    if (const auto& what = taken.second_writer[index_of(arm)]) cycle_.report_master_second_writer(arm, *what, clock_.now());
+  }
   if (taken.keyboard_pedals) {
     keyboard_pedals_ = *taken.keyboard_pedals;
     keyboard_posted_ = taken.keyboard_posted;
@@ -209,7 +221,8 @@ void TeleopLoopThread::apply_pedals(double t) {
   }
   const bool changed = !applied_pedals_ || applied_pedals_->clutch != effective.clutch ||
                        applied_pedals_->operator_present != effective.operator_present ||
-                       applied_pedals_->camera != effective.camera;
+                       applied_pedals_->camera != effective.camera ||
+                       applied_pedals_->clutch_taps != effective.clutch_taps;
   if (!changed) return;
   applied_pedals_ = effective;
   cycle_.set_pedals(effective);

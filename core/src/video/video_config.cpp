@@ -67,11 +67,22 @@ std::optional<SourceKind> source_kind_from_string(std::string_view text) {
   return std::nullopt;
 }
 
+std::string find_srtp_violation(const VideoSourceConfig& source) {
+  if (source.srtp && source.srtp_key_file.empty()) {
+    return "srtp_key_file: required when srtp is true (a file of 60 hex digits, mode 0600; the console's "
+           "--security KEYSTORE supplies KEYSTORE/video/srtp.key instead)";
+  }
+  if (!source.srtp && !source.srtp_key_file.empty()) {
+    return "srtp_key_file: only with srtp true (the stream would be received without SRTP)";
+  }
+  return {};
+}
+
 VideoConfig read_video_config(const json& object, const std::string& path) {
   check_object(object, path, {},
                {"source", "enabled", "eye_width", "eye_height", "fps", "left_device", "right_device",
                 "device", "address", "port", "pipeline", "stall_timeout_ms", "restart_interval_ms",
-                "hold_after_ms", "hold_when_lost"});
+                "hold_after_ms", "hold_when_lost", "srtp", "srtp_key_file"});
   VideoConfig out;
   VideoSourceConfig& source = out.source;
   if (object.contains("source")) {
@@ -121,6 +132,19 @@ VideoConfig read_video_config(const json& object, const std::string& path) {
     source.address = text(object, path, "address", false, "the address to receive on, or a multicast group");
   }
   if (object.contains("port")) source.port = integer(object, path, "port", 1, 65535);
+  if (object.contains("srtp")) {
+    if (!object.at("srtp").is_boolean()) {
+      refuse(join(path, "srtp"), "must be true or false (got " + got(object.at("srtp")) + ")");
+    }
+    source.srtp = object.at("srtp").get<bool>();
+  }
+  if (object.contains("srtp_key_file")) {
+    source.srtp_key_file = text(object, path, "srtp_key_file", false, "the SRTP key file (60 hex digits, mode 0600)");
+  }
+  if (const std::string why = find_srtp_violation(source); !why.empty()) {
+    const std::string key = why.substr(0, why.find(':'));
+    refuse(join(path, key), why.substr(why.find(':') + 2));
+  }
   if (object.contains("pipeline")) {
     source.pipeline = text(object, path, "pipeline", true, "a gst-launch description, or empty for the default");
     const std::set<std::string> sinks = appsink_names(source.pipeline);

@@ -19,9 +19,6 @@
 
 namespace lapsurgie::devices::dds {
 
-/// Base frame of every robot pose on the humanoid side (interfaces.md).
-inline constexpr const char* kBaseFrame = "base";
-
 double to_seconds(const builtin_interfaces::msg::Time& time);
 /// Negative or non-finite seconds give 0; beyond 2038 saturates.
 builtin_interfaces::msg::Time to_time(double seconds);

@@ -69,15 +69,25 @@ Expected<DdsSettings> validate(DdsSettings settings) {
   if (!std::isfinite(settings.measured_deadline) || settings.measured_deadline <= 0.0) {
     return Error{"measured deadline must be a positive number of seconds"};
   }
-  // DEADLINE is request/offered: the patient side offers qos::kMeasuredOfferedDeadline,
-  // a shorter requested period would refuse the match with our own patient side.
+  // The patient side promises a sample at least every kMeasuredOfferedDeadline
+  // (its offered Deadline): a shorter watchdog period would report a link
+  // loss between two samples that were on time.
   if (settings.measured_deadline < qos::kMeasuredOfferedDeadline) {
     return Error{"measured deadline " + std::to_string(settings.measured_deadline * 1e3) +
                  " ms is below the " + std::to_string(qos::kMeasuredOfferedDeadline * 1e3) +
-                 " ms the patient side offers: the readers would never match"};
+                 " ms period the patient side offers: the watchdog would fire between samples on time"};
   }
   if (!std::isfinite(settings.command_deadline) || settings.command_deadline <= 0.0) {
     return Error{"command deadline must be a positive number of seconds"};
+  }
+  if (!is_ros_name(settings.base_frame, false) || settings.base_frame.find('/') != std::string::npos) {
+    return Error{"base frame " + in_quotes(settings.base_frame) + " is not a frame name (e.g. \"base\", \"pelvis\")"};
+  }
+  if (settings.secured() && (settings.security_enclave.empty() ||
+                             !is_ros_name(settings.security_enclave, false) ||
+                             settings.security_enclave.find('/') != std::string::npos)) {
+    return Error{"security enclave " + in_quotes(settings.security_enclave) +
+                 " is not an enclave name of the keystore (e.g. \"console\")"};
   }
   return settings;
 }
@@ -119,6 +129,9 @@ DdsSettings settings_from(const teleop::TeleopConfig& config) {
   settings.master_names = config.link.master_names;
   settings.console_namespace = config.link.console_namespace;
   settings.measured_deadline = config.limits.robot_link_deadline;
+  settings.base_frame = config.link.base_frame;
+  settings.security_keystore = config.security.keystore;
+  settings.security_enclave = config.security.enclave;
   return settings;
 }
 

@@ -2,8 +2,11 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <mutex>
+#include <optional>
+#include <vector>
 
 #include "conversions.hpp"
 #include "endpoints.hpp"
@@ -14,6 +17,7 @@
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
 #include "sensor_msgs/msg/Joy.h"
 #include "sensor_msgs/msg/JoyPubSubTypes.h"
+#include "single_writer.hpp"
 
 namespace lapsurgie::devices::dds {
 namespace {
@@ -48,10 +52,21 @@ class DvrkMaster final : public MasterInput {
     ~Session() { endpoints.close(); }
     Session(const Session&) = delete;
     Session& operator=(const Session&) = delete;
-    std::array<std::unique_ptr<ReaderListener<PoseStamped>>, 2> pose;
-    std::array<std::unique_ptr<ReaderListener<JointState>>, 2> gripper;
-    std::array<std::unique_ptr<ReaderListener<Joy>>, 3> pedals;
-    std::unique_ptr<ReaderListener<RawBool>> teleop_enable;
+    // One dVRK: each topic is read from its first matched writer only; a
+    // second one is refused, reported and faults (docs/security.md). The
+    // poses are streamed, so an owner silent for kMasterOwnerSilence (a
+    // restarted dVRK whose old writer has not timed out) gives way; the
+    // gripper follows its arm's pose owner; the pedals and teleop/enable,
+    // sent only on change, keep theirs until it leaves.
+    std::array<SingleWriterGate, 2> pose_gates{SingleWriterGate(kMasterOwnerSilence),
+                                               SingleWriterGate(kMasterOwnerSilence)};
+    std::array<std::unique_ptr<SingleWriterGate>, 2> gripper_gates;
+    std::array<SingleWriterGate, 3> pedal_gates;
+    SingleWriterGate enable_gate;
+    std::array<std::unique_ptr<SingleWriterListener<PoseStamped>>, 2> pose;
+    std::array<std::unique_ptr<SingleWriterListener<JointState>>, 2> gripper;
+    std::array<std::unique_ptr<SingleWriterListener<Joy>>, 3> pedals;
+    std::unique_ptr<SingleWriterListener<RawBool>> teleop_enable;
     Endpoints endpoints;
   };
 
@@ -67,6 +82,18 @@ class DvrkMaster final : public MasterInput {
   void reject(const std::string& topic, const std::string& problem) {
     rejected_.fetch_add(1);
     if (on_rejected_) on_rejected_(topic, problem);
+  }
+  static constexpr std::chrono::milliseconds kMasterOwnerSilence{500};
+  /// Reports a refused writer of `topic` (a member string): rejected, and a
+  /// master_second_writer fault of `arm` (nullopt: both arms).
+  SingleWriterListener<PoseStamped>::SecondWriterFn second_writer(const std::string& topic,
+                                                                  std::optional<teleop::Arm> arm) {
+    return [this, &topic, arm](const SingleWriterGate::Handle& writer,
+                               const std::optional<SingleWriterGate::Handle>& owner) {
+      const std::string problem = second_writer_problem(writer, owner);
+      reject(topic, problem);
+      if (sink_.second_writer) sink_.second_writer(arm, dds_topic_name(topic) + ": " + problem);
+    };
   }
 
   DdsSettings settings_;
@@ -116,14 +143,17 @@ Expected<bool> DvrkMaster::open(Session& session) {
   const auto reader_qos = qos::reader();
   for (const teleop::Arm arm : teleop::kArms) {
     const std::size_t i = teleop::index_of(arm);
-    session.pose[i] = std::make_unique<ReaderListener<PoseStamped>>(
-        gate, [this, arm](const PoseStamped& msg) { on_pose(arm, msg); });
+    session.pose[i] = std::make_unique<SingleWriterListener<PoseStamped>>(
+        gate, session.pose_gates[i], [this, arm](const PoseStamped& msg) { on_pose(arm, msg); },
+        second_writer(names_.master_measured_cp[i], arm));
     auto pose = session.endpoints.add_reader<geometry_msgs::msg::PoseStampedPubSubType>(
         names_.master_measured_cp[i], reader_qos, session.pose[i].get());
     if (!pose) return pose.error();
-    session.gripper[i] = std::make_unique<ReaderListener<JointState>>(
-        gate, [this, arm](const JointState& msg) { on_gripper(arm, msg); }, nullptr,
-        [this, arm] { on_gripper_lost(arm); });
+    session.gripper_gates[i] = std::make_unique<SingleWriterGate>(
+        SingleWriterGate::Clock::duration::zero(), std::vector<SingleWriterGate*>{&session.pose_gates[i]});
+    session.gripper[i] = std::make_unique<SingleWriterListener<JointState>>(
+        gate, *session.gripper_gates[i], [this, arm](const JointState& msg) { on_gripper(arm, msg); },
+        second_writer(names_.master_gripper[i], arm), nullptr, [this, arm] { on_gripper_lost(arm); });
     auto gripper = session.endpoints.add_reader<sensor_msgs::msg::JointStatePubSubType>(
         names_.master_gripper[i], reader_qos, session.gripper[i].get());
     if (!gripper) return gripper.error();
@@ -136,16 +166,19 @@ Expected<bool> DvrkMaster::open(Session& session) {
   for (std::size_t k = 0; k < pedals.size(); ++k) {
     const std::string& topic = *pedals[k].first;
     const PedalField field = pedals[k].second;
-    session.pedals[k] = std::make_unique<ReaderListener<Joy>>(
-        gate, [this, field, &topic](const Joy& msg) { on_pedal(field, topic, msg); }, nullptr,
-        [this, field] { on_pedal_lost(field); });
-    auto reader = session.endpoints.add_reader<sensor_msgs::msg::JoyPubSubType>(topic, reader_qos,
+    session.pedals[k] = std::make_unique<SingleWriterListener<Joy>>(
+        gate, session.pedal_gates[k], [this, field, &topic](const Joy& msg) { on_pedal(field, topic, msg); },
+        second_writer(topic, std::nullopt), nullptr, [this, field] { on_pedal_lost(field); });
+    // As dVRK publishes them: the pedal states from before the console started come in.
+    auto reader = session.endpoints.add_reader<sensor_msgs::msg::JoyPubSubType>(topic, qos::event_reader(),
                                                                                session.pedals[k].get());
     if (!reader) return reader.error();
   }
   // dVRK's console takes it as a request: the owner decides (sink.teleop_enable).
-  session.teleop_enable = std::make_unique<ReaderListener<RawBool>>(
-      gate, [this](const RawBool& msg) { on_teleop_enable(msg); });
+  // Volatile (reader_qos): an old request must never replay at start.
+  session.teleop_enable = std::make_unique<SingleWriterListener<RawBool>>(
+      gate, session.enable_gate, [this](const RawBool& msg) { on_teleop_enable(msg); },
+      second_writer(names_.teleop_enable, std::nullopt));
   auto enable = session.endpoints.add_reader<RawBoolPubSubType>(names_.teleop_enable, reader_qos,
                                                                 session.teleop_enable.get());
   if (!enable) return enable.error();
@@ -216,12 +249,19 @@ void DvrkMaster::on_pedal(PedalField field, const std::string& topic, const Joy&
                       " is not a dVRK button event (0 released, 1 pressed, 2 quick tap)");
     return;
   }
-  // A quick tap is dVRK's CLICKED: sent instead of a press and a release, the
-  // pedal's level never changed (docs/dvrk.md).
-  if (*button == DvrkButton::quick_tap) return;
-  const bool pressed = *button == DvrkButton::pressed;
   // Under the lock so that the sink sees the pedal states in the order they changed.
   std::lock_guard state(state_mutex_);
+  // A quick tap is dVRK's CLICKED: sent instead of a press and a release, the
+  // pedal's level never changed. Of the released clutch it is a momentary
+  // press (counted: the engaged arms re-anchor); otherwise nothing
+  // (docs/dvrk.md).
+  if (*button == DvrkButton::quick_tap) {
+    if (field != &teleop::Pedals::clutch || pedals_.clutch) return;
+    ++pedals_.clutch_taps;
+    if (sink_.pedals) sink_.pedals(pedals_);
+    return;
+  }
+  const bool pressed = *button == DvrkButton::pressed;
   if (pedals_.*field == pressed) return;
   pedals_.*field = pressed;
   if (sink_.pedals) sink_.pedals(pedals_);

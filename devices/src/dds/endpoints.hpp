@@ -113,6 +113,10 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
       eprosima::fastdds::dds::SampleInfo info;
       while (reader->take_next_sample(&msg, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
+        // One sample at a time against its writer's departure: a sample
+        // taken just before the unmatch is handed on before the loss is, one
+        // taken after it is dropped, never applied after the loss.
+        const std::lock_guard order(order_mutex_);
         if (departed_.contains(info.publication_handle)) {
           dropped_.fetch_add(1);
           continue;
@@ -126,9 +130,14 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
   }
   void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    // The gate before order_mutex_, as in on_data_available.
+    const auto open = gate_.enter();
+    const std::lock_guard order(order_mutex_);
     if (status.current_count_change < 0) departed_.add(status.last_publication_handle);
     matched_.store(status.current_count);
-    if (status.current_count_change < 0) writer_lost(reader);
+    if (status.current_count_change < 0 && open.owns_lock() && on_writer_lost_) {
+      guarded(reader, "DDS listener (writer lost)", on_writer_lost_);
+    }
   }
   // Fast DDS 2.9 watches a writer's liveliness only against a finite lease
   // requested by the reader; qos::reader() requests the default (infinite)
@@ -171,6 +180,7 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
   std::function<void()> on_deadline_missed_;
   std::function<void()> on_writer_lost_;
   DepartedWriters departed_;
+  std::mutex order_mutex_;  ///< orders samples against their writer's departure
   std::atomic<int> matched_{0};
   std::atomic<std::uint64_t> dropped_{0};
 };

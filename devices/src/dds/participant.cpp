@@ -4,6 +4,7 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include "qos.hpp"
+#include "security_qos.hpp"
 
 namespace lapsurgie::devices::dds {
 namespace fdds = eprosima::fastdds::dds;
@@ -12,8 +13,15 @@ namespace {
 
 struct Registry {
   std::mutex mutex;
-  std::map<int, std::weak_ptr<SharedParticipant>> by_domain;
+  /// By domain and identity: a plain participant and one per enclave (the
+  /// console and the simulator share a process in tests, each with its own).
+  std::map<std::string, std::weak_ptr<SharedParticipant>> by_key;
 };
+
+std::string registry_key(const DdsSettings& settings) {
+  return std::to_string(settings.domain_id) + "|" + settings.security_keystore + "|" +
+         (settings.secured() ? settings.security_enclave : std::string());
+}
 
 Registry& registry() {
   // Never destroyed: a link destroyed during static destruction still finds it.
@@ -44,7 +52,8 @@ void configure_library_once() {
 Expected<std::shared_ptr<SharedParticipant>> SharedParticipant::acquire(const DdsSettings& settings) {
   Registry& reg = registry();
   std::lock_guard lock(reg.mutex);
-  auto& slot = reg.by_domain[settings.domain_id];
+  const std::string key = registry_key(settings);
+  auto& slot = reg.by_key[key];
   if (auto existing = slot.lock()) {
     if (existing->loopback_only_ != settings.loopback_only) {
       return Error{"DDS domain " + std::to_string(settings.domain_id) +
@@ -54,22 +63,35 @@ Expected<std::shared_ptr<SharedParticipant>> SharedParticipant::acquire(const Dd
     return existing;
   }
   configure_library_once();
+  fdds::DomainParticipantQos participant_qos = qos::participant(settings);
+  if (settings.secured()) {
+    auto properties = security_properties(settings.security_keystore, settings.security_enclave);
+    if (!properties) return properties.error();
+    participant_qos.properties() = std::move(properties).value();
+  }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipant* participant = factory->create_participant(
-      static_cast<fdds::DomainId_t>(settings.domain_id), qos::participant(settings), nullptr,
-      fdds::StatusMask::none());
+      static_cast<fdds::DomainId_t>(settings.domain_id), participant_qos, nullptr, fdds::StatusMask::none());
   if (participant == nullptr) {
-    return Error{"cannot create a DDS participant on domain " + std::to_string(settings.domain_id)};
+    return Error{"cannot create a DDS participant on domain " + std::to_string(settings.domain_id) +
+                 (settings.secured() ? " with DDS-Security enclave '" + settings.security_enclave + "' of " +
+                                           settings.security_keystore +
+                                           " (Fast DDS refused its certificate, key, governance or permissions; "
+                                           "check them with lapsurgie-pki list)"
+                                     : std::string())};
   }
   std::shared_ptr<SharedParticipant> shared(
-      new SharedParticipant(participant, settings.domain_id, settings.loopback_only));
+      new SharedParticipant(participant, settings.domain_id, settings.loopback_only, key));
   slot = shared;
   return shared;
 }
 
 SharedParticipant::SharedParticipant(fdds::DomainParticipant* participant, int domain_id,
-                                     bool loopback_only)
-    : participant_(participant), domain_id_(domain_id), loopback_only_(loopback_only) {}
+                                     bool loopback_only, std::string registry_key)
+    : participant_(participant),
+      domain_id_(domain_id),
+      loopback_only_(loopback_only),
+      registry_key_(std::move(registry_key)) {}
 
 SharedParticipant::~SharedParticipant() {
   // Under the registry lock so that no second participant of the domain is
@@ -79,8 +101,8 @@ SharedParticipant::~SharedParticipant() {
   // Users release their topics first; anything left is a bug, but still freed.
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
-  if (auto it = reg.by_domain.find(domain_id_); it != reg.by_domain.end() && it->second.expired()) {
-    reg.by_domain.erase(it);
+  if (auto it = reg.by_key.find(registry_key_); it != reg.by_key.end() && it->second.expired()) {
+    reg.by_key.erase(it);
   }
 }
 

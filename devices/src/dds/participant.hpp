@@ -1,5 +1,5 @@
 #pragma once
-// One DomainParticipant per domain per process, shared by every RobotLink,
+// One DomainParticipant per domain and security identity per process, shared by every RobotLink,
 // PatientSideLink and DvrkMaster of that domain (refcounted: the last user
 // deletes it). It also owns the topics, each created once and refcounted,
 // and registers each type once: a participant refuses a second topic of the
@@ -21,8 +21,9 @@ namespace lapsurgie::devices::dds {
 
 class SharedParticipant {
  public:
-  /// The participant of settings.domain_id, created on first use. Refused if
-  /// it exists already with another transport setting (loopback_only).
+  /// The participant of settings.domain_id (and of its security enclave:
+  /// docs/security.md), created on first use. Refused if it exists already
+  /// with another transport setting (loopback_only).
   static Expected<std::shared_ptr<SharedParticipant>> acquire(const DdsSettings& settings);
   ~SharedParticipant();
   SharedParticipant(const SharedParticipant&) = delete;
@@ -41,7 +42,7 @@ class SharedParticipant {
 
  private:
   SharedParticipant(eprosima::fastdds::dds::DomainParticipant* participant, int domain_id,
-                    bool loopback_only);
+                    bool loopback_only, std::string registry_key);
   Expected<eprosima::fastdds::dds::Topic*> acquire_topic(
       const std::string& dds_name, const std::function<eprosima::fastdds::dds::TypeSupport()>& make_type);
 
@@ -53,6 +54,7 @@ class SharedParticipant {
   eprosima::fastdds::dds::DomainParticipant* participant_;
   int domain_id_;
   bool loopback_only_;
+  std::string registry_key_;  ///< domain and security identity
   std::mutex mutex_;                        ///< guards topics_
   std::map<std::string, TopicUse> topics_;  ///< by DDS topic name
 };

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 
 #include "bridge_conversions.hpp"
 #include "conversions.hpp"
@@ -14,6 +15,7 @@
 #include "lapsurgie_msgs/msg/ConsoleStatePubSubTypes.h"
 #include "qos.hpp"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
+#include "single_writer.hpp"
 
 namespace lapsurgie::devices::dds {
 namespace {
@@ -24,11 +26,17 @@ using geometry_msgs::msg::PoseStampedPubSubType;
 using sensor_msgs::msg::JointState;
 using sensor_msgs::msg::JointStatePubSubType;
 
+/// A commanding console whose writers sent nothing for this long (it
+/// publishes console/state at 50 Hz while it runs) has crashed: the next
+/// console may take over before its participant's lease (20 s) runs out.
+constexpr std::chrono::milliseconds kOwnerSilence{500};
+
 class PatientSideLinkImpl final : public PatientSideLink {
  public:
   PatientSideLinkImpl(const DdsSettings& settings, PatientSideCallbacks callbacks, PatientSideTopics topics,
                       std::shared_ptr<SharedParticipant> participant)
       : names_(topic_names(settings)),
+        base_frame_(settings.base_frame),
         callbacks_(std::move(callbacks)),
         topics_(topics),
         endpoints_(std::move(participant)) {}
@@ -50,15 +58,23 @@ class PatientSideLinkImpl final : public PatientSideLink {
   void on_jaw(teleop::Arm arm, const JointState& msg);
   void on_console_state(const lapsurgie_msgs::msg::ConsoleState& msg);
   void reject(const std::string& topic, const std::string& problem);
+  /// A SingleWriterListener's report of a refused writer on `topic`.
+  SingleWriterListener<PoseStamped>::SecondWriterFn second_writer(const std::string& topic);
 
   TopicNames names_;
+  std::string base_frame_;
   PatientSideCallbacks callbacks_;
   PatientSideTopics topics_;
 
   std::array<MatchCounter, 2> measured_matched_;
-  std::array<std::unique_ptr<ReaderListener<PoseStamped>>, 2> servo_listeners_;
-  std::array<std::unique_ptr<ReaderListener<JointState>>, 2> jaw_listeners_;
-  std::unique_ptr<ReaderListener<lapsurgie_msgs::msg::ConsoleState>> console_listener_;
+  /// One commanding console: servo_cp's owner per arm; the jaws and the
+  /// console state follow it when the arms are served (else their own first writer).
+  std::array<SingleWriterGate, 2> servo_gates_{SingleWriterGate(kOwnerSilence), SingleWriterGate(kOwnerSilence)};
+  std::array<std::unique_ptr<SingleWriterGate>, 2> jaw_gates_;
+  std::unique_ptr<SingleWriterGate> console_gate_;
+  std::array<std::unique_ptr<SingleWriterListener<PoseStamped>>, 2> servo_listeners_;
+  std::array<std::unique_ptr<SingleWriterListener<JointState>>, 2> jaw_listeners_;
+  std::unique_ptr<SingleWriterListener<lapsurgie_msgs::msg::ConsoleState>> console_listener_;
   std::unique_ptr<ReaderListener<lapsurgie_msgs::msg::BridgeRequest>> request_listener_;
   Endpoints endpoints_;  // after the listeners: destroyed (closed) before them
 
@@ -83,8 +99,9 @@ Expected<bool> PatientSideLinkImpl::open_arms(teleop::Arm arm) {
   auto js = endpoints_.add_writer<JointStatePubSubType>(names_.measured_js[i], measured, nullptr);
   if (!js) return js.error();
   measured_js_writers_[i] = *js;
-  servo_listeners_[i] = std::make_unique<ReaderListener<PoseStamped>>(
-      endpoints_.gate(), [this, arm](const PoseStamped& msg) { on_servo(arm, msg); });
+  servo_listeners_[i] = std::make_unique<SingleWriterListener<PoseStamped>>(
+      endpoints_.gate(), servo_gates_[i], [this, arm](const PoseStamped& msg) { on_servo(arm, msg); },
+      second_writer(names_.servo_cp[i]));
   auto servo = endpoints_.add_reader<PoseStampedPubSubType>(names_.servo_cp[i], qos::reader(),
                                                             servo_listeners_[i].get());
   if (!servo) return servo.error();
@@ -100,8 +117,12 @@ Expected<bool> PatientSideLinkImpl::open_jaws(teleop::Arm arm) {
   auto jaw = endpoints_.add_writer<JointStatePubSubType>(names_.jaw_measured_js[i], measured, nullptr);
   if (!jaw) return jaw.error();
   jaw_measured_writers_[i] = *jaw;
-  jaw_listeners_[i] = std::make_unique<ReaderListener<JointState>>(
-      endpoints_.gate(), [this, arm](const JointState& msg) { on_jaw(arm, msg); });
+  jaw_gates_[i] = topics_.arms ? std::make_unique<SingleWriterGate>(
+                                     kOwnerSilence, std::vector<SingleWriterGate*>{&servo_gates_[i]})
+                               : std::make_unique<SingleWriterGate>(kOwnerSilence);
+  jaw_listeners_[i] = std::make_unique<SingleWriterListener<JointState>>(
+      endpoints_.gate(), *jaw_gates_[i], [this, arm](const JointState& msg) { on_jaw(arm, msg); },
+      second_writer(names_.jaw_servo_jp[i]));
   auto jaw_cmd = endpoints_.add_reader<JointStatePubSubType>(names_.jaw_servo_jp[i], qos::reader(),
                                                              jaw_listeners_[i].get());
   if (!jaw_cmd) return jaw_cmd.error();
@@ -142,8 +163,12 @@ Expected<bool> PatientSideLinkImpl::open() {
         names_.operating_state, qos::state_writer(), nullptr);
     if (!operating) return operating.error();
     operating_writer_ = *operating;
-    console_listener_ = std::make_unique<ReaderListener<lapsurgie_msgs::msg::ConsoleState>>(
-        endpoints_.gate(), [this](const lapsurgie_msgs::msg::ConsoleState& msg) { on_console_state(msg); });
+    console_gate_ = std::make_unique<SingleWriterGate>(
+        kOwnerSilence, std::vector<SingleWriterGate*>{&servo_gates_[0], &servo_gates_[1]});
+    console_listener_ = std::make_unique<SingleWriterListener<lapsurgie_msgs::msg::ConsoleState>>(
+        endpoints_.gate(), *console_gate_,
+        [this](const lapsurgie_msgs::msg::ConsoleState& msg) { on_console_state(msg); },
+        second_writer(names_.console_state));
     auto console = endpoints_.add_reader<lapsurgie_msgs::msg::ConsoleStatePubSubType>(
         names_.console_state, qos::reader(), console_listener_.get());
     if (!console) return console.error();
@@ -158,13 +183,13 @@ void PatientSideLinkImpl::publish_measured(teleop::Arm arm, const MeasuredArmOut
   const std::size_t i = teleop::index_of(arm);
   const builtin_interfaces::msg::Time stamp = to_time(stamp_or_now(measured.stamp));
   if (measured_cp_writers_[i] != nullptr) {
-    PoseStamped ee = to_pose_stamped(measured.base_T_ee, stamp, kBaseFrame);
+    PoseStamped ee = to_pose_stamped(measured.base_T_ee, stamp, base_frame_);
     if (measured_cp_writers_[i]->write(&ee)) measured_published_.fetch_add(1);
     JointState js = to_joint_state(stamp, measured.joint_names, measured.joint_positions);
     measured_js_writers_[i]->write(&js);
   }
   if (tool_measured_writers_[i] != nullptr) {
-    PoseStamped tt = to_pose_stamped(measured.base_T_tt, stamp, kBaseFrame);
+    PoseStamped tt = to_pose_stamped(measured.base_T_tt, stamp, base_frame_);
     tool_measured_writers_[i]->write(&tt);
     JointState jaw = to_joint_state(stamp, {"jaw"}, {measured.jaw});
     jaw_measured_writers_[i]->write(&jaw);
@@ -196,6 +221,13 @@ PatientSideStatistics PatientSideLinkImpl::statistics() const {
     if (servo_listeners_[i]) s.matched_command_writers += servo_listeners_[i]->matched();
     s.matched_measured_readers += measured_matched_[i].matched();
   }
+  std::vector<const SingleWriterGate*> gates{&servo_gates_[0], &servo_gates_[1], jaw_gates_[0].get(),
+                                             jaw_gates_[1].get(), console_gate_.get()};
+  for (const SingleWriterGate* gate : gates) {
+    if (gate == nullptr) continue;
+    s.second_writers_refused += gate->writers_refused();
+    s.second_writer_samples_dropped += gate->refused();
+  }
   return s;
 }
 
@@ -222,6 +254,13 @@ void PatientSideLinkImpl::on_console_state(const lapsurgie_msgs::msg::ConsoleSta
     return;
   }
   if (callbacks_.on_console_state) callbacks_.on_console_state(*view);
+}
+
+SingleWriterListener<PoseStamped>::SecondWriterFn PatientSideLinkImpl::second_writer(const std::string& topic) {
+  // Counted by the gates (second_writers_refused), not as a rejected message.
+  return [this, &topic](const SingleWriterGate::Handle& writer, const std::optional<SingleWriterGate::Handle>& owner) {
+    if (callbacks_.on_rejected) callbacks_.on_rejected(topic, second_writer_problem(writer, owner));
+  };
 }
 
 void PatientSideLinkImpl::reject(const std::string& topic, const std::string& problem) {

@@ -83,8 +83,8 @@ fdds::DataWriterQos stream_writer() {
 
 fdds::DataWriterQos measured_writer() {
   fdds::DataWriterQos qos = base_writer(1);
-  // Offered deadline: the console's measured readers request one (link-loss
-  // detection) and DEADLINE only matches if offered ≤ requested.
+  // Offered deadline: a reader that requests one (ours request none and
+  // watch the samples themselves) matches only if offered ≤ requested.
   qos.deadline().period = duration(kMeasuredOfferedDeadline);
   return qos;
 }
@@ -112,11 +112,17 @@ fdds::DataReaderQos reader() {
   return qos;
 }
 
-fdds::DataReaderQos deadline_reader(double period) {
+
+fdds::DataReaderQos event_reader() {
   fdds::DataReaderQos qos = reader();
-  // The link-loss watchdog: Fast DDS calls on_requested_deadline_missed once
-  // per period without a sample (after the first one), on its timer thread.
-  qos.deadline().period = duration(period);
+  // RELIABLE and deep: every press, release and tap is an event that
+  // changes a level; none may be lost or overwritten by the next.
+  qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  qos.history().depth = kDvrkEventDepth;
+  // TRANSIENT_LOCAL: a writer's kept events come in on match, oldest first,
+  // so the levels are those of the newest. It matches only writers that are
+  // TRANSIENT_LOCAL too, as dVRK's are (docs/dvrk.md).
+  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   return qos;
 }
 

@@ -12,7 +12,8 @@ namespace lapsurgie::devices::dds::qos {
 
 /// s: the Deadline the patient side's measured-state writers offer. It
 /// publishes at 500 Hz (2 ms); DEADLINE is request/offered (offered ≤
-/// requested to match), so this must not exceed any reader's request:
+/// requested to match), so this must not exceed any reader's request. The
+/// console's readers request none (their watchdog is its own) and
 /// validate() refuses a measured_deadline below it.
 inline constexpr double kMeasuredOfferedDeadline = 0.010;
 
@@ -31,8 +32,12 @@ eprosima::fastdds::dds::DataWriterQos state_writer();
 
 /// Every reader: best effort, latest sample only; no deadline requested.
 eprosima::fastdds::dds::DataReaderQos reader();
-/// A reader requesting a Deadline of `period` seconds.
-eprosima::fastdds::dds::DataReaderQos deadline_reader(double period);
+/// dVRK's console events (the pedals): RELIABLE, TRANSIENT_LOCAL, KEEP_LAST
+/// kDvrkEventDepth, as cisst-ros publishes them "latched", so that the
+/// console learns the pedal states that existed before it started.
+eprosima::fastdds::dds::DataReaderQos event_reader();
+/// The history dVRK keeps of its console events.
+inline constexpr int kDvrkEventDepth = 100;
 
 /// Seconds as a DDS duration.
 eprosima::fastrtps::Duration_t duration(double seconds);

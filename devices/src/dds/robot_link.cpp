@@ -16,6 +16,7 @@
 #include "lapsurgie_msgs/msg/BridgeStatePubSubTypes.h"
 #include "lapsurgie_msgs/msg/ConsoleStatePubSubTypes.h"
 #include "qos.hpp"
+#include "sample_watchdog.hpp"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
 
 namespace lapsurgie::devices::dds {
@@ -32,10 +33,16 @@ class RobotLinkImpl final : public RobotLink {
       : settings_(settings),
         names_(topic_names(settings)),
         callbacks_(std::move(callbacks)),
-        endpoints_(std::move(participant)) {}
+        endpoints_(std::move(participant)),
+        watchdog_(settings.measured_deadline,
+                  [this](std::size_t i) { on_deadline_missed(i == 0 ? teleop::Arm::left : teleop::Arm::right); }) {}
 
-  // Entities first (no callback after this), then the listeners they used.
-  ~RobotLinkImpl() override { endpoints_.close(); }
+  // The watchdog and the entities first (no callback after this), then the
+  // listeners they used.
+  ~RobotLinkImpl() override {
+    watchdog_.stop();
+    endpoints_.close();
+  }
   RobotLinkImpl(const RobotLinkImpl&) = delete;
   RobotLinkImpl& operator=(const RobotLinkImpl&) = delete;
 
@@ -66,6 +73,8 @@ class RobotLinkImpl final : public RobotLink {
   std::array<std::unique_ptr<ReaderListener<sensor_msgs::msg::JointState>>, 2> jaw_listeners_;
   std::unique_ptr<ReaderListener<lapsurgie_msgs::msg::BridgeState>> bridge_listener_;
   Endpoints endpoints_;  // after the listeners: destroyed (closed) before them
+  /// measured_cp's link-loss deadline, per arm (by teleop::index_of).
+  SampleWatchdog<2> watchdog_;
 
   std::array<fdds::DataWriter*, 2> servo_writers_{};
   std::array<fdds::DataWriter*, 2> jaw_writers_{};
@@ -110,11 +119,11 @@ Expected<bool> RobotLinkImpl::open() {
     setpoint_writers_[i] = *setpoint;
 
     measured_listeners_[i] = std::make_unique<ReaderListener<PoseStamped>>(
-        endpoints_.gate(), [this, arm](const PoseStamped& msg) { on_measured(arm, msg); },
-        [this, arm] { on_deadline_missed(arm); });
-    auto measured = endpoints_.add_reader<PoseStampedPubSubType>(
-        names_.measured_cp[i], qos::deadline_reader(settings_.measured_deadline),
-        measured_listeners_[i].get());
+        endpoints_.gate(), [this, arm](const PoseStamped& msg) { on_measured(arm, msg); });
+    // No Deadline QoS requested: it would refuse a writer that offers none
+    // (a stock rclcpp publisher); watchdog_ watches the samples instead.
+    auto measured = endpoints_.add_reader<PoseStampedPubSubType>(names_.measured_cp[i], qos::reader(),
+                                                                 measured_listeners_[i].get());
     if (!measured) return measured.error();
 
     // Joints and jaw: plain stream readers (the link-loss deadline is measured_cp's).
@@ -182,13 +191,13 @@ void RobotLinkImpl::publish_commands(const CommandFrame& frame) {
     // The master sample's own stamp travels with the command (end-to-end latency).
     const builtin_interfaces::msg::Time stamp =
         to_time_ns(cycle.master_stamp_ns != 0 ? cycle.master_stamp_ns : wall_clock_now_ns());
-    PoseStamped servo = to_pose_stamped(cycle.base_T_ee.isometry(), stamp, kBaseFrame);
+    PoseStamped servo = to_pose_stamped(cycle.base_T_ee.isometry(), stamp, settings_.base_frame);
     if (servo_writers_[i]->write(&servo)) servo_published_.fetch_add(1);
     sensor_msgs::msg::JointState& jaw = jaw_messages_[i];
     jaw.header().stamp(stamp);
     jaw.position()[0] = cycle.jaw;
     jaw_writers_[i]->write(&jaw);
-    PoseStamped setpoint = to_pose_stamped(cycle.base_T_tt.isometry(), stamp, kBaseFrame);
+    PoseStamped setpoint = to_pose_stamped(cycle.base_T_tt.isometry(), stamp, settings_.base_frame);
     setpoint_writers_[i]->write(&setpoint);
   }
 }
@@ -219,9 +228,10 @@ RobotLinkStatistics RobotLinkImpl::statistics() const {
 }
 
 void RobotLinkImpl::on_measured(teleop::Arm arm, const PoseStamped& msg) {
+  watchdog_.note(teleop::index_of(arm));  // any sample, as a Deadline QoS counts them
   const ReceivedPose received = to_received_pose(msg);
   const std::string& topic = names_.measured_cp[teleop::index_of(arm)];
-  if (auto problem = received.problem(kBaseFrame)) {
+  if (auto problem = received.problem(settings_.base_frame)) {
     reject(measured_rejected_, topic, *problem);
     return;
   }

@@ -137,6 +137,9 @@ Expected<bool> TeleopSession::start() {
   sink.engage = [this](Arm arm, bool engage) { loop_->post_engage(arm, engage); };
   sink.acknowledge = [this] { loop_->post_acknowledge(); };
   sink.teleop_enable = [this](bool enable) { teleop_enable(enable); };
+  sink.second_writer = [this](std::optional<Arm> arm, const std::string& what) {
+    loop_->post_master_second_writer(arm, what);
+  };
   sink.now = [this] { return loop_->now(); };
   {
     const std::lock_guard lock(internal_error_target_->mutex);

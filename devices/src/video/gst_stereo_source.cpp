@@ -28,11 +28,12 @@ struct MappedPair {
 }  // namespace
 
 GstStereoSource::GstStereoSource(lapsurgie::video::VideoSourceConfig config, SourceOptions options,
-                                 std::string description, bool side_by_side)
+                                 std::string description, bool side_by_side, std::optional<SrtpKey> srtp_key)
     : config_(std::move(config)),
       options_(options),
       description_(std::move(description)),
       side_by_side_(side_by_side),
+      srtp_key_(std::move(srtp_key)),
       health_(seconds_to_ns(config_.stall_timeout)) {
   sink_contexts_[0] = {this, SinkRole::side_by_side};
   sink_contexts_[1] = {this, SinkRole::left};
@@ -88,6 +89,11 @@ SourceCounters GstStereoSource::counters() const {
   health_.fill(counters);
   counters.rtp_packets = rtp_packets_.load();
   counters.frames_replaced = frames_replaced_.load();
+  counters.srtp = srtp_key_.has_value();
+  // Read passed first: a packet counted in between is never "rejected".
+  const std::uint64_t passed = srtp_passed_.load();
+  const std::uint64_t received = srtp_received_.load();
+  counters.srtp_rejected_packets = received > passed ? received - passed : 0;
   return counters;
 }
 
@@ -146,6 +152,10 @@ bool GstStereoSource::build_and_play(std::string& error) {
   if (const ElementPtr udp = find_by_factory(GST_BIN(pipeline), "udpsrc")) {
     running->arrivals.attach(udp.get(), &rtp_packets_);
     running->has_arrivals = true;
+    const ElementPtr decoder = find_by_factory(GST_BIN(pipeline), "srtpdec");
+    if (srtp_key_ && decoder) {
+      running->srtp.attach(udp.get(), decoder.get(), *srtp_key_, &srtp_received_, &srtp_passed_);
+    }
   }
   if (const ElementPtr left_source{gst_bin_get_by_name(GST_BIN(pipeline), kLeftTestSource)}) {
     GstElementFactory* factory = gst_element_get_factory(left_source.get());

@@ -12,6 +12,7 @@
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -19,6 +20,7 @@
 #include "video/gst_handles.hpp"
 #include "video/mapped_sample.hpp"
 #include "video/source_health.hpp"
+#include "video/srtp_session.hpp"
 #include "video/stream_probes.hpp"
 
 namespace lapsurgie::devices::video::detail {
@@ -27,8 +29,9 @@ enum class SinkRole { side_by_side, left, right };
 
 class GstStereoSource final : public StereoSource {
  public:
+  /// srtp_key: the pipeline's srtpdec is keyed with it (config.srtp).
   GstStereoSource(lapsurgie::video::VideoSourceConfig config, SourceOptions options, std::string description,
-                  bool side_by_side);
+                  bool side_by_side, std::optional<SrtpKey> srtp_key = std::nullopt);
   ~GstStereoSource() override;
 
   Expected<bool> start(SourceCallbacks callbacks) override;
@@ -50,6 +53,7 @@ class GstStereoSource final : public StereoSource {
     StampReaderProbe stamps;
     bool has_stamp_reader = false;
     TestPatternStamper stamper;
+    SrtpReceiver srtp;
   };
 
   void supervise();
@@ -70,6 +74,7 @@ class GstStereoSource final : public StereoSource {
   const SourceOptions options_;
   const std::string description_;
   const bool side_by_side_;
+  const std::optional<SrtpKey> srtp_key_;
 
   SourceCallbacks callbacks_;
   SourceHealth health_;
@@ -88,6 +93,8 @@ class GstStereoSource final : public StereoSource {
   std::uint64_t sequence_ = 0;  ///< under pair_mutex_ (side by side: one streaming thread)
   std::atomic<std::uint64_t> frames_replaced_{0};
   std::atomic<std::uint64_t> rtp_packets_{0};
+  std::atomic<std::uint64_t> srtp_received_{0};  ///< packets into srtpdec
+  std::atomic<std::uint64_t> srtp_passed_{0};    ///< packets out of it (authenticated)
 };
 
 }  // namespace lapsurgie::devices::video::detail

@@ -12,6 +12,8 @@ namespace lapsurgie::devices::video::detail {
 std::string h264_encoder(const H264SenderOptions& options, const std::string& more_caps);
 /// rtph264pay … ! udpsink …: SPS/PPS with every IDR, so a receiver that
 /// starts late (or restarts) decodes from the next key frame.
-std::string rtp_h264_sender(const std::string& host, int port, bool sync_to_clock);
+/// srtp: an srtpenc named kSrtpEncoder before the sink (configure_srtp_encoder keys it).
+std::string rtp_h264_sender(const std::string& host, int port, bool sync_to_clock, bool srtp = false);
+inline constexpr const char* kSrtpEncoder = "srtp";
 
 }  // namespace lapsurgie::devices::video::detail

@@ -9,11 +9,14 @@
 #include <cmath>
 #include <cstring>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "lapsurgie/devices/video/srtp_key.hpp"
 #include "lapsurgie/devices/video/stereo_source.hpp"
 #include "video/gst_handles.hpp"
 #include "video/h264_encoding.hpp"
+#include "video/srtp_session.hpp"
 
 namespace lapsurgie::devices::video {
 
@@ -29,8 +32,9 @@ std::string h264_encoder(const H264SenderOptions& options, const std::string& mo
          " ! video/x-h264,profile=constrained-baseline" + more_caps;
 }
 
-std::string rtp_h264_sender(const std::string& host, int port, bool sync_to_clock) {
-  return "rtph264pay config-interval=-1 pt=96 mtu=1400 ! udpsink name=udp host=" + host +
+std::string rtp_h264_sender(const std::string& host, int port, bool sync_to_clock, bool srtp) {
+  return std::string("rtph264pay config-interval=-1 pt=96 mtu=1400 ! ") +
+         (srtp ? std::string("srtpenc name=") + kSrtpEncoder + " ! " : std::string()) + "udpsink name=udp host=" + host +
          " port=" + std::to_string(port) + (sync_to_clock ? " sync=true" : " sync=false") + " async=false";
 }
 
@@ -75,12 +79,20 @@ Expected<std::unique_ptr<H264Sender>> H264Sender::create(const H264SenderOptions
     return Error{"H.264 sender: width and height must be even and positive, fps and bitrate positive"};
   }
   const bool to_file = !options.file.empty();
+  const bool srtp = !options.srtp_key_file.empty();
+  if (to_file && srtp) return Error{"H.264 sender: SRTP is for the UDP stream, not a file"};
+  std::optional<SrtpKey> key;
+  if (srtp) {
+    auto loaded = load_srtp_key(options.srtp_key_file);
+    if (!loaded) return Error{"H.264 sender: " + loaded.error().message};
+    key = std::move(loaded).value();
+  }
   // File output is not live: push() waits for the encoder instead of dropping.
   const std::string description =
       std::string("appsrc name=src format=time ") +
       (to_file ? "is-live=false block=true" : "is-live=true do-timestamp=true block=false") + " ! " +
       detail::h264_encoder(options, to_file ? ",stream-format=byte-stream,alignment=au" : "") + " ! " +
-      (to_file ? "filesink name=file" : detail::rtp_h264_sender(options.host, options.port, false));
+      (to_file ? "filesink name=file" : detail::rtp_h264_sender(options.host, options.port, false, srtp));
   std::string error;
   auto impl = std::make_unique<Impl>();
   impl->options = options;
@@ -88,6 +100,11 @@ Expected<std::unique_ptr<H264Sender>> H264Sender::create(const H264SenderOptions
   if (!impl->pipeline) return Error{"H.264 sender: " + error};
   GstElement* pipeline = impl->pipeline.get();
   impl->source.reset(gst_bin_get_by_name(GST_BIN(pipeline), "src"));
+  if (key) {
+    const detail::ElementPtr encoder(gst_bin_get_by_name(GST_BIN(pipeline), detail::kSrtpEncoder));
+    detail::configure_srtp_encoder(encoder.get(), *key);
+    key->bytes.fill(0);
+  }
   if (to_file) {
     const detail::ElementPtr file(gst_bin_get_by_name(GST_BIN(pipeline), "file"));
     g_object_set(file.get(), "location", options.file.c_str(), nullptr);

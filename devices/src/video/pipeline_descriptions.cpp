@@ -58,10 +58,13 @@ std::string rtp_h264(const VideoSourceConfig& config, const SourceOptions& optio
   // No jitterbuffer: on a direct link it only adds latency. A 4 MiB socket
   // buffer holds an IDR burst. avdec_h264 uses slice threads only (the
   // sender's slices): frame threads would add a frame of latency each.
+  // SRTP: srtpdec asks the source for each SSRC's key (request-key); the key
+  // is never in this description, which is logged and shown.
   return std::string("udpsrc name=") + detail::kUdpSource + " address=" + config.address +
-         " port=" + std::to_string(config.port) +
-         " buffer-size=4194304 caps=\"application/x-rtp,media=video,clock-rate=90000,encoding-name=H264,"
-         "payload=96\" ! rtph264depay ! h264parse ! avdec_h264 max-threads=2 thread-type=slice ! " +
+         " port=" + std::to_string(config.port) + " buffer-size=4194304 caps=\"application/" +
+         (config.srtp ? "x-srtp" : "x-rtp") + ",media=video,clock-rate=90000,encoding-name=H264,payload=96\" ! " +
+         (config.srtp ? std::string("srtpdec name=") + detail::kSrtpDecoder + " ! " : std::string()) +
+         "rtph264depay ! h264parse ! avdec_h264 max-threads=2 thread-type=slice ! " +
          output_tail(options, detail::kConvert, detail::kSideBySideSink);
 }
 

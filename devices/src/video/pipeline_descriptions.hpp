@@ -13,6 +13,7 @@ inline constexpr const char* kLeftSink = "left";        ///< two appsinks: one p
 inline constexpr const char* kRightSink = "right";
 inline constexpr const char* kLeftTestSource = "left_src";  ///< test pattern: the stamp is written here
 inline constexpr const char* kUdpSource = "udp";            ///< RTP: first-packet arrival is noted here
+inline constexpr const char* kSrtpDecoder = "srtp";         ///< SRTP: srtpdec, keyed by the source
 /// bgrx output: the I420 → BGRx converter; its sink pad still sees I420, so
 /// the stamp is read there. Side by side: "convert"; two eyes: "left_convert".
 inline constexpr const char* kConvert = "convert";

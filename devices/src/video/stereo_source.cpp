@@ -6,6 +6,7 @@
 
 #include <mutex>
 
+#include "lapsurgie/devices/video/srtp_key.hpp"
 #include "video/gst_handles.hpp"
 #include "video/gst_stereo_source.hpp"
 #include "video/pipeline_descriptions.hpp"
@@ -54,8 +55,26 @@ Expected<std::unique_ptr<StereoSource>> make_stereo_source(const lapsurgie::vide
                  "\": needs either one appsink named \"sink\" (both eyes side by side) or two named \"left\" "
                  "and \"right\""};
   }
+  const bool has_decoder = static_cast<bool>(detail::find_by_factory(GST_BIN(pipeline.get()), "srtpdec"));
+  const bool has_udp = static_cast<bool>(detail::find_by_factory(GST_BIN(pipeline.get()), "udpsrc"));
+  const bool rtp_kind = config.kind == lapsurgie::video::SourceKind::rtp_h264 ||
+                        config.kind == lapsurgie::video::SourceKind::simulator;
+  std::optional<SrtpKey> key;
+  if (config.srtp && rtp_kind) {
+    if (const std::string why = lapsurgie::video::find_srtp_violation(config); !why.empty()) {
+      return Error{"video source: " + why};
+    }
+    if (!has_decoder || !has_udp) {
+      return Error{"pipeline \"" + description + "\": srtp is on, so it needs a udpsrc and an srtpdec"};
+    }
+    auto loaded = load_srtp_key(config.srtp_key_file);
+    if (!loaded) return Error{"video source: " + loaded.error().message};
+    key = std::move(loaded).value();
+  } else if (has_decoder) {
+    return Error{"pipeline \"" + description + "\": has an srtpdec but srtp is off (no key for it)"};
+  }
   return std::unique_ptr<StereoSource>(
-      std::make_unique<detail::GstStereoSource>(config, options, description, side_by_side));
+      std::make_unique<detail::GstStereoSource>(config, options, description, side_by_side, std::move(key)));
 }
 
 }  // namespace lapsurgie::devices::video

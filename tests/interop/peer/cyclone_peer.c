@@ -13,6 +13,7 @@
 #include "peer_dds.h"
 #include "peer_echo.h"
 #include "peer_report.h"
+#include "peer_rogue.h"
 
 #ifndef LAPSURGIE_PEER_VERSION
 #define LAPSURGIE_PEER_VERSION "0"
@@ -40,6 +41,10 @@ static void usage(FILE *f) {
           "  --echo             no masters: a reliable reader on every console output, as\n"
           "                     `ros2 topic echo` (until --run-for or SIGINT)\n"
           "  --echo-best-effort the same readers BEST_EFFORT (implies --echo)\n"
+          "  --rogue            no masters: an unauthenticated participant that writes servo_cp,\n"
+          "                     jaw/servo_jp, forged measured_cp and operating_state at --rate\n"
+          "                     (default 200) and reads every console and robot topic, for\n"
+          "                     --run-for (default 5 s); the report counts what got through\n"
           "  --verbose          progress on stderr\n"
           "  --version, --help\n",
           peer_scenario_names());
@@ -93,6 +98,10 @@ static int parse_args(int argc, char **argv, peer_options *o) {
       o->echo_best_effort = o->echo_best_effort || strcmp(a, "--echo-best-effort") == 0;
       continue;
     }
+    if (strcmp(a, "--rogue") == 0) {
+      o->rogue = true;
+      continue;
+    }
     static const char *const valued[] = {"--domain", "--prefix",   "--rate",      "--run-for",
                                          "--report", "--scenario", "--wait-match"};
     bool known = false;
@@ -111,6 +120,7 @@ static int parse_args(int argc, char **argv, peer_options *o) {
       snprintf(o->prefix, sizeof o->prefix, "%s", v);
     } else if (strcmp(a, "--rate") == 0) {
       if (!parse_double(v, 10, 2000, &o->rate)) return usage_error("bad --rate %s (10-2000)", v);
+      o->rate_set = true;
     } else if (strcmp(a, "--run-for") == 0) {
       if (!parse_double(v, 0.001, 86400, &o->run_for)) return usage_error("bad --run-for %s", v);
     } else if (strcmp(a, "--report") == 0) {
@@ -196,7 +206,9 @@ int main(int argc, char **argv) {
 
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
+  if (opt.echo && opt.rogue) return usage_error("--echo and --rogue exclude each other%s", "");
   if (opt.echo) return peer_echo_run(&opt, version_line, &stop_requested);
+  if (opt.rogue) return peer_rogue_run(&opt, version_line, &stop_requested);
 
   peer_record rec;
   peer_record_init(&rec);

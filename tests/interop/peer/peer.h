@@ -99,6 +99,8 @@ typedef struct peer_options {
   bool verbose;
   bool echo;             /* --echo: peer_echo.c instead of the scenario */
   bool echo_best_effort; /* --echo-best-effort: the same readers, BEST_EFFORT */
+  bool rogue;            /* --rogue: peer_rogue.c instead of the scenario */
+  bool rate_set;         /* --rate given (--rogue's default is 200 Hz) */
 } peer_options;
 
 /* ---- scenario (peer_scenario.c) ---- */

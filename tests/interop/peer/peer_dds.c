@@ -167,13 +167,21 @@ int peer_dds_open(peer_dds *dds, const peer_options *opt, peer_record *rec) {
   const dds_topic_descriptor_t *w_desc[W_COUNT] = {pose, pose, joint, joint, joy, joy, joy};
   const char *w_type[W_COUNT] = {PEER_TYPE_POSE,  PEER_TYPE_POSE, PEER_TYPE_JOINT, PEER_TYPE_JOINT,
                                  PEER_TYPE_JOY,   PEER_TYPE_JOY,  PEER_TYPE_JOY};
+  /* The console's events (pedals) as cisst-ros publishes them, "latched":
+     RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 100. */
+  dds_qos_t *eq = dds_create_qos();
+  dds_qset_reliability(eq, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_durability(eq, DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(eq, DDS_HISTORY_KEEP_LAST, 100);
+  peer_qos_xcdr1(eq);
   int rc = 0;
   for (int w = 0; w < W_COUNT && rc == 0; w++) {
     snprintf(dds->writer_topic[w], PEER_TOPIC_MAX, "%s", w_topics[w]);
     dds->writer_type[w] = w_type[w];
     dds_entity_t t = dds_create_topic(dds->participant, w_desc[w], w_topics[w], NULL, NULL);
     if (t < 0) rc = fail(dds, w_topics[w], t);
-    if (rc == 0) dds->writers[w] = dds_create_writer(dds->participant, t, wq, NULL);
+    const bool is_event = w_desc[w] == joy;
+    if (rc == 0) dds->writers[w] = dds_create_writer(dds->participant, t, is_event ? eq : wq, NULL);
     if (rc == 0 && dds->writers[w] < 0) rc = fail(dds, w_topics[w], dds->writers[w]);
   }
 
@@ -199,6 +207,7 @@ int peer_dds_open(peer_dds *dds, const peer_options *opt, peer_record *rec) {
     if (dds->readers[r] < 0) rc = fail(dds, dds->reader_topic[r], dds->readers[r]);
   }
   dds_delete_qos(wq);
+  dds_delete_qos(eq);
   dds_delete_qos(rq);
   return rc;
 }

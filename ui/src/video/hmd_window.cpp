@@ -28,7 +28,7 @@ bool same_on_screen(const HudState& a, const HudState& b) {
       return false;
     }
   }
-  return a.faults == b.faults;
+  return a.faults == b.faults && a.unsecured_link == b.unsecured_link;
 }
 
 }  // namespace

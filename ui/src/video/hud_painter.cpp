@@ -143,6 +143,13 @@ void paint_hud(QPainter& painter, const QRect& eye, int dx, double squeeze_x, co
       const QRect box = draw_label(painter, QPoint(margin_x, y), false, text, QColor(200, 0, 0), Qt::white, padding);
       y = box.bottom() + padding;
     }
+    if (state.unsecured_link) {
+      // Top centre, between the arms' labels: never hidden by them or the faults.
+      const QString text = QObject::tr("UNSECURED LINK");
+      const QSize size(metrics.horizontalAdvance(text) + 2 * padding, metrics.height() + padding);
+      draw_label(painter, QPoint((width - size.width()) / 2, margin_y), false, text, QColor(200, 0, 0), Qt::white,
+                 padding);
+    }
     const QString stream = hud_stream_text(video.summary);
     const QSize stream_size(metrics.horizontalAdvance(stream) + 2 * padding, metrics.height() + padding);
     draw_label(painter, QPoint(margin_x, height - margin_y - stream_size.height()), false, stream,

@@ -47,6 +47,13 @@ void VideoPanels::show_telemetry(const TelemetryBatch& batch) {
   const QStringList faults = faults_.any() ? faults_.text().split(QLatin1Char('\n')) : QStringList{};
   const double warning_rad = preferences_.warning_band_deg * M_PI / 180.0;
   hud_ = hud_state_from(record, theta_max_rad_, warning_rad, faults);
+  hud_.unsecured_link = unsecured_link_;
+  if (hmd_) hmd_->setHudState(hud_);
+}
+
+void VideoPanels::set_unsecured_link(bool unsecured) {
+  unsecured_link_ = unsecured;
+  hud_.unsecured_link = unsecured;
   if (hmd_) hmd_->setHudState(hud_);
 }
 

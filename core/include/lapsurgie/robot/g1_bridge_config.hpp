@@ -43,6 +43,9 @@ struct G1BridgeConfig {
   int console_domain = 0;
   int robot_domain = 0;
   bool loopback_only = false;   ///< both domains on this machine only (tests, the demo)
+  /// frame_id of servo_cp and measured_cp on the console's domain (the
+  /// console's dds.base_frame): letters, digits, '_', not starting with a digit.
+  std::string base_frame = "base";
   double rate_hz = 500.0;       ///< follow cycle, and rt/arm_sdk rate
   Eigen::Isometry3d base_T_pelvis = Eigen::Isometry3d::Identity();
   /// wrist_T_ee: pose of the console's ee frame in <side>_wrist_yaw_link, by teleop::index_of(arm).

@@ -35,7 +35,7 @@ enum class HoldCause {
   not_active,        ///< the phase is not `active`
   no_command,        ///< no servo_cp received yet
   stale_command,     ///< no servo_cp within servo_timeout (the console is not sending)
-  invalid_command,   ///< servo_cp not finite, not a unit quaternion, or not in frame "base"
+  invalid_command,   ///< servo_cp not finite, not a unit quaternion, or not in the base frame (config base_frame)
   target_jump,       ///< servo_cp farther than max_target_offset from the commanded wrist
   ik_limited,        ///< the IK's answer is limited by a joint limit
   ik_unreachable,    ///< the target is out of the arm's reach (or singular)

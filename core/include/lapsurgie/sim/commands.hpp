@@ -11,9 +11,6 @@
 
 namespace lapsurgie::sim {
 
-/// The frame every servo_cp must be in.
-inline constexpr const char* kBaseFrame = "base";
-
 /// One servo_cp (target robot wrist pose base_T_ee*), as received.
 struct ServoCpCommand {
   double t = 0.0;              ///< s, reception time on the simulator's clock
@@ -31,9 +28,11 @@ struct JawCommand {
   double jaw = 0.0;    ///< rad, as sent
 };
 
-/// The commanded wrist pose, or why it is refused: non-finite position or
-/// quaternion, quaternion not unit within 1e-6, frame_id not "base".
-Expected<Eigen::Isometry3d> validate_servo_cp(const ServoCpCommand& command);
+/// The commanded wrist pose, or why it is refused: frame_id not
+/// `base_frame` (the robot's base frame, DdsSettings::base_frame; the message
+/// names both: servo_cp in frame "base", not "pelvis"), non-finite position
+/// or quaternion, quaternion not unit within 1e-6.
+Expected<Eigen::Isometry3d> validate_servo_cp(const ServoCpCommand& command, const std::string& base_frame);
 
 /// Rounding a jaw opening may carry across a wire format and still be taken
 /// (then clamped into [0, jaw_max]); far below any physical meaning.

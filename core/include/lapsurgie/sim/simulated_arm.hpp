@@ -26,6 +26,8 @@ namespace lapsurgie::sim {
 struct ArmOptions {
   FollowerLimits follower;
   double jaw_speed = math::deg_to_rad(360.0);  ///< rad/s of the servo finger
+  /// The frame servo_cp must be in (lapsurgie-sim --base-frame; DdsSettings::base_frame).
+  std::string base_frame = "base";
 };
 
 /// The joints of measured_js: the instrument chain's coordinates (the
@@ -102,6 +104,7 @@ class SimulatedArm {
   SimulatedInstrument instrument_;
   ArmFollower follower_;
   JawServo jaw_;
+  std::string base_frame_;
   ArmOutput output_;
   ArmStatistics statistics_;
 };

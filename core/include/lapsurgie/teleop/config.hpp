@@ -31,7 +31,7 @@ struct GrasperConfig {
 };
 
 struct LimitsConfig {
-  double master_staleness = 0.020;            ///< s
+  double master_staleness = 0.040;            ///< s: 4 periods of the stock dVRK (100 Hz; docs/dvrk.md)
   double master_jump = 0.020;                 ///< m between consecutive samples
   double tip_speed = 0.15;                    ///< m/s
   double tip_angular_speed = 3.0;             ///< rad/s
@@ -78,6 +78,14 @@ struct LinkConfig {
   std::array<std::string, 2> arm_names{"left", "right"};    ///< by index_of(arm)
   std::array<std::string, 2> master_names{"MTML", "MTMR"};  ///< dVRK arms, by arm
   std::string console_namespace = "/console";               ///< dVRK pedals
+  std::string base_frame = "base";                          ///< frame_id of the robot's poses ("pelvis" for a G1)
+};
+
+/// DDS-Security and SRTP ("security", optional; docs/security.md). An empty
+/// keystore is plain DDS, refused with a dVRK master unless --insecure.
+struct SecurityConfig {
+  std::string keystore;              ///< SROS2 keystore directory (lapsurgie-pki init)
+  std::string enclave = "console";   ///< the console's enclave in it
 };
 
 /// The motion scale's range (teleop.md); the file and the live control use it.
@@ -95,6 +103,7 @@ struct TeleopConfig {
   LimitsConfig limits;
   PedalSource pedals = PedalSource::dvrk;     ///< "pedals" (used with a dVRK master)
   LinkConfig link;
+  SecurityConfig security;                    ///< "security" (optional)
   video::VideoConfig video;                   ///< the stereo endoscope source ("video", optional)
   /// Where the calibration files are and what the wizards use ("calibration",
   /// optional: without it the defaults, present = false). The arms' RCMs

@@ -31,8 +31,9 @@ enum class FaultCause {
   master_gripper_stale,         ///< the master's gripper reading is stale or missing
   robot_not_ready,              ///< the robot reports not homed or busy (CRTK)
   internal_error,               ///< an exception or failure where none may be
+  master_second_writer,         ///< a second writer on a master topic (another "dVRK" on the network)
 };
-inline constexpr std::size_t kFaultCauseCount = 17;
+inline constexpr std::size_t kFaultCauseCount = 18;
 
 /// What the arm does when the cause occurs.
 enum class FaultAction {
@@ -105,6 +106,9 @@ inline constexpr std::array<FaultRow, kFaultCauseCount> kFaultTable{{
      FaultAction::disengage_to_disabled, false, false},
     {FaultCause::internal_error, "internal_error", "internal error",
      "nothing new published, fault (acknowledge to resume)", FaultAction::disengage_and_fault,
+     true, false},
+    {FaultCause::master_second_writer, "master_second_writer", "second writer on a master topic",
+     "its samples dropped, holding, disengaged, fault (acknowledge to resume)", FaultAction::disengage_and_fault,
      true, false},
 }};
 

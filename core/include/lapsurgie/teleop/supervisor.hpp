@@ -56,6 +56,7 @@ inline constexpr std::string_view arm_ready = "arm_ready";                   ///
 inline constexpr std::string_view engaged = "engaged";                       ///< ready → engaged (re-anchor)
 inline constexpr std::string_view clutch_pressed = "clutch_pressed";         ///< engaged → clutched
 inline constexpr std::string_view clutch_released = "clutch_released";       ///< clutched → engaged (re-anchor)
+inline constexpr std::string_view clutch_tapped = "clutch_tapped";           ///< a quick tap while engaged (re-anchor)
 inline constexpr std::string_view disengaged = "disengaged";                 ///< operator's disengage request
 inline constexpr std::string_view operator_left = "operator_left";           ///< operator no longer present
 inline constexpr std::string_view calibration_invalid = "calibration_invalid";  ///< → disabled
@@ -165,6 +166,10 @@ class Supervisor {
   /// An exception or failure outside the cycle's own checks: both arms latch
   /// internal_error (cleared at once: acknowledge resumes).
   void report_internal_error(std::string_view what, double t);
+  /// A second writer appeared on one of `arm`'s master topics (both arms:
+  /// nullopt, a pedal): master_second_writer latches, cleared at once (its
+  /// samples are dropped at the edge; acknowledge resumes).
+  void report_master_second_writer(std::optional<Arm> arm, std::string_view what, double t);
 
   // ---- operator actions (events; take effect in the next update) ------------
   /// Call when the operator asks, not every cycle: true requests engage (kept
@@ -292,6 +297,7 @@ class Supervisor {
 
   LimitsConfig limits_;
   Pedals pedals_;
+  bool clutch_tapped_ = false;  ///< a new quick tap since the last update()
   RobotOperatingState robot_ = RobotOperatingState::disabled;
   bool robot_homed_ = true;
   bool robot_busy_ = false;

@@ -103,6 +103,8 @@ class TeleopCycle {
   void note_frame_presented(double t);
   /// A failure outside the cycle's checks: both arms latch internal_error.
   void report_internal_error(std::string_view what, double t);
+  /// A second writer on a master topic of `arm` (nullopt: both): Supervisor::report_master_second_writer.
+  void report_master_second_writer(std::optional<Arm> arm, std::string_view what, double t);
   /// Changes the motion scale for both arms without a jump (re-anchors).
   /// Returns false (and changes nothing) outside the range 0.05–1.
   bool set_scale(double scale);

@@ -66,6 +66,9 @@ class TeleopLoopThread {
   /// a GStreamer callback): both arms latch internal_error and nothing new
   /// is published until the operator acknowledges. Any thread.
   void post_internal_error(const std::string& what);
+  /// A master input saw a second writer on a topic of `arm` (nullopt: both
+  /// arms): master_second_writer at the next cycle (the first report kept).
+  void post_master_second_writer(std::optional<Arm> arm, const std::string& what);
   void post_engage(Arm arm, bool engage);
   void post_acknowledge();
   /// Motion scale (re-anchors, no jump); a value outside 0.05–1 is ignored
@@ -124,6 +127,8 @@ class TeleopLoopThread {
     std::optional<Pedals> keyboard_pedals;
     std::optional<double> keyboard_posted;  ///< loop clock
     std::optional<std::string> internal_error;  ///< the first since the last take
+    /// Per arm, the first second-writer report since the last take.
+    std::array<std::optional<std::string>, 2> second_writer;
   };
 
   void run_cycle(const CycleTiming& timing);

@@ -46,6 +46,11 @@ struct Pedals {
   bool clutch = false;
   bool operator_present = false;
   bool camera = false;
+  /// Quick taps of the released clutch so far (dVRK's CLICKED, buttons[0] = 2:
+  /// a momentary press). A count, not a level, so that a tap survives
+  /// being coalesced with later pedal states; each new one re-anchors the
+  /// engaged arms (docs/dvrk.md).
+  std::uint32_t clutch_taps = 0;
 };
 
 enum class ArmState { disabled, ready, engaged, clutched, fault };

@@ -29,8 +29,17 @@ struct VideoSourceConfig {
   std::string left_device = "/dev/video0";
   std::string right_device = "/dev/video2";
   std::string device = "/dev/video0";   ///< v4l2_side_by_side
-  std::string address = "0.0.0.0";      ///< rtp_h264 / simulator: address to listen on (or a multicast group)
+  /// rtp_h264 / simulator: the local address to receive on (a cart sets its
+  /// video interface's address), or a multicast group. Default: this machine only.
+  std::string address = "127.0.0.1";
   int port = 5600;                       ///< rtp_h264 / simulator
+  /// rtp_h264 / simulator: SRTP (AES-128-ICM + HMAC-SHA1-80): packets that
+  /// fail authentication are dropped and counted (docs/security.md "Video
+  /// (SRTP)"). The console turns it on with --security KEYSTORE.
+  bool srtp = false;
+  /// The key: one line of 60 hex digits, mode 0600 or stricter. Required
+  /// when srtp is on (with --security: KEYSTORE/video/srtp.key).
+  std::string srtp_key_file;
   /// A gst-launch description replacing the kind's default; it must end in
   /// "appsink name=sink" (one side-by-side stream) or contain appsinks
   /// "left" and "right" (two streams). Empty: the default for the kind.
@@ -54,5 +63,10 @@ struct VideoConfig {
 /// io::rules refusals ("video.port: must be an integer in [1, 65535]") like
 /// the rest of the configuration loader.
 VideoConfig read_video_config(const nlohmann::json& object, const std::string& path);
+
+/// Why `source`'s SRTP settings cannot work ("srtp_key_file: required when
+/// srtp is true …"), or "" when they can: read_video_config refuses with it,
+/// and the console checks again after --security set them.
+[[nodiscard]] std::string find_srtp_violation(const VideoSourceConfig& source);
 
 }  // namespace lapsurgie::video

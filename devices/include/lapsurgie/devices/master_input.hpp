@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "lapsurgie/common/expected.hpp"
@@ -25,6 +26,10 @@ struct MasterSink {
   /// A console-wide request: true = engage both arms, false = disengage
   /// both (the dVRK master: each valid /console/teleop/enable message).
   std::function<void(bool enable)> teleop_enable;
+  /// A second writer on a master topic of `arm` (nullopt: a pedal or
+  /// teleop/enable, both arms), once per such writer; its samples are
+  /// dropped by the input (docs/security.md "One commanding console").
+  std::function<void(std::optional<teleop::Arm> arm, const std::string& what)> second_writer;
   /// The loop clock (s). A source whose parts arrive apart (the dVRK's
   /// gripper on its own topic) stamps them with it (MasterSample::gripper_t).
   /// Unset: CLOCK_MONOTONIC in seconds, which is teleop::MonotonicClock.

@@ -25,6 +25,14 @@ struct DdsSettings {
   /// defaults (shared memory + UDPv4 on every interface, multicast
   /// discovery), as ROS 2 uses them.
   bool loopback_only = false;
+  /// frame_id of every pose on the robot link (servo_cp, measured_cp …):
+  /// the robot's base frame as its own software names it ("pelvis" on a
+  /// Unitree G1 behind a ROS 2 bridge). docs/robot-link.md "Base frame".
+  std::string base_frame = "base";
+  /// DDS-Security (docs/security.md): empty keystore = plain DDS.
+  std::string security_keystore;  ///< an SROS2 keystore (lapsurgie-pki init)
+  std::string security_enclave;   ///< its enclave: "console", "robot", "dvrk" …
+  [[nodiscard]] bool secured() const { return !security_keystore.empty(); }
 };
 
 /// Refuses a domain id outside 0–232, a prefix or console namespace that is

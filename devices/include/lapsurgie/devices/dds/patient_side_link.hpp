@@ -9,6 +9,13 @@
 // the simulator's: settings.command_deadline); measured writers reliable and
 // offer a 10 ms Deadline, so publish_measured must run at ≥ 100 Hz (500 Hz
 // intended) for the offer to hold.
+// One commanding console (docs/robot-link.md): per arm, the first servo_cp
+// writer matched owns that arm's servo_cp; jaw/servo_jp and console/state are
+// taken only from that console (the owner's participant). Samples of any
+// other writer are dropped, counted, and reported once per writer through
+// on_rejected; when the owner unmatches, or nothing of its console came for
+// 500 ms (a crash), the next writer heard takes over.
+// Poses are in settings.base_frame (measured_cp, tool/measured_cp out).
 // Threads and lifetime: callbacks run on Fast DDS threads, never inside
 // publish_*; none runs once the destructor has returned (it waits for
 // running ones), so a callback must not destroy its own link.
@@ -44,7 +51,9 @@ struct PatientSideCallbacks {
   /// An operator request to the bridge ("release", "takeover"), as sent (DDS thread).
   std::function<void(const std::string& request)> on_bridge_request;
   /// A message that cannot be passed on at all (jaw without a position,
-  /// console state with an unknown arm or state): topic and why.
+  /// console state with an unknown arm or state), and once per writer a
+  /// second writer refused (its text says "a second writer was refused"):
+  /// topic and why.
   std::function<void(const std::string& topic, const std::string& problem)> on_rejected;
 };
 
@@ -54,6 +63,10 @@ struct PatientSideStatistics {
   int matched_command_writers = 0;   ///< servo_cp writers matched (both arms)
   std::uint64_t rejected = 0;        ///< see PatientSideCallbacks::on_rejected
   int matched_measured_readers = 0;  ///< measured_cp readers matched (both arms)
+  /// Writers of servo_cp, jaw/servo_jp or console/state refused as not the
+  /// commanding console's (each counted once), and their samples dropped.
+  std::uint64_t second_writers_refused = 0;
+  std::uint64_t second_writer_samples_dropped = 0;
 };
 
 class PatientSideLink {

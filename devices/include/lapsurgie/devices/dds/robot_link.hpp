@@ -6,7 +6,7 @@
 // no reader is created for them). Measured-state readers request the Deadline
 // QoS of the settings; a missed deadline is reported to the callbacks, which
 // feed the supervisor's link-loss fault. Incoming data is validated here
-// (finite, unit quaternions, frame "base"); what fails is counted and
+// (finite, unit quaternions, frame settings.base_frame); what fails is counted and
 // reported, never passed on. No Fast DDS type appears in this header.
 //
 // Threads and lifetime: every callback runs on a Fast DDS thread (receive
@@ -73,7 +73,7 @@ class RobotLink {
 
   /// Publishes the commands of one cycle: for each arm whose command is
   /// `published`, servo_cp (header stamp = the arm's `master_stamp_ns`, the
-  /// source time of the master sample it realises; frame "base"),
+  /// source time of the master sample it realises; frame settings.base_frame),
   /// jaw/servo_jp and tool/setpoint_cp. Called by one thread at a time: the
   /// session's publisher thread, never the real-time loop (write() on a
   /// RELIABLE writer takes locks Fast DDS's own threads hold, without

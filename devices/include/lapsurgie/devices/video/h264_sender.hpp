@@ -2,7 +2,7 @@
 // The patient side's stream: side-by-side I420 frames (both eyes in one
 // image) encoded to H.264 with low-latency settings (x264 ultrafast /
 // zerolatency, no B-frames, one slice per encoder thread, an IDR every second) and
-// sent as RTP over UDP. Also writes the same encoding to an H.264 file (for
+// sent as RTP (or SRTP, with a key file) over UDP. Also writes the same encoding to an H.264 file (for
 // the replay benchmark) and replays such a file over RTP at real time.
 
 #include <cstdint>
@@ -24,6 +24,9 @@ struct H264SenderOptions {
   int bitrate_kbps = 8000;
   /// Instead of UDP: write an Annex-B H.264 file (host/port unused).
   std::filesystem::path file;
+  /// Non-empty: send SRTP (AES-128-ICM + HMAC-SHA1-80) keyed by this file
+  /// (60 hex digits, mode 0600; docs/security.md "Video (SRTP)"). UDP only.
+  std::string srtp_key_file;
 };
 
 struct SenderCounters {

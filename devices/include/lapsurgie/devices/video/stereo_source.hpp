@@ -52,6 +52,10 @@ struct SourceCounters {
   /// Two-stream sources: an eye's frame replaced by a newer one before the
   /// other eye's came (the pair is always the newest of each eye).
   std::uint64_t frames_replaced = 0;
+  bool srtp = false;  ///< the stream is received as SRTP (config.srtp)
+  /// SRTP: packets srtpdec dropped (failed authentication, replayed, not
+  /// RTP): packets received on the socket minus packets it passed.
+  std::uint64_t srtp_rejected_packets = 0;
 };
 
 struct SourceCallbacks {
@@ -95,7 +99,9 @@ class StereoSource {
                                                const SourceOptions& options = {});
 
 /// Builds (but does not start) the source; an error names the missing
-/// element or the description's fault.
+/// element or the description's fault. config.srtp (RTP kinds): the key is
+/// read from config.srtp_key_file now (refused with the file and the rule),
+/// and the pipeline must hold one udpsrc and one srtpdec.
 Expected<std::unique_ptr<StereoSource>> make_stereo_source(const lapsurgie::video::VideoSourceConfig& config,
                                                            const SourceOptions& options = {});
 

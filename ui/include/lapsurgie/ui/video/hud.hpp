@@ -34,6 +34,9 @@ struct HudArm {
 struct HudState {
   std::array<HudArm, 2> arms{};  ///< indexed by teleop::index_of(arm)
   QStringList faults;            ///< active faults, one message each, for people
+  /// The robot link runs plain DDS (--insecure): "UNSECURED LINK" stays on
+  /// screen for the whole session (docs/security.md).
+  bool unsecured_link = false;
 };
 
 /// What the video side puts in the HUD (the window takes it from its feed).

@@ -45,6 +45,8 @@ class VideoPanels : public QObject {
   /// the session's video heartbeat (ConsoleControl::frame_presented).
   void follow_session(ConsolePanels& panels, const std::array<double, 2>& theta_max_rad);
   void apply_preferences(const Preferences& preferences);
+  /// The HUD says UNSECURED LINK while the robot link is plain DDS.
+  void set_unsecured_link(bool unsecured);
 
   /// Opens (on the preferred screen, full screen) or closes the HMD window.
   void set_hmd_open(bool open);
@@ -61,6 +63,7 @@ class VideoPanels : public QObject {
   void show_telemetry(const TelemetryBatch& batch);
 
   ViewBackend backend_;
+  bool unsecured_link_ = false;
   Preferences preferences_;
   VideoFeed* feed_;
   VideoPreview* preview_;
