@@ -5,7 +5,7 @@
 // Deadline is request/offered: a reader that requests one refuses every
 // writer that offers none, which is what a stock rclcpp publisher does, so
 // the readers request none and this watches the samples instead
-// (docs/interfaces.md "Quality of service").
+// (docs/teleop.md "The robot link's deadline").
 
 #include <algorithm>
 #include <array>
