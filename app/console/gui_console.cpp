@@ -86,6 +86,16 @@ ConfigurationSource load_configuration(const GuiOptions& options) {
   return source;
 }
 
+/// A red line in the status bar for the whole session: what is off that
+/// the operator must know about (video supervision, an unsecured link).
+void add_warning_banner(ui::MainWindow& window, const QString& object_name, const QString& text) {
+  auto* banner = new QLabel(text, &window);
+  banner->setObjectName(object_name);
+  banner->setStyleSheet(QStringLiteral("QLabel { background: #b00020; color: white; font-weight: bold; "
+                                       "padding: 4px; }"));
+  window.statusBar()->addPermanentWidget(banner);
+}
+
 /// False (with the reason printed) when the report could not be written.
 bool write_report(const std::string& file, const devices::SessionReport& report, double gui_cpu_s, double wall_s,
                   nlohmann::json video, nlohmann::json calibration, nlohmann::json robot_bridge,
@@ -234,25 +244,17 @@ int run_gui(const GuiOptions& options) {
     }
     if (const std::string warning = video_supervision_warning(*video_supervision); !warning.empty()) {
       std::cerr << "lapsurgie-console: " << warning << "\n";
-      auto* banner = new QLabel(QObject::tr("VIDEO SUPERVISION OFF: %1 — the instruments do not hold when the "
-                                            "picture stops.")
-                                    .arg(QString::fromStdString(video_supervision->why)),
-                                &window);
-      banner->setObjectName(QStringLiteral("videoSupervisionOffBanner"));
-      banner->setStyleSheet(QStringLiteral("QLabel { background: #b00020; color: white; font-weight: bold; "
-                                           "padding: 4px; }"));
-      window.statusBar()->addPermanentWidget(banner);
+      add_warning_banner(window, QStringLiteral("videoSupervisionOffBanner"),
+                         QObject::tr("VIDEO SUPERVISION OFF: %1 — the instruments do not hold when the "
+                                     "picture stops.")
+                             .arg(QString::fromStdString(video_supervision->why)));
     }
     if (const std::string warning = security_warning(*security); !warning.empty()) {
       std::cerr << "lapsurgie-console: " << warning << "\n";
-      auto* banner = new QLabel(QObject::tr("UNSECURED LINK: %1. Any computer on the DDS domain can command the "
-                                            "robot or fake its state.")
-                                    .arg(QString::fromStdString(security->why_unsecured)),
-                                &window);
-      banner->setObjectName(QStringLiteral("unsecuredLinkBanner"));
-      banner->setStyleSheet(QStringLiteral("QLabel { background: #b00020; color: white; font-weight: bold; "
-                                           "padding: 4px; }"));
-      window.statusBar()->addPermanentWidget(banner);
+      add_warning_banner(window, QStringLiteral("unsecuredLinkBanner"),
+                         QObject::tr("UNSECURED LINK: %1. Any computer on the DDS domain can command the "
+                                     "robot or fake its state.")
+                             .arg(QString::fromStdString(security->why_unsecured)));
     }
     window.attach_console(*panels);
     panels->start();
