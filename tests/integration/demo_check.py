@@ -149,19 +149,21 @@ def checked_runs(run_once, label):
     """run_once() runs a demo and returns its report. A run whose master
     stream went stale (this VM stalls every thread for 15-27 ms now and then)
     disengages the arms, and the demo re-engages them a moment later; if that
-    made it miss the clutch window the run is repeated and said so. A failure
-    without a stall fails at once."""
+    made it miss the clutch window the run is repeated and said so. A stall
+    long enough to miss the robot link's deadline latches a fault that only
+    an operator's acknowledgement clears, so the demo stays in it: that run
+    is repeated too. A failure without a stall fails at once."""
     for attempt in range(1, MAX_ATTEMPTS + 1):
         report = run_once()
         found = problems(report, label)
         if not found:
             check(report, label)
             return report
-        stalls = events(report, "master_stale")
+        stalls = sorted(events(report, "master_stale") + events(report, "robot_link_lost"), key=lambda e: e["t"])
         if not stalls or attempt == MAX_ATTEMPTS:
             fail(NAME, "FAIL: " + "; ".join(found) + f"\nevents: {report['events'][:20]}")
-        print(f"{NAME}: attempt {attempt}: {found[0]}, after {len(stalls)} master_stale events "
-              f"(first at {stalls[0]['t']:.2f} s): a machine stall, repeating the run")
+        print(f"{NAME}: attempt {attempt}: {found[0]}, after {len(stalls)} {'/'.join(sorted({e['name'] for e in stalls}))} "
+              f"events (first at {stalls[0]['t']:.2f} s): a machine stall, repeating the run")
     return None
 
 
