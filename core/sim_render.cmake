@@ -4,6 +4,7 @@ target_sources(lapsurgie_core PRIVATE
   src/sim/stereo_camera.cpp
   src/sim/endoscope_renderer.cpp
   src/sim/endoscope_renderer_geometry.cpp
+  src/sim/endoscope_renderer_shadows.cpp
   src/sim/calibration_targets.cpp
   src/sim/calibration_target_faces.cpp
   src/sim/calibration_views.cpp

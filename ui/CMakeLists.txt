@@ -10,6 +10,7 @@ add_library(lapsurgie_ui STATIC
   include/lapsurgie/ui/instrument_panel.hpp
   include/lapsurgie/ui/instrument_panel_controller.hpp
   include/lapsurgie/ui/inverse_result_view.hpp
+  include/lapsurgie/ui/layout_audit.hpp
   include/lapsurgie/ui/main_window.hpp
   include/lapsurgie/ui/preferences.hpp
   include/lapsurgie/ui/profile_summary_view.hpp
@@ -24,7 +25,9 @@ add_library(lapsurgie_ui STATIC
   src/instrument_panel.cpp
   src/instrument_panel_controller.cpp
   src/inverse_result_view.cpp
+  src/layout_audit.cpp
   src/main_window.cpp
+  src/main_window_layout.cpp
   src/preferences.cpp
   src/profile_summary_view.cpp
   src/session_pump.cpp

@@ -35,6 +35,7 @@
 #include "session_setup.hpp"
 #include "demo_patient_side.hpp"
 #include "robot_bridge_report.hpp"
+#include "window_screenshot.hpp"
 
 namespace lapsurgie::app {
 namespace {
@@ -268,13 +269,10 @@ int run_gui(const GuiOptions& options) {
             : QString();
     window.show_notice(
         options.session.demo
-            ? QObject::tr("Demo: the simulated patient side (lapsurgie-sim) runs on DDS domain %1, on this machine "
-                          "only. The arms stay disabled until their ports are calibrated: the demo calibrates them "
-                          "itself from the simulator's calibration camera in a few seconds (Calibration ▸ RCM… does "
-                          "it by hand). A scripted master repeats a peg transfer with clutching and engages the arms whenever they are "
-                          "ready (a fault waits for Acknowledge faults). Pedal keys: operator "
-                          "present %2, clutch %3, camera %4. Esc disengages both arms. The video is the simulator's "
-                          "rendered endoscope; the HMD window button opens the surgeon's side-by-side view with its HUD.")
+            ? QObject::tr("Demo: simulated patient side on private DDS domain %1. The arms engage once the demo has "
+                          "calibrated their ports (a few seconds); a scripted master repeats a peg transfer; a fault "
+                          "waits for Acknowledge faults. Pedal keys: operator present %2, clutch %3, camera %4; "
+                          "Esc disengages both arms. HMD window: the surgeon's side-by-side view.")
                   .arg(status.domain_id)
                   .arg(preferences.operator_present_key.toString(), preferences.clutch_key.toString(),
                        preferences.camera_key.toString()) + g1_note
@@ -306,8 +304,7 @@ int run_gui(const GuiOptions& options) {
     });
     simulator_watch.start(500);
   }
-  window.restore_layout();  // after the docks exist: the saved state names them
-  window.show();
+  window.present();  // after the docks exist: the saved state names them
   // The demo shows the HMD window on its own where there is a second screen
   // (on a single screen it would cover the console: the preview's button opens it).
   const QList<QScreen*> screens = QGuiApplication::screens();
@@ -320,9 +317,15 @@ int run_gui(const GuiOptions& options) {
   }
   if (options.open_hmd || (options.session.demo && screens.size() > 1)) video.open_hmd();
 
+  WindowScreenshot* screenshot =
+      options.screenshot_dir ? new WindowScreenshot(QString::fromStdString(*options.screenshot_dir), window, panels)
+                             : nullptr;
   if (options.quit_after_s) {
     const auto delay = std::chrono::milliseconds(std::llround(*options.quit_after_s * 1000.0));
-    QTimer::singleShot(delay, &window, [&window] { window.close(); });
+    QTimer::singleShot(delay, &window, [&window, screenshot] {
+      if (screenshot) screenshot->take(QStringLiteral("the window closed before both arms were engaged for 2 s"));
+      window.close();
+    });
   }
   const double cpu_start = thread_cpu_seconds();
   const auto wall_start = std::chrono::steady_clock::now();

@@ -18,6 +18,7 @@ struct GuiOptions {
   std::optional<double> quit_after_s;
   bool open_hmd = false;                   ///< open the HMD window at start (--hmd)
   std::optional<std::string> calibrate;    ///< open this calibration wizard at start (--calibrate)
+  std::optional<std::string> screenshot_dir;  ///< --screenshot DIR (window_screenshot.hpp)
   kinematics::InstrumentProfile profile;   ///< of the instrument panel
 };
 

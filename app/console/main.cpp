@@ -118,6 +118,12 @@ const QCommandLineOption kInsecureOption(
     QStringLiteral("Plain DDS without a keystore. HAZARD: any computer on the network can then command the robot "
                    "or fake the master; shown as UNSECURED LINK. A dVRK master refuses to start without "
                    "--security or this."));
+const QCommandLineOption kScreenshotOption(
+    QStringLiteral("screenshot"),
+    QStringLiteral("Once both arms have been engaged for 2 s (or at --quit-after), write DIR/window.png, "
+                   "DIR/hmd.png (with the HMD window open) and DIR/window.json (what is on screen and what "
+                   "does not fit) for a review of the layout."),
+    QStringLiteral("DIR"));
 const QCommandLineOption kHmdOption(
     QStringLiteral("hmd"),
     QStringLiteral("Open the head-mounted display's window at start, on the screen and in the side-by-side mode "
@@ -140,7 +146,7 @@ void add_options(QCommandLineParser& parser) {
   for (const QCommandLineOption* option :
        {&kHeadlessOption, &kDemoOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
         &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kAutoEngageOption, &kFreeRunningOption, &kQuietOption,
-        &kVideoOption, &kHmdOption, &kCalibrationDirOption, &kCalibrateOption, &kRobotOption, &kSecurityOption,
+        &kVideoOption, &kHmdOption, &kScreenshotOption, &kCalibrationDirOption, &kCalibrateOption, &kRobotOption, &kSecurityOption,
         &kInsecureOption}) {
     parser.addOption(*option);
   }
@@ -339,6 +345,7 @@ int main(int argc, char** argv) {
   lapsurgie::app::GuiOptions gui;
   if (!session_arguments(parser, gui.session)) return kUsageError;
   gui.open_hmd = parser.isSet(kHmdOption);
+  if (parser.isSet(kScreenshotOption)) gui.screenshot_dir = parser.value(kScreenshotOption).toStdString();
   if (parser.isSet(kCalibrateOption)) {
     const std::string wizard = parser.value(kCalibrateOption).toStdString();
     if (wizard != "intrinsics" && wizard != "rcm" && wizard != "registration") {

@@ -188,16 +188,19 @@ void write_registration_dataset(const fs::path& root, std::mt19937& random) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::string poses;
   for (int i = 0; i < 12; ++i) {
-    // Printed face up towards the endoscope (a ChArUco board's z points into
-    // its face, so down), tilted up to 25°, turned about the view axis.
+    // Printed face towards the endoscope (a ChArUco board's z points into
+    // its face, so along the view), board x along image −y (a quarter turn),
+    // then turned about the view axis by up to 60° and tilted up to 25°.
     Eigen::Isometry3d base_T_target = Eigen::Isometry3d::Identity();
+    const double turn = unit(random) * 60.0 * kDeg;
     base_T_target.linear() =
-        random_tilt(random, 25.0 * kDeg) *
-        Eigen::AngleAxisd(unit(random) * 60.0 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-        Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-    const Eigen::Vector3d centre = base_T_cam.translation() +
-                                   Eigen::Vector3d(0.012 * unit(random), 0.012 * unit(random),
-                                                   -0.085 + 0.01 * unit(random));
+        random_tilt(random, 25.0 * kDeg) * base_T_cam.linear() *
+        Eigen::AngleAxisd(turn - 0.5 * M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    // About 8.5 cm in front of the lens, within ±12 mm of its axis.
+    const double across = 0.012 * unit(random);
+    const double down = 0.012 * unit(random);
+    const double depth = 0.085 + 0.01 * unit(random);
+    const Eigen::Vector3d centre = base_T_cam * Eigen::Vector3d(across, down, depth);
     base_T_target.translation() = centre - base_T_target.linear() * target_centre;
     const std::string name = numbered("pose", i);
     ImageEffects view_effects = effects(random, i, camera);

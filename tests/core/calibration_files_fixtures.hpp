@@ -68,7 +68,7 @@ inline RcmResult sample_rcm() {
 
 inline RegistrationResult sample_registration() {
   RegistrationResult result;
-  result.base_T_cam = sample_pose(3.0, Eigen::Vector3d(0.35, 0.0, -0.12));
+  result.base_T_cam = sample_pose(3.0, Eigen::Vector3d(0.298693, 0.0025, -0.114943));  // where the shipped endoscope is
   result.gripper_T_target = sample_pose(-0.7, Eigen::Vector3d(0.012, -0.001, 0.0005));
   result.rotation_spread = 0.00234;
   result.translation_spread = 0.000789123456;

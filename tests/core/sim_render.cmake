@@ -1,10 +1,11 @@
-# tests/core: the simulated stereo endoscope (issue 6) and the calibration
-# camera and targets (issue 7).
+# tests/core: the simulated stereo endoscope (issue 6), the calibration
+# camera and targets (issue 7) and the shipped endoscope's picture (issue 18).
 target_sources(lapsurgie_core_tests PRIVATE
   sim_render_camera_test.cpp
   sim_render_renderer_test.cpp
   sim_render_calibration_test.cpp
   sim_render_calibration_views_test.cpp
+  sim_render_view_test.cpp
 )
 # The tests find the rendered targets with OpenCV's aruco, as the calibration does.
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc calib3d aruco)

@@ -1,6 +1,6 @@
 // The simulated endoscope image: the instrument is drawn where the camera
 // model projects it, in both eyes with the stereo disparity of its depth;
-// the jaw opening and the tip motion show in the image.
+// the jaw opening (and its drop shadow) and the tip motion show in the image.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "lapsurgie/sim/endoscope_renderer.hpp"
+#include "rendered_pixel.hpp"
 #include "lapsurgie/sim/trainer_box.hpp"
 
 namespace lapsurgie::sim {
@@ -47,12 +48,6 @@ SceneSnapshot neutral_scene() {
   return scene;
 }
 
-struct Pixel {
-  int y;
-  int u;
-  int v;
-};
-
 class Rendered {
  public:
   explicit Rendered(const StereoCamera& camera = kDefaultStereoCamera)
@@ -60,12 +55,8 @@ class Rendered {
 
   void render(const SceneSnapshot& scene) { ASSERT_TRUE(renderer_.render(scene, image_.view())); }
 
-  // The pixel at (column, row) of one eye's image.
   [[nodiscard]] Pixel at(Eye eye, int column, int row) const {
-    const video::ConstI420View v = image_.view();
-    const int x = column + (eye == Eye::right ? camera().eye_width : 0);
-    return {v.y[row * v.y_stride + x], v.u[(row / 2) * v.u_stride + x / 2],
-            v.v[(row / 2) * v.v_stride + x / 2]};
+    return pixel_at(image_, camera().eye_width, eye, column, row);
   }
   [[nodiscard]] Pixel at(Eye eye, const Eigen::Vector2d& px) const {
     return at(eye, static_cast<int>(std::lround(px.x())), static_cast<int>(std::lround(px.y())));
@@ -174,21 +165,35 @@ TEST(EndoscopeRenderer, OpeningTheJawChangesPixelsNearTheTipOnly) {
   scene.arms[teleop::index_of(Arm::right)].jaw = 60.0 * 3.14159265358979323846 / 180.0;
   open.render(scene);
 
-  const Eigen::Vector3d cam_tip =
-      cam_point(scene, scene.arm(Arm::right).base_T_tt.translation());
+  const Eigen::Vector3d base_tip = scene.arm(Arm::right).base_T_tt.translation();
+  const Eigen::Vector3d cam_tip = cam_point(scene, base_tip);
+  // The jaws' drop shadow changes too, on the floor where the tip's shadow falls.
+  const Eigen::Vector3d light = EndoscopeRenderer::base_shadow_direction();
+  const Eigen::Vector3d base_shadow =
+      base_tip + light * ((scene.box->floor_z() - base_tip.z()) / light.z());
+  const Eigen::Vector3d cam_shadow = cam_point(scene, base_shadow);
   for (Eye eye : {Eye::left, Eye::right}) {
     const Eigen::Vector2d tip = closed.camera().project(eye, cam_tip);
+    const Eigen::Vector2d shadow = closed.camera().project(eye, cam_shadow);
     int near_changed = 0;
+    int shadow_changed = 0;
     int far_changed = 0;
     for (int row = 0; row < closed.camera().eye_height; row += 2) {
       for (int col = 0; col < closed.camera().eye_width; col += 2) {
         const bool changed =
             std::abs(closed.at(eye, col, row).y - open.at(eye, col, row).y) > 20;
-        const bool near = (Eigen::Vector2d(col, row) - tip).norm() < 350.0;
-        (near ? near_changed : far_changed) += changed ? 1 : 0;
+        if (!changed) continue;
+        if ((Eigen::Vector2d(col, row) - tip).norm() < 350.0) {
+          ++near_changed;
+        } else if ((Eigen::Vector2d(col, row) - shadow).norm() < 200.0) {
+          ++shadow_changed;
+        } else {
+          ++far_changed;
+        }
       }
     }
     EXPECT_GT(near_changed, 100) << "the opened jaws must show";
+    EXPECT_GT(shadow_changed, 10) << "and their shadow";
     EXPECT_EQ(far_changed, 0) << "nothing else may change";
   }
 }
@@ -199,7 +204,10 @@ TEST(EndoscopeRenderer, TheInstrumentFollowsItsTip) {
   SceneSnapshot scene = neutral_scene();
   before.render(scene);
   const Eigen::Vector3d old_tip = scene.arm(Arm::left).base_T_tt.translation();
-  const Eigen::Vector3d new_tip = old_tip + Eigen::Vector3d(0.03, 0.03, -0.03);
+  // 2 cm to the left and 3 cm down in the picture: away from the left shaft,
+  // which comes in from the upper left.
+  const Eigen::Vector3d new_tip =
+      old_tip + scene.box->base_T_cam.linear() * Eigen::Vector3d(-0.02, 0.03, 0.0);
   scene.arms[teleop::index_of(Arm::left)] =
       through_port(scene.box->port(Arm::left), new_tip, 0.0);
   after.render(scene);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -51,7 +52,7 @@ TEST(TrainerBox, ShippedFileLoadsWithItsGeometry) {
   EXPECT_NEAR(box.floor_z(), -0.30, 1e-15);
   EXPECT_EQ(box.port(Arm::left), Eigen::Vector3d(0.35, 0.06, -0.10));
   EXPECT_EQ(box.port(Arm::right), Eigen::Vector3d(0.35, -0.06, -0.10));
-  EXPECT_EQ(box.base_p_camera_port, Eigen::Vector3d(0.35, 0.0, -0.10));
+  EXPECT_EQ(box.base_p_camera_port, Eigen::Vector3d(0.30, 0.0, -0.10));
   ASSERT_EQ(box.pegs.size(), 4u);
   ASSERT_EQ(box.rings.size(), 2u);
   for (const Peg& peg : box.pegs) {
@@ -86,6 +87,48 @@ TEST(TrainerBox, ShippedBoxMatchesTheDefaultConsoleConfiguration) {
     EXPECT_TRUE(box.neutral_tip(arm).isApprox(config.arm(arm).base_T_tt_neutral, 1e-15))
         << teleop::to_string(arm);
   }
+}
+
+// The shipped endoscope (resources/config/README.md): a 30° laparoscope in
+// its own port on the lid's midline 5 cm behind the instrument ports, shaft
+// 15 mm in, leaning 5° from vertical towards the robot, the optic turned to
+// look forward and down 65° below the horizontal; base_T_cam is its left
+// eye, 2.5 mm left of the midline (the default 5 mm stereo pair centred).
+TEST(TrainerBox, ShippedEndoscopeIsA30DegreeScopeInItsPortBehindTheInstrumentPorts) {
+  const TrainerBox& box = shipped_trainer_box();
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  const Eigen::Matrix3d& r = box.base_T_cam.linear();
+  EXPECT_TRUE((r.transpose() * r).isIdentity(1e-12)) << "orthonormal";
+  EXPECT_NEAR(r.determinant(), 1.0, 1e-12) << "right-handed: x right, y down, z forward";
+  // Port: on the lid, on the midline, behind (robot side of) the instrument ports.
+  const Eigen::Vector3d& port = box.base_p_camera_port;
+  EXPECT_DOUBLE_EQ(port.z(), box.base_p_top_center.z());
+  EXPECT_DOUBLE_EQ(port.y(), 0.5 * (box.port(Arm::left).y() + box.port(Arm::right).y()));
+  EXPECT_NEAR(box.port(Arm::left).x() - port.x(), 0.05, 1e-12);
+  // The lens (between the eyes): 15 mm down the shaft, inside the box.
+  const Eigen::Vector3d lens = box.base_T_cam * Eigen::Vector3d(0.0025, 0.0, 0.0);
+  EXPECT_NEAR(lens.y(), 0.0, 1e-12) << "the stereo pair is centred on the midline";
+  EXPECT_NEAR((lens - port).norm(), 0.015, 1e-4);
+  EXPECT_LT(lens.z(), box.base_p_top_center.z());
+  EXPECT_GT(lens.z(), box.floor_z());
+  const Eigen::Vector3d shaft = (lens - port).normalized();
+  EXPECT_NEAR(std::acos(-shaft.z()), 5.0 * kDeg, 0.01 * kDeg) << "5° from vertical";
+  EXPECT_LT(shaft.x(), 0.0) << "leaning towards the robot";
+  // The 30° optic: the optical axis 30° off the shaft, forward and down.
+  const Eigen::Vector3d axis = r.col(2);
+  EXPECT_NEAR(std::acos(axis.dot(shaft)), 30.0 * kDeg, 0.01 * kDeg);
+  EXPECT_NEAR(axis.y(), 0.0, 1e-12);
+  EXPECT_NEAR(std::asin(-axis.z()), 65.0 * kDeg, 1e-9) << "65° below the horizontal";
+  EXPECT_GT(axis.x(), 0.0) << "looking forward, at the pegs";
+  // Image right is the robot's right; image up points to the far side.
+  EXPECT_TRUE(r.col(0).isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
+  EXPECT_GT(-r.col(1).x(), 0.5);
+  // At the pegs' mid-height the optical axis is over the peg square (rows at
+  // x 0.33 and 0.37 m), just past its far row.
+  const double reach = (box.floor_z() + 0.02 - lens.z()) / axis.z();
+  const Eigen::Vector3d at_pegs = lens + reach * axis;
+  EXPECT_GT(at_pegs.x(), 0.33);
+  EXPECT_LT(at_pegs.x(), 0.38);
 }
 
 TEST(TrainerBox, NeutralTipsAreReachableThroughTheirPortsWithTheShippedProfile) {

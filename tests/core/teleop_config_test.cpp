@@ -159,10 +159,15 @@ TEST(TeleopConfig, ViewRotationMapsMasterRightToImageRightAndUpToImageUp) {
   EXPECT_TRUE((view_R_master * Eigen::Vector3d(-1, 0, 0)).isApprox(Eigen::Vector3d(1, 0, 0)));
   EXPECT_TRUE((view_R_master * Eigen::Vector3d(0, 1, 0)).isApprox(Eigen::Vector3d(0, -1, 0)));
   EXPECT_TRUE((view_R_master * Eigen::Vector3d(0, 0, 1)).isApprox(Eigen::Vector3d(0, 0, 1)));
-  // The camera looks down (base −z); image right is the robot's right (base −y).
+  // The 30° endoscope looks forward and down, 65° below the horizontal, in
+  // the base x–z plane; image right is the robot's right (base −y), image up
+  // is forward and up (resources/config/README.md, the shipped trainer box).
   const Eigen::Matrix3d& base_R_cam = default_config().base_T_cam.linear();
-  EXPECT_TRUE(base_R_cam.col(2).isApprox(Eigen::Vector3d(0, 0, -1)));
-  EXPECT_TRUE(base_R_cam.col(0).isApprox(Eigen::Vector3d(0, -1, 0)));
+  const double depression = 65.0 * 3.14159265358979323846 / 180.0;
+  EXPECT_TRUE(base_R_cam.col(2).isApprox(Eigen::Vector3d(std::cos(depression), 0, -std::sin(depression)), 1e-12));
+  EXPECT_TRUE(base_R_cam.col(0).isApprox(Eigen::Vector3d(0, -1, 0), 1e-12));
+  EXPECT_GT(-base_R_cam.col(1).x(), 0.0) << "image up points forward";
+  EXPECT_GT(-base_R_cam.col(1).z(), 0.0) << "and up";
 }
 
 TEST(TeleopConfig, EveryMissingKeyIsRefusedNamingFileKeyAndRule) {

@@ -111,3 +111,12 @@ add_test(NAME integration.console_demo
 set_tests_properties(integration.console_demo PROPERTIES LABELS "integration;gui" TIMEOUT 240 PROCESSORS 2)
 include(calib_cli.cmake)
 include(g1.cmake)
+
+# The demo's window as a person sees it (--screenshot) on a 1920×1080 cart
+# screen with a 3840×1080 HMD and on a 1366×768 laptop: the PNGs are kept in
+# test-artifacts/screenshots for a reviewer (docs/gui.md).
+add_test(NAME integration.window_screenshot
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/window_screenshot_check.py
+                 --console $<TARGET_FILE:lapsurgie-console>
+                 --artifacts ${CMAKE_BINARY_DIR}/test-artifacts/screenshots)
+set_tests_properties(integration.window_screenshot PROPERTIES LABELS "integration;gui" TIMEOUT 240 PROCESSORS 2)

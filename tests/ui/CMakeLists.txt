@@ -21,13 +21,18 @@ target_link_libraries(lapsurgie_gui_tests PRIVATE Qt6::Test Qt6::Widgets lapsurg
 lapsurgie_strict_warnings(lapsurgie_gui_tests)
 set(LAPSURGIE_GUI_ARTIFACTS ${CMAKE_BINARY_DIR}/test-artifacts/gui)
 
-# lapsurgie_gui_test(NAME gui.plots CLASS PlotsTest [LABELS extra])
+# lapsurgie_gui_test(NAME gui.plots CLASS PlotsTest [LABELS extra] [SCREENS file.json])
+# SCREENS: the offscreen platform's screens (names, sizes, DPI) from a file.
 function(lapsurgie_gui_test)
-  cmake_parse_arguments(ARG "" "NAME;CLASS" "LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;CLASS;SCREENS" "LABELS" ${ARGN})
+  set(platform offscreen)
+  if(ARG_SCREENS)
+    set(platform "offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/${ARG_SCREENS}")
+  endif()
   add_test(NAME ${ARG_NAME} COMMAND lapsurgie_gui_tests ${ARG_CLASS})
   set_tests_properties(${ARG_NAME} PROPERTIES
     LABELS "gui;${ARG_LABELS}"
-    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;LAPSURGIE_TEST_ARTIFACTS=${LAPSURGIE_GUI_ARTIFACTS}"
+    ENVIRONMENT "QT_QPA_PLATFORM=${platform};LAPSURGIE_TEST_ARTIFACTS=${LAPSURGIE_GUI_ARTIFACTS}"
     TIMEOUT 120)
 endfunction()
 

@@ -9,3 +9,7 @@ lapsurgie_gui_test(NAME gui.console_video CLASS ConsoleVideoTest)
 # configuration's "pedals", their heartbeat, the exception boundary.
 target_sources(lapsurgie_gui_tests PRIVATE test_operator_inputs.cpp)
 lapsurgie_gui_test(NAME gui.operator_inputs CLASS OperatorInputsTest LABELS integration)
+# The window as a person sees it on the cart's 1920×1080 screen and a 1366×768
+# laptop: nothing cut off, squeezed or off screen; View ▸ Reset layout.
+target_sources(lapsurgie_gui_tests PRIVATE test_window_fit.cpp)
+lapsurgie_gui_test(NAME gui.window_fit CLASS WindowFitTest SCREENS screens-cart.json)

@@ -4,6 +4,7 @@
 // shows is the supervisor's answer.
 #include <QDockWidget>
 #include <QPushButton>
+#include <QSettings>
 #include <QtTest>
 
 #include "console_rig.hpp"
@@ -50,8 +51,9 @@ class ConsoleWindowTest : public QObject {
       ui::MainWindow window(instrument);
       auto* panels = new ui::ConsolePanels(control, ui::Preferences{}, nullptr, &window);
       window.attach_console(*panels);
-      window.show();
+      window.present();  // nothing saved yet: maximised with the default layout
       QVERIFY(QTest::qWaitForWindowExposed(&window));
+      QTRY_VERIFY(window.isMaximized());
       auto* events = window.findChild<QDockWidget*>(QStringLiteral("eventsDock"));
       QVERIFY(events && events->isVisible());
       events->close();  // the operator closes the Events dock …
@@ -60,13 +62,30 @@ class ConsoleWindowTest : public QObject {
     ui::MainWindow window(instrument);
     auto* panels = new ui::ConsolePanels(control, ui::Preferences{}, nullptr, &window);
     window.attach_console(*panels);
-    window.restore_layout();
-    window.show();
+    window.present();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     auto* events = window.findChild<QDockWidget*>(QStringLiteral("eventsDock"));
     QVERIFY(events);
     QVERIFY(!events->isVisible());  // … and finds it closed next time
     window.close();
+  }
+
+  void aLayoutSavedOnAScreenThatIsGoneIsNotRestored() {
+    // Saved on a larger monitor, unplugged since: the frame fits no screen now.
+    QSettings settings;
+    settings.setValue(QStringLiteral("window/geometry"), QByteArray("saved elsewhere"));
+    settings.setValue(QStringLiteral("window/frame"), QRect(2500, 0, 2560, 1440));
+    settings.setValue(QStringLiteral("window/maximized"), false);
+    lapsurgie::gui_test::RecordingControl control(lapsurgie::teleop::default_config());
+    ui::InstrumentPanelController instrument(lapsurgie::kinematics::shipped_profile());
+    ui::MainWindow window(instrument);
+    QVERIFY(!window.restore_layout());
+    window.present();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QTRY_VERIFY(window.isMaximized());
+    QVERIFY(window.screen()->availableGeometry().contains(window.frameGeometry()));
+    window.close();
+    settings.clear();
   }
 
   void operatorEngagesClutchesAndAcknowledgesAFaultOnlyOnceItsCauseIsGone() {

@@ -1,113 +1,34 @@
 // The live θ plots fed like the console feeds them: records in the loop's
 // real ring (RecordingControl), handed over by SessionPump::pumpOnce() in
 // batches of ~33 records (1 kHz loop, 30 Hz GUI), checked on the charts'
-// series themselves.
-#include <QChart>
-#include <QChartView>
+// series themselves; and what a reader sees of them (plot_chart_probe.hpp):
+// labels that fit, labelled level lines, the legend, the hover read-out, the
+// PNG export.
 #include <QFile>
+#include <QGraphicsLineItem>
+#include <QGraphicsSimpleTextItem>
 #include <QImage>
-#include <QLineSeries>
 #include <QPushButton>
 #include <QSignalSpy>
-#include <QtMath>
 #include <QtTest>
 #include <algorithm>
-#include <functional>
+#include <cmath>
+#include <numbers>
 
 #include "gui_test_registry.hpp"
-#include "lapsurgie/teleop/config_file.hpp"
-#include "lapsurgie/ui/plots_panel.hpp"
-#include "lapsurgie/ui/session_pump.hpp"
-#include "recording_control.hpp"
+#include "plot_chart_probe.hpp"
+#include "plot_test_rig.hpp"
+
+using namespace lapsurgie::gui_test::plots;  // the tests' own helpers
 
 namespace {
 
-using lapsurgie::teleop::Arm;
-using lapsurgie::teleop::TelemetryRecord;
-
-constexpr double kLoopPeriod = 0.001;  // 1 kHz
-constexpr int kRecordsPerTick = 33;    // 30 Hz ticks
-constexpr double kWarningBandDeg = 40.0;
-constexpr int kMaxPointsIn10s = 1001;  // 10 s at one point per 10 ms, both ends
-
-struct ArmSample {
-  bool published = true;
-  double theta1_deg = 0.0;
-  double theta2_deg = 0.0;
-  double insertion_mm = 100.0;
-};
-using Generator = std::function<std::array<ArmSample, 2>(double t)>;
-
-TelemetryRecord make_record(double t, const std::array<ArmSample, 2>& arms) {
-  TelemetryRecord record;
-  record.t = t;
-  for (Arm arm : lapsurgie::teleop::kArms) {
-    const ArmSample& in = arms[lapsurgie::teleop::index_of(arm)];
-    auto& out = record.arms[lapsurgie::teleop::index_of(arm)];
-    out.published = in.published;
-    out.theta1 = qDegreesToRadians(in.theta1_deg);
-    out.theta2 = qDegreesToRadians(in.theta2_deg);
-    out.insertion = in.insertion_mm / 1000.0;
-  }
-  return record;
-}
-
-std::array<ArmSample, 2> steady(double theta1_deg) {
-  return {ArmSample{true, theta1_deg, -theta1_deg, 100.0}, ArmSample{true, theta1_deg, 0.0, 80.0}};
-}
-
-// The console's wiring: a session's control, its pump and the panel.
-struct Rig {
-  lapsurgie::gui_test::RecordingControl control{lapsurgie::teleop::default_config()};
-  lapsurgie::ui::SessionPump pump{control};
-  lapsurgie::ui::PlotsPanel panel{control.config(), kWarningBandDeg};
-  std::int64_t cycle = 0;
-
-  Rig() {
-    QObject::connect(&pump, &lapsurgie::ui::SessionPump::telemetryArrived, &panel,
-                     &lapsurgie::ui::PlotsPanel::appendTelemetry);
-    panel.show();  // a hidden panel does not draw
-  }
-  [[nodiscard]] double now() const { return static_cast<double>(cycle) * kLoopPeriod; }
-
-  /// `seconds` of 1 kHz cycles, a pump tick every 33 records.
-  void run(double seconds, const Generator& generator) {
-    const auto cycles = static_cast<std::int64_t>(std::llround(seconds / kLoopPeriod));
-    for (std::int64_t i = 0; i < cycles; ++i, ++cycle) {
-      control.push(make_record(now(), generator(now())));
-      if ((i + 1) % kRecordsPerTick == 0) pump.pumpOnce();
-    }
-    pump.pumpOnce();
-  }
-
-  [[nodiscard]] QLineSeries* series(const QString& name) const {
-    (void)panel.pointCount(lapsurgie::teleop::Arm::left);  // draws what the redraw rate limit held back
-    for (QChartView* view : panel.findChildren<QChartView*>()) {
-      for (QAbstractSeries* series : view->chart()->series()) {
-        if (series->objectName() == name) return qobject_cast<QLineSeries*>(series);
-      }
-    }
-    return nullptr;
-  }
-  /// Every line of one quantity ("left.theta1", "left.theta1.run1", …).
-  [[nodiscard]] std::vector<QLineSeries*> runs(const QString& name) const {
-    (void)panel.pointCount(lapsurgie::teleop::Arm::left);  // draws what the redraw rate limit held back
-    std::vector<QLineSeries*> found;
-    for (QChartView* view : panel.findChildren<QChartView*>()) {
-      for (QAbstractSeries* series : view->chart()->series()) {
-        if (series->objectName() == name || series->objectName().startsWith(name + QStringLiteral(".run"))) {
-          found.push_back(qobject_cast<QLineSeries*>(series));
-        }
-      }
-    }
-    return found;
-  }
-};
-
-QList<QPointF> all_points(const std::vector<QLineSeries*>& lines) {
-  QList<QPointF> points;
-  for (QLineSeries* line : lines) points += line->points();
-  return points;
+// θ1 changes ~0.2° per 10 ms bucket at the middle of the window: a value read
+// one bucket off does not format the same.
+std::array<ArmSample, 2> wave(double t) {
+  const double theta1 = 30.0 * std::sin(0.2 * std::numbers::pi * t);
+  const ArmSample arm{true, theta1, -0.5 * theta1, 110.0 + 30.0 * std::sin(0.3 * t)};
+  return {arm, arm};
 }
 
 }  // namespace
@@ -311,6 +232,165 @@ class PlotsTest : public QObject {
     error.clear();
     QVERIFY(!rig.panel.exportCsv(bad_path, &error));
     QVERIFY2(error.contains(QStringLiteral("no-such-dir")), qPrintable(error));
+  }
+
+  // At the panel's default size, at 420×260 per chart and at the charts'
+  // minimum: no tick label or axis title elided, the level lines labelled,
+  // the legend clear of the plot area.
+  void readableAtEverySize_data() {
+    QTest::addColumn<QString>("size");
+    QTest::newRow("default") << QStringLiteral("default");
+    QTest::newRow("420x260") << QStringLiteral("small");
+    QTest::newRow("minimum") << QStringLiteral("minimum");
+  }
+
+  void readableAtEverySize() {
+    QFETCH(QString, size);
+    Rig rig;
+    rig.panel.resize(rig.panel.sizeHint());
+    QVERIFY(QTest::qWaitForWindowExposed(&rig.panel));
+    rig.run(3.0, wave);
+    (void)rig.panel.pointCount(Arm::left);  // draws what the redraw rate limit held back
+    const std::vector<QChartView*> views = chart_views(rig.panel);
+    QVERIFY(views[0] && views[1]);
+    if (size != QLatin1String("default")) {
+      const QSize target = size == QLatin1String("small") ? QSize(420, 260) : views[0]->minimumSizeHint();
+      QVERIFY2(resize_charts(rig.panel, *views[0], target),
+               qPrintable(QStringLiteral("%1×%2").arg(views[0]->width()).arg(views[0]->height())));
+    }
+    for (QChartView* view : views) {
+      const ChartProbe probe(view);
+      QString report;
+      QTRY_VERIFY2(elision_problems(probe, &report).isEmpty(), qPrintable(elision_problems(probe).join(QStringLiteral("; "))));
+      qInfo("%s %s: %s", qPrintable(size), qPrintable(view->objectName()), qPrintable(report));
+      const auto rect_of = [&](const char* name) {
+        const QGraphicsItem* item = probe.item(view->objectName().section(QLatin1Char('.'), 1) + QLatin1String(name));
+        const QRectF r = item ? item->sceneBoundingRect() : QRectF();
+        return QStringLiteral("%1 %2×%3 at (%4, %5)").arg(QLatin1String(name)).arg(r.width()).arg(r.height()).arg(r.left()).arg(r.top());
+      };
+      qInfo("  %s; %s; %s", qPrintable(rect_of(".title")), qPrintable(rect_of(".legend")),
+            qPrintable(rect_of(".limit.upper.label")));
+      const QString arm = view->objectName().section(QLatin1Char('.'), 1);
+      const Arm side = arm == QLatin1String("left") ? Arm::left : Arm::right;
+      check_level_labels(probe, arm, qRadiansToDegrees(rig.control.config().arm(side).profile.theta_max),
+                         kWarningBandDeg);
+      if (QTest::currentTestFailed()) return;
+      check_legend(probe, arm);
+      if (QTest::currentTestFailed()) return;
+    }
+    // For a person to look at.
+    rig.panel.findChild<QWidget*>(QStringLiteral("plots.charts"))
+        ->grab()
+        .save(lapsurgie::gui_test::artifacts_dir() + QStringLiteral("/plots-%1.png").arg(size));
+  }
+
+  void hoverShowsTheValuesAtTheCursor() {
+    Rig rig;
+    rig.panel.resize(rig.panel.sizeHint());
+    QVERIFY(QTest::qWaitForWindowExposed(&rig.panel));
+    rig.run(10.5, wave);
+    (void)rig.panel.pointCount(Arm::left);
+    const ChartProbe probe(chart_views(rig.panel)[0]);
+    auto* text = static_cast<QGraphicsSimpleTextItem*>(probe.item(QStringLiteral("left.hover.text")));
+    QGraphicsItem* line = probe.item(QStringLiteral("left.hover.line"));
+    QVERIFY(text && line);
+    QVERIFY(!text->isVisible());
+
+    const QPointF middle = probe.chart->plotArea().center();
+    QTest::mouseMove(probe.view->viewport(), probe.to_viewport(middle));
+    QTRY_VERIFY(text->isVisible());
+    // The drawn θ1 point nearest the cursor's time, as the UI writes degrees.
+    QLineSeries* theta1 = rig.series(QStringLiteral("left.theta1"));
+    const double t = probe.chart->mapToValue(probe.chart->mapFromScene(probe.view->mapToScene(
+                                                 probe.to_viewport(middle))),
+                                             theta1)
+                         .x();
+    const QList<QPointF> points = all_points(rig.runs(QStringLiteral("left.theta1")));
+    QVERIFY(!points.isEmpty());
+    const QPointF nearest = *std::min_element(points.begin(), points.end(), [t](QPointF a, QPointF b) {
+      return std::abs(a.x() - t) < std::abs(b.x() - t);
+    });
+    const QString expected = QStringLiteral("θ1 ") + probe.view->locale().toString(nearest.y(), 'f', 1) + QStringLiteral("°");
+    QVERIFY2(text->text().contains(expected), qPrintable(text->text() + QStringLiteral(" | expected ") + expected));
+    QVERIFY(text->text().contains(QStringLiteral("θ2 ")) && text->text().contains(QStringLiteral(" mm")));
+    probe.view->grab().save(lapsurgie::gui_test::artifacts_dir() + QStringLiteral("/plots-hover.png"));
+    const qreal line_x = line->mapToScene(static_cast<QGraphicsLineItem*>(line)->line().p1()).x();
+    const qreal point_x = probe.chart->mapToScene(probe.chart->mapToPosition(nearest, theta1)).x();
+    QVERIFY2(std::abs(line_x - point_x) <= 1.0, qPrintable(QStringLiteral("%1 vs %2").arg(line_x).arg(point_x)));
+
+    // Below the plot area (on the time axis) and out of the chart: hidden.
+    QTest::mouseMove(probe.view->viewport(), probe.to_viewport({middle.x(), probe.chart->plotArea().bottom() + 4.0}));
+    QTRY_VERIFY(!text->isVisible());
+    QTest::mouseMove(probe.view->viewport(), probe.to_viewport(middle));
+    QTRY_VERIFY(text->isVisible());
+    QEvent leave(QEvent::Leave);
+    QCoreApplication::sendEvent(probe.view->viewport(), &leave);
+    QTRY_VERIFY(!text->isVisible() && !line->isVisible());
+  }
+
+  // A window too small for its minimum squeezes the charts (the splitter
+  // does): the chart settles (a range that changes the plot area does not
+  // start another round of fitting for ever) and hides what has no room.
+  void squeezedChartSettles() {
+    Rig rig;
+    rig.panel.resize(rig.panel.sizeHint());
+    QVERIFY(QTest::qWaitForWindowExposed(&rig.panel));
+    rig.run(1.0, wave);
+    (void)rig.panel.pointCount(Arm::left);
+    QChartView* view = chart_views(rig.panel)[0];
+    const ChartProbe probe(view);
+    for (QChartView* chart : chart_views(rig.panel)) chart->setMinimumSize(1, 1);
+    for (int height = 300; height >= 120; height -= 9) {
+      rig.panel.resize(2 * (height + 60), height);
+      QCoreApplication::processEvents();
+      QVERIFY2(probe.theta_axis->max() <= 1.5 * 45.0 + 5.0, qPrintable(QString::number(probe.theta_axis->max())));
+      for (const char* name : {"limit.upper", "limit.lower", "warning.upper", "warning.lower"}) {
+        QGraphicsItem* label = probe.item(QStringLiteral("left.%1.label").arg(QLatin1String(name)));
+        QVERIFY(label);
+        QVERIFY2(!label->isVisible() || probe.plot_area_scene().contains(label->sceneBoundingRect()),
+                 qPrintable(QStringLiteral("%1 at %2 px").arg(QLatin1String(name)).arg(height)));
+      }
+    }
+  }
+
+  void pngExportHasTheLabels() {
+    Rig rig;
+    rig.panel.resize(rig.panel.sizeHint());
+    QVERIFY(QTest::qWaitForWindowExposed(&rig.panel));
+    rig.run(3.0, wave);
+    auto* charts = rig.panel.findChild<QWidget*>(QStringLiteral("plots.charts"));
+    QVERIFY(charts);
+    const QString path = lapsurgie::gui_test::artifacts_dir() + QStringLiteral("/plots-labels.png");
+    QFile::remove(path);
+    QString error;
+    QVERIFY2(rig.panel.exportPng(path, &error), qPrintable(error));
+    QImage exported;
+    QVERIFY(exported.load(path));
+    QCOMPARE(exported.size(), charts->grab().toImage().size());
+    const qreal ratio = charts->devicePixelRatioF();
+    for (QChartView* view : chart_views(rig.panel)) {
+      const ChartProbe probe(view);
+      const QString arm = view->objectName().section(QLatin1Char('.'), 1);
+      // The chart's corner: nothing is drawn there.
+      const QPoint corner = view->viewport()->mapTo(charts, QPoint(1, 1));
+      const QColor background = exported.pixelColor((QPointF(corner) * ratio).toPoint());
+      for (const char* name : {"title", "legend", "limit.upper.label", "limit.lower.label", "warning.upper.label",
+                               "warning.lower.label"}) {
+        QGraphicsItem* item = probe.item(arm + QLatin1Char('.') + QLatin1String(name));
+        QVERIFY2(item, name);
+        const QRect in_view = view->mapFromScene(item->sceneBoundingRect()).boundingRect();
+        const QRect in_charts(view->viewport()->mapTo(charts, in_view.topLeft()), in_view.size());
+        const QRect pixels = QRectF(QPointF(in_charts.topLeft()) * ratio, QSizeF(in_charts.size()) * ratio).toAlignedRect();
+        // The same place drawn without the item: the export must hold more ink.
+        item->setVisible(false);
+        const QImage without = charts->grab().toImage();
+        item->setVisible(true);
+        const int with_item = ink(exported, pixels, background);
+        const int without_item = ink(without, pixels, background);
+        QVERIFY2(with_item > without_item + pixels.width(),
+                 qPrintable(QStringLiteral("%1.%2: %3 vs %4 px").arg(arm, QLatin1String(name)).arg(with_item).arg(without_item)));
+      }
+    }
   }
 
   void pngExportWritesTheCharts() {

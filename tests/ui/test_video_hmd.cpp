@@ -1,13 +1,16 @@
 // The HMD window under offscreen (raster view): each eye exactly in its
 // side-by-side rectangle in full and half mode, the HUD identical in both
-// eyes at ± its disparity, and the FROZEN / NO VIDEO warning following the
-// frames (time driven by hand through the feed's clocks).
+// eyes at ± its disparity, a crowded HUD fitting its eyes at full SBS
+// 3840×1080 and half SBS 1920×1080 (layout and pixels), and the FROZEN / NO
+// VIDEO warning following the frames (time driven by hand through the
+// feed's clocks).
 #include <QDir>
 #include <QGuiApplication>
 #include <QScreen>
 #include <QtTest>
 
 #include "gui_test_registry.hpp"
+#include "hud_layout_checks.hpp"
 #include "lapsurgie/ui/video/hmd_window.hpp"
 #include "lapsurgie/ui/video/video_feed.hpp"
 #include "test_video_frames.hpp"
@@ -64,6 +67,51 @@ int count_colour(const QImage& image, const QRect& area, const QColor& colour) {
     for (int x = area.left(); x <= area.right(); ++x) count += rgb(image, x, y) == rgb(colour) ? 1 : 0;
   }
   return count;
+}
+
+/// Within `tolerance` (sum of the channels' differences): antialiased edges differ.
+bool near(QRgb pixel, const QColor& colour, int tolerance = 60) {
+  return std::abs(qRed(pixel) - colour.red()) + std::abs(qGreen(pixel) - colour.green()) +
+             std::abs(qBlue(pixel) - colour.blue()) <
+         tolerance;
+}
+
+int count_near(const QImage& image, const QRect& area, const QColor& colour) {
+  int count = 0;
+  const QRect inside = area & image.rect();
+  for (int y = inside.top(); y <= inside.bottom(); ++y) {
+    for (int x = inside.left(); x <= inside.right(); ++x) count += near(image.pixel(x, y), colour) ? 1 : 0;
+  }
+  return count;
+}
+
+struct EyeComparison {
+  int hud_pixels = 0;  ///< left-eye pixels that are not the plain picture
+  int mismatches = 0;  ///< pixels where the eyes differ
+};
+/// The left eye shifted by left_dx against the right by right_dx, away from the eyes' edges.
+EyeComparison compare_eyes(const QImage& image, const lapsurgie::video::SbsLayout& layout, int left_dx, int right_dx,
+                           const QColor& plain) {
+  const int left_origin = layout.left.x + left_dx;
+  const int right_origin = layout.right.x + right_dx;
+  const int inset = 16;  // clear of the eyes' edges and the shift
+  EyeComparison out;
+  for (int y = layout.left.y; y < layout.left.y + layout.left.height; ++y) {
+    for (int h = inset; h < layout.left.width - inset; ++h) {
+      const QRgb left = rgb(image, left_origin + h, y);
+      out.hud_pixels += left != rgb(plain) ? 1 : 0;
+      out.mismatches += left != rgb(image, right_origin + h, y) ? 1 : 0;
+    }
+  }
+  return out;
+}
+
+/// The HMD's two sizes: full SBS 3840×1080, half SBS 1920×1080.
+void sizes_data() {
+  QTest::addColumn<int>("mode_index");
+  QTest::addColumn<int>("width");
+  QTest::newRow("full 3840x1080") << static_cast<int>(SbsMode::full) << 3840;
+  QTest::newRow("half 1920x1080") << static_cast<int>(SbsMode::half) << 1920;
 }
 
 void save(const QImage& image, const QString& name) {
@@ -156,33 +204,132 @@ class HmdWindowTest : public QObject {
     const auto disparity = lapsurgie::video::hud_disparity(mode, 24);
     QVERIFY(disparity.left_dx > 0);
     QCOMPARE(disparity.right_dx, -disparity.left_dx);
-    const int left_origin = layout.left.x + disparity.left_dx;
-    const int right_origin = layout.right.x + disparity.right_dx;
-    const int inset = 16;  // clear of the eyes' edges and the shift
-    int hud_pixels = 0;
-    int mismatches = 0;
-    for (int y = layout.left.y; y < layout.left.y + layout.left.height; ++y) {
-      for (int h = inset; h < layout.left.width - inset; ++h) {
-        const QRgb left = rgb(image, left_origin + h, y);
-        const QRgb right = rgb(image, right_origin + h, y);
-        hud_pixels += left != rgb(plain.fill) ? 1 : 0;
-        mismatches += left != right ? 1 : 0;
-      }
-    }
-    QVERIFY2(hud_pixels > 5000, qPrintable(QStringLiteral("HUD pixels: %1").arg(hud_pixels)));
-    QCOMPARE(mismatches, 0);
+    const EyeComparison eyes = compare_eyes(image, layout, disparity.left_dx, disparity.right_dx, plain.fill);
+    QVERIFY2(eyes.hud_pixels > 5000, qPrintable(QStringLiteral("HUD pixels: %1").arg(eyes.hud_pixels)));
+    QCOMPARE(eyes.mismatches, 0);
     // Without the disparity the two eyes would not match: the check can fail.
-    int unshifted_mismatches = 0;
-    for (int y = layout.left.y; y < layout.left.y + layout.left.height; ++y) {
-      for (int h = inset; h < layout.left.width - inset; ++h) {
-        unshifted_mismatches += rgb(image, layout.left.x + h, y) != rgb(image, layout.right.x + h, y) ? 1 : 0;
-      }
-    }
-    QVERIFY(unshifted_mismatches > 100);
+    QVERIFY(compare_eyes(image, layout, 0, 0, plain.fill).mismatches > 100);
     // The left arm's state band is on screen in its colour.
     QVERIFY(count_colour(image, qrect(layout.left),
                          lapsurgie::ui::arm_state_background(lapsurgie::teleop::ArmState::engaged)) > 500);
     QVERIFY(!rig.window.warning());
+  }
+
+  void crowded_hud_layout_fits_its_eyes_data() { sizes_data(); }
+
+  // The layout alone: every text inside its eye after the shift, none
+  // overlapping, none wider than its band, clear of the warning box and of
+  // the timestamp strip (32 rows of 720 → 48 px), each read whole.
+  void crowded_hud_layout_fits_its_eyes() {
+    QFETCH(int, mode_index);
+    const auto mode = static_cast<SbsMode>(mode_index);
+    QFETCH(int, width);
+    const auto sbs = lapsurgie::video::sbs_layout(mode, kEyeWidth, kEyeHeight, width, 1080);
+    const auto state = lapsurgie::gui_test::crowded_hud_state();
+    const auto video = lapsurgie::gui_test::crowded_video();
+    const auto eyes = lapsurgie::ui::video::hud_layouts(sbs, mode, 24, state, video, QFont());
+    const double squeeze = mode == SbsMode::half ? 0.5 : 1.0;
+    const int strip_rows = 32 * 1080 / kEyeHeight;
+    for (const auto& eye : eyes) {
+      const QStringList findings = lapsurgie::gui_test::hud_findings(eye, strip_rows);
+      QVERIFY2(findings.isEmpty(), qPrintable(findings.join(QLatin1Char('\n'))));
+      lapsurgie::gui_test::check_crowded_texts(eye, state, video, squeeze);
+      if (QTest::currentTestFailed()) return;
+    }
+    // The right eye is the left one moved by the eyes' offset and the disparity.
+    const auto disparity = lapsurgie::video::hud_disparity(mode, 24);
+    const int shift = sbs.right.x - sbs.left.x + disparity.right_dx - disparity.left_dx;
+    QCOMPARE(eyes[1].items.size(), eyes[0].items.size());
+    for (qsizetype i = 0; i < eyes[0].items.size(); ++i) {
+      QCOMPARE(eyes[1].items[i].rect, eyes[0].items[i].rect.translated(shift, 0));
+      QCOMPARE(eyes[1].items[i].text, eyes[0].items[i].text);
+    }
+    // More than three faults: two, then how many more.
+    auto many = state;
+    many.faults << QStringLiteral("fourth") << QStringLiteral("fifth");
+    const auto counted = lapsurgie::ui::video::hud_layouts(sbs, mode, 24, many, video, QFont())[0];
+    QVERIFY(lapsurgie::gui_test::hud_findings(counted, strip_rows).isEmpty());
+    QVERIFY(lapsurgie::gui_test::items_of(counted, lapsurgie::gui_test::HudRole::fault, 2).isEmpty());
+    QCOMPARE(lapsurgie::gui_test::joined(counted, lapsurgie::gui_test::HudRole::more_faults),
+             QStringLiteral("+3 more faults"));
+  }
+
+  // The checks can fail: each defect put into a good layout is found.
+  void hud_findings_find_each_defect() {
+    const auto sbs = lapsurgie::video::sbs_layout(SbsMode::full, kEyeWidth, kEyeHeight, 3840, 1080);
+    const auto good = lapsurgie::ui::video::hud_layouts(sbs, SbsMode::full, 24, lapsurgie::gui_test::crowded_hud_state(),
+                                                        lapsurgie::gui_test::crowded_video(), QFont())[0];
+    QVERIFY(lapsurgie::gui_test::hud_findings(good, 48).isEmpty());
+    auto found = [&](const std::function<void(lapsurgie::ui::video::HudLayout&)>& spoil, const char* rule) {
+      auto layout = good;
+      spoil(layout);
+      const QStringList findings = lapsurgie::gui_test::hud_findings(layout, 48);
+      return !findings.filter(QLatin1String(rule)).isEmpty();
+    };
+    QVERIFY(found([](auto& l) { l.items[0].font.setPixelSize(200); }, "does not fit"));  // a huge font
+    QVERIFY(found([](auto& l) { l.items[1].text += QStringLiteral(" ENGAGED"); }, "does not fit"));
+    QVERIFY(found([](auto& l) { l.items[0].rect.translate(-200, 0); }, "outside its eye"));
+    QVERIFY(found([](auto& l) { l.items[0].text = QStringLiteral("L  CLUT…"); }, "elided"));
+    QVERIFY(found([](auto& l) { l.items[2].rect = l.items[0].rect.translated(8, 8); }, "overlaps"));
+    QVERIFY(found([](auto& l) { l.items.last().rect.translate(0, 400); }, "off the warning box"));  // the detail
+    QVERIFY(found([](auto& l) { l.items[3].rect.moveTop(l.warning_box.top()); }, "under the warning box"));
+    QVERIFY(found([](auto& l) { l.items[0].rect.translate(0, -20); }, "over the timestamp strip"));
+    QVERIFY(found([](auto& l) { l.warning_box.translate(0, 600); }, "outside its eye"));
+  }
+
+  void crowded_hud_drawn_in_both_eyes_data() { sizes_data(); }
+
+  // The window really shown at the display's size: every text of the
+  // layout drawn where the layout says, both eyes alike at the disparity.
+  void crowded_hud_drawn_in_both_eyes() {
+    QFETCH(int, mode_index);
+    const auto mode = static_cast<SbsMode>(mode_index);
+    QFETCH(int, width);
+    Rig rig(mode, width);
+    rig.window.setHudDisparity(24);
+    const auto state = lapsurgie::gui_test::crowded_hud_state();
+    rig.window.setHudState(state);
+    QVERIFY(QTest::qWaitForWindowExposed(&rig.window));
+    const EyePattern plain{QColor(90, 90, 90), QColor(90, 90, 90), 1 << 20};
+    auto frame = lapsurgie::gui_test::bgrx_frame(kEyeWidth, kEyeHeight, plain, plain);
+    frame.stamp = lapsurgie::video::FrameStamp{rig.time.realtime_ns - 45'000'000, 7};
+    rig.feed.deliver(frame);
+    QTRY_COMPARE(rig.feed.summary().presented, 1u);
+    rig.feed.deliverEvent({lapsurgie::devices::video::SourceEventKind::lost, rig.time.steady_ns,
+                           lapsurgie::gui_test::long_source_problem().toStdString()});
+    QTRY_COMPARE(rig.feed.state(), lapsurgie::ui::video::FeedState::lost);
+    rig.time.advance(1.2);
+    QTRY_VERIFY(rig.window.warning() && rig.window.warning()->title == QStringLiteral("FROZEN"));
+
+    const auto eyes = rig.window.hudLayouts();
+    const auto video = rig.window.hudVideo();
+    QVERIFY(video.stamp_strip_share > 0.0);
+    for (const auto& eye : eyes) {
+      const QStringList findings = lapsurgie::gui_test::hud_findings(eye, 32 * 1080 / kEyeHeight);
+      QVERIFY2(findings.isEmpty(), qPrintable(findings.join(QLatin1Char('\n'))));
+      lapsurgie::gui_test::check_crowded_texts(eye, state, video, mode == SbsMode::half ? 0.5 : 1.0);
+      if (QTest::currentTestFailed()) return;
+    }
+    const QImage image = rig.window.grab().toImage();
+    save(image, QStringLiteral("hmd_hud_crowded_%1.png").arg(QString::fromLatin1(to_string(mode).data())));
+    for (const auto& eye : eyes) {
+      for (const auto& item : eye.items) {
+        // The text's own colour in its rect, and its band around it.
+        const int text = count_near(image, item.text_rect, item.foreground);
+        QVERIFY2(text >= std::max(8, static_cast<int>(item.text.size())), qPrintable(QStringLiteral("\"%1\": %2 text pixels")
+                                                                              .arg(item.text).arg(text)));
+        if (item.background.isValid() && item.background.alpha() == 255) {
+          const int band = count_near(image, item.rect, item.background);
+          QVERIFY2(band * 4 >= item.rect.width() * item.rect.height(),
+                   qPrintable(QStringLiteral("\"%1\": %2 band pixels").arg(item.text).arg(band)));
+        }
+      }
+    }
+    const auto sbs = rig.window.view()->currentLayout();
+    const auto disparity = lapsurgie::video::hud_disparity(mode, 24);
+    const EyeComparison compared = compare_eyes(image, sbs, disparity.left_dx, disparity.right_dx, plain.fill);
+    QVERIFY2(compared.hud_pixels > 50000, qPrintable(QStringLiteral("HUD pixels: %1").arg(compared.hud_pixels)));
+    QCOMPARE(compared.mismatches, 0);
   }
 
   void frozen_warning_follows_the_frames() {

@@ -1,6 +1,7 @@
 # tests/ui/video: the HMD window, the preview and the feed (offscreen, raster
 # view), and the OpenGL view on Mesa under Xvfb.
 target_sources(lapsurgie_gui_tests PRIVATE
+  hud_layout_checks.hpp
   test_video_frames.hpp
   test_video_gl.cpp
   test_video_hmd.cpp

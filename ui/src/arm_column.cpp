@@ -36,21 +36,22 @@ ArmColumn::ArmColumn(teleop::Arm arm, QWidget* parent)
     : QFrame(parent),
       arm_(arm),
       state_label_(value_label(this, 26, true)),
-      theta1_value_(value_label(this, 18, true)),
-      theta1_level_(value_label(this, 14, true)),
-      theta2_value_(value_label(this, 18, true)),
-      theta2_level_(value_label(this, 14, true)),
-      insertion_(value_label(this, 16)),
-      inverse_(value_label(this, 16)),
-      tracking_(value_label(this, 16)),
-      jaw_(value_label(this, 16)),
-      orientation_(value_label(this, 16)) {
+      theta1_value_(value_label(this, 17, true)),
+      theta1_level_(value_label(this, 13, true)),
+      theta2_value_(value_label(this, 17, true)),
+      theta2_level_(value_label(this, 13, true)),
+      insertion_(value_label(this, 15)),
+      inverse_(value_label(this, 15)),
+      tracking_(value_label(this, 15)),
+      jaw_(value_label(this, 15)),
+      orientation_(value_label(this, 15)) {
   const QString side = arm == teleop::Arm::left ? QStringLiteral("left") : QStringLiteral("right");
   setObjectName(side + QStringLiteral("ArmColumn"));
   setFrameShape(QFrame::StyledPanel);
   state_label_->setObjectName(QStringLiteral("stateLabel"));
   state_label_->setAlignment(Qt::AlignCenter);
-  state_label_->setMinimumHeight(56);
+  // The state word with room around it, at any DPI (the font is in points).
+  state_label_->setMinimumHeight(state_label_->fontMetrics().height() * 7 / 5);
   theta1_value_->setObjectName(QStringLiteral("theta1Value"));
   theta1_level_->setObjectName(QStringLiteral("theta1Level"));
   theta2_value_->setObjectName(QStringLiteral("theta2Value"));
@@ -65,26 +66,30 @@ ArmColumn::ArmColumn(teleop::Arm arm, QWidget* parent)
   title->setText(arm == teleop::Arm::left ? tr("Left arm") : tr("Right arm"));
   title->setAlignment(Qt::AlignCenter);
 
+  // θ1 and θ2 each on a row of their own with their level; the other
+  // figures two to a row, so that the column fits a 768-px-high screen.
   auto* grid = new QGridLayout;
-  int row = 0;
-  const auto add_row = [&](const QString& name, QLabel* value, QLabel* level = nullptr) {
-    QLabel* caption = value_label(this, 14);
+  const auto add_cell = [&](const QString& name, QLabel* value, int row, int column) {
+    QLabel* caption = value_label(this, 13);
     caption->setText(name);
-    grid->addWidget(caption, row, 0);
-    grid->addWidget(value, row, 1);
-    if (level) grid->addWidget(level, row, 2);
-    ++row;
+    grid->addWidget(caption, row, column);
+    grid->addWidget(value, row, column + 1);
   };
-  add_row(tr("θ1"), theta1_value_, theta1_level_);
-  add_row(tr("θ2"), theta2_value_, theta2_level_);
-  add_row(tr("Insertion"), insertion_);
-  add_row(tr("Inverse"), inverse_);
-  add_row(tr("Tracking error"), tracking_);
-  add_row(tr("Jaw"), jaw_);
-  add_row(tr("Orientation"), orientation_);
+  add_cell(tr("θ1"), theta1_value_, 0, 0);
+  grid->addWidget(theta1_level_, 0, 2, 1, 2, Qt::AlignLeft);
+  add_cell(tr("θ2"), theta2_value_, 1, 0);
+  grid->addWidget(theta2_level_, 1, 2, 1, 2, Qt::AlignLeft);
+  add_cell(tr("Insertion"), insertion_, 2, 0);
+  add_cell(tr("Jaw"), jaw_, 2, 2);
+  add_cell(tr("Tracking"), tracking_, 3, 0);
+  add_cell(tr("Inverse"), inverse_, 3, 2);
+  add_cell(tr("Orientation"), orientation_, 4, 0);
   grid->setColumnStretch(1, 1);
+  grid->setColumnStretch(3, 1);
 
   auto* layout = new QVBoxLayout(this);
+  layout->setSpacing(2);
+  grid->setVerticalSpacing(2);
   layout->addWidget(title);
   layout->addWidget(state_label_);
   layout->addLayout(grid);

@@ -11,6 +11,7 @@ ArmsPanel::ArmsPanel(const teleop::TeleopConfig& config, double warning_band_deg
     : QWidget(parent), warning_rad_(math::deg_to_rad(warning_band_deg)) {
   setObjectName(QStringLiteral("armsPanel"));
   auto* layout = new QHBoxLayout(this);
+  layout->setContentsMargins(0, 2, 0, 2);  // the columns' frames are the margin; the height goes to the plots
   for (teleop::Arm arm : teleop::kArms) {
     theta_max_rad_[teleop::index_of(arm)] = config.arm(arm).profile.theta_max;
     auto* column = new ArmColumn(arm, this);

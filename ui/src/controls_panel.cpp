@@ -41,7 +41,8 @@ ControlsPanel::ControlsPanel(devices::ConsoleControl& control, const Preferences
   for (teleop::Arm arm : teleop::kArms) {
     const std::size_t i = teleop::index_of(arm);
     const bool left = arm == teleop::Arm::left;
-    engage_[i] = add_button(left ? tr("Engage left (Ctrl+L)") : tr("Engage right (Ctrl+R)"),
+    // The shortcut on a second line: the dock stays narrow on a 1366-px screen (docs/gui.md).
+    engage_[i] = add_button(left ? tr("Engage left\n(Ctrl+L)") : tr("Engage right\n(Ctrl+R)"),
                             left ? QStringLiteral("engageLeftButton") : QStringLiteral("engageRightButton"));
     disengage_[i] = add_button(left ? tr("Disengage left") : tr("Disengage right"),
                                left ? QStringLiteral("disengageLeftButton")
@@ -51,8 +52,8 @@ ControlsPanel::ControlsPanel(devices::ConsoleControl& control, const Preferences
     engage_grid->addWidget(engage_[i], 0, static_cast<int>(i));
     engage_grid->addWidget(disengage_[i], 1, static_cast<int>(i));
   }
-  engage_both_ = add_button(tr("Engage both (Ctrl+B)"), QStringLiteral("engageBothButton"));
-  disengage_both_ = add_button(tr("Disengage both (Esc)"), QStringLiteral("disengageBothButton"));
+  engage_both_ = add_button(tr("Engage both\n(Ctrl+B)"), QStringLiteral("engageBothButton"));
+  disengage_both_ = add_button(tr("Disengage both\n(Esc)"), QStringLiteral("disengageBothButton"));
   connect(engage_both_, &QPushButton::clicked, this, [this] { engage(std::nullopt, true); });
   connect(disengage_both_, &QPushButton::clicked, this, [this] { engage(std::nullopt, false); });
   engage_grid->addWidget(engage_both_, 2, 0);
@@ -104,13 +105,14 @@ ControlsPanel::ControlsPanel(devices::ConsoleControl& control, const Preferences
   // ---- pedals ----------------------------------------------------------------
   auto* pedals_box = new QGroupBox(tr("Pedals (as the loop sees them)"), this);
   auto* pedals_outer = new QVBoxLayout(pedals_box);
-  auto* pedals_row = new QHBoxLayout();
+  auto* pedals_row = new QGridLayout();  // two per row: narrow enough for a laptop's dock
   pedals_outer->addLayout(pedals_row);
   for (Pedal pedal : kPedals) {
     auto* indicator = new QLabel(pedals_box);
     indicator->setAlignment(Qt::AlignCenter);
     pedal_indicators_[static_cast<std::size_t>(pedal)] = indicator;
-    pedals_row->addWidget(indicator);
+    const int index = static_cast<int>(pedal);
+    pedals_row->addWidget(indicator, index / 2, index % 2);
   }
   pedal_indicators_[0]->setObjectName(QStringLiteral("clutchIndicator"));
   pedal_indicators_[1]->setObjectName(QStringLiteral("operatorPresentIndicator"));
@@ -137,7 +139,7 @@ ControlsPanel::ControlsPanel(devices::ConsoleControl& control, const Preferences
 QPushButton* ControlsPanel::add_button(const QString& text, const QString& object_name) {
   auto* button = new QPushButton(text, this);
   button->setObjectName(object_name);
-  button->setMinimumHeight(40);
+  button->setMinimumHeight(button->fontMetrics().height() * 5 / 2);  // a big target, at any DPI
   return button;
 }
 

@@ -51,13 +51,18 @@ LinkPanel::LinkPanel(devices::ConsoleControl& control, QWidget* parent)
 
 QLabel* LinkPanel::add_field(const QString& caption, const QString& object_name, int row, int column) {
   auto* grid = static_cast<QGridLayout*>(layout());
-  if (column == 1) grid->addWidget(new QLabel(caption, this), row, 0);
+  if (column == 1) {
+    auto* label = new QLabel(caption, this);
+    label->setWordWrap(true);  // a long caption takes two lines, not the panel's width
+    grid->addWidget(label, row, 0);
+  }
   auto* value = new QLabel(detail::kNoValue, this);
   value->setObjectName(object_name);
   value->setTextInteractionFlags(Qt::TextSelectableByMouse);
   // Per-arm fields take one column; console-wide ones span both.
   const bool per_arm = object_name.startsWith(QLatin1String("left")) ||
                        object_name.startsWith(QLatin1String("right"));
+  value->setWordWrap(true);  // e.g. the masters' description: two lines, not a wider panel
   grid->addWidget(value, row, column, 1, per_arm ? 1 : 2);
   return value;
 }

@@ -10,6 +10,7 @@
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
+#include <QStyle>
 #include <QVBoxLayout>
 
 #include "lapsurgie/ui/about_dialog.hpp"
@@ -26,13 +27,21 @@
 namespace lapsurgie::ui {
 namespace {
 
-// Panels keep their natural layout and scroll when the dock is smaller.
-QScrollArea* scrollable(QWidget* panel) {
+// Panels keep their natural layout and scroll up and down when the dock is
+// shorter. An operator's panel is never narrower than its contents (a
+// sideways scroll hides text); the technician's may be.
+enum class Width { fits_contents, may_scroll };
+QScrollArea* scrollable(QWidget* panel, Width width = Width::fits_contents) {
   auto* area = new QScrollArea;
   area->setObjectName(panel->objectName() + QStringLiteral("Scroll"));
   area->setWidget(panel);
   area->setWidgetResizable(true);
   area->setFrameShape(QFrame::NoFrame);
+  if (width == Width::fits_contents) {
+    area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    area->setMinimumWidth(panel->minimumSizeHint().width() +
+                          area->style()->pixelMetric(QStyle::PM_ScrollBarExtent) + 2);
+  }
   return area;
 }
 
@@ -103,7 +112,7 @@ MainWindow::MainWindow(InstrumentPanelController& instrument, QWidget* parent)
   centre_layout->addStretch(1);
   setCentralWidget(centre);
 
-  dock_panel(scrollable(instrument_panel_), tr("Instrument"), QStringLiteral("instrumentDock"),
+  dock_panel(scrollable(instrument_panel_, Width::may_scroll), tr("Instrument"), QStringLiteral("instrumentDock"),
              Qt::LeftDockWidgetArea);
 
   statusBar()->setObjectName(QStringLiteral("statusBar"));
@@ -136,9 +145,8 @@ void MainWindow::attach_video(QWidget* preview) {
   if (video_preview_) return;
   video_preview_ = preview;
   // The surgeon's image first, over the arms and the plots.
-  constexpr int kPreviewMinimumHeight = 280;  // both eyes ~200 px high at the default width, plus its figures
-  preview->setMinimumHeight(kPreviewMinimumHeight);
-  centre_splitter()->insertWidget(0, new RelayoutBarrier(preview));
+  video_preview_barrier_ = new RelayoutBarrier(preview);
+  centre_splitter()->insertWidget(0, video_preview_barrier_);
   centre_splitter()->setStretchFactor(0, 3);
 }
 
@@ -164,20 +172,18 @@ void MainWindow::attach_console(ConsolePanels& panels) {
   controls->raise();
   QDockWidget* link = dock_panel(scrollable(panels.link()), tr("Link"), QStringLiteral("linkDock"),
                                  Qt::RightDockWidgetArea);
+  // The events under the link, beside the centre: the centre keeps the
+  // screen's height for the picture, the arms and the plots (docs/gui.md).
+  // Docks added to a side area stack top to bottom.
+  dock_panel(new RelayoutBarrier(panels.events()), tr("Events"), QStringLiteral("eventsDock"),
+             Qt::RightDockWidgetArea);
   QDockWidget* robot = dock_panel(scrollable(panels.robot()), tr("Robot"), QStringLiteral("robotDock"),
                                   Qt::RightDockWidgetArea);
   tabifyDockWidget(link, robot);
   link->raise();
   // A G1 session: its bridge's state is what the operator needs beside the arms.
   connect(panels.robot(), &RobotPanel::bridgeAppeared, robot, &QDockWidget::raise);
-  QDockWidget* events = dock_panel(new RelayoutBarrier(panels.events()), tr("Events"), QStringLiteral("eventsDock"),
-                                   Qt::BottomDockWidgetArea);
-  // A first layout that shows every figure; restore_layout() replaces it with the user's.
-  constexpr int kLinkWidth = 420;  // both arms' columns of figures
-  constexpr int kEventsHeight = 180;
-  link->setMinimumWidth(kLinkWidth);  // its labels and figures, never clipped
-  resizeDocks({link}, {kLinkWidth}, Qt::Horizontal);
-  resizeDocks({events}, {kEventsHeight}, Qt::Vertical);
+  default_state_ = saveState();  // View ▸ Reset layout returns to it
 }
 
 void MainWindow::show_notice(const QString& text, bool warning) {
@@ -190,18 +196,6 @@ void MainWindow::show_notice(const QString& text, bool warning) {
 }
 
 QString MainWindow::notice() const { return notice_->isVisible() ? notice_->text() : QString(); }
-
-void MainWindow::restore_layout() {
-  QSettings settings;
-  restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
-  restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
-}
-
-void MainWindow::save_layout() const {
-  QSettings settings;
-  settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
-  settings.setValue(QStringLiteral("window/state"), saveState());
-}
 
 void MainWindow::closeEvent(QCloseEvent* event) {
   save_layout();
@@ -228,6 +222,10 @@ void MainWindow::build_menus() {
 
   view_menu_ = menuBar()->addMenu(tr("&View"));
   view_menu_->setObjectName(QStringLiteral("viewMenu"));
+  QAction* reset = view_menu_->addAction(tr("&Reset layout"));
+  reset->setObjectName(QStringLiteral("resetLayoutAction"));
+  connect(reset, &QAction::triggered, this, &MainWindow::reset_layout);
+  view_menu_->addSeparator();
 
   QMenu* calibration = menuBar()->addMenu(tr("&Calibration"));
   calibration->setObjectName(QStringLiteral("calibrationMenu"));

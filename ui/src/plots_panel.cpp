@@ -21,6 +21,7 @@ PlotsPanel::PlotsPanel(const teleop::TeleopConfig& config, double warning_band_d
       charts_area_(new QWidget(this)),
       pause_button_(new QPushButton(tr("Pause"), this)),
       warning_band_deg_(warning_band_deg) {
+  setObjectName(QStringLiteral("plotsPanel"));
   charts_area_->setObjectName(QStringLiteral("plots.charts"));
   // Side by side, like the arm columns above them: each chart keeps its height.
   auto* charts_layout = new QHBoxLayout(charts_area_);

@@ -44,7 +44,7 @@ RobotArmColumn::RobotArmColumn(teleop::Arm arm, QWidget* parent)
   setFrameShape(QFrame::StyledPanel);
   mode_->setObjectName(side + QStringLiteral("ModeLabel"));
   mode_->setAlignment(Qt::AlignCenter);
-  mode_->setMinimumHeight(48);
+  mode_->setMinimumHeight(mode_->fontMetrics().height() * 7 / 5);
   mode_->setWordWrap(true);  // an unknown mode is spelled out
   cause_->setObjectName(side + QStringLiteral("CauseLabel"));
   cause_->setWordWrap(true);

@@ -56,7 +56,7 @@ RobotPanel::RobotPanel(devices::ConsoleControl& control, QWidget* parent)
   phase_->setObjectName(QStringLiteral("phaseLabel"));
   set_point_size(phase_, 24, true);
   phase_->setAlignment(Qt::AlignCenter);
-  phase_->setMinimumHeight(56);
+  phase_->setMinimumHeight(phase_->fontMetrics().height() * 7 / 5);
   phase_->setWordWrap(true);  // an unknown phase is spelled out
 
   auto* fields = new QGridLayout;
@@ -91,7 +91,7 @@ RobotPanel::RobotPanel(devices::ConsoleControl& control, QWidget* parent)
   auto* buttons = new QHBoxLayout;
   for (QPushButton* button : {release_, take_over_}) {
     set_point_size(button, kFieldPointSize, true);
-    button->setMinimumHeight(40);
+    button->setMinimumHeight(button->fontMetrics().height() * 5 / 2);
     button->setEnabled(false);
     buttons->addWidget(button);
   }

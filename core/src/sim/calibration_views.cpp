@@ -16,6 +16,7 @@ using teleop::Arm;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kParkedInsertion = 0.03;  // m below the port: above the endoscope's view
+constexpr double kRegistrationCloser = 0.015;  // m: registration views nearer the lens than neutral
 
 // The arm as a renderer sees it, for the wrist pose that reaches `target` (status ok).
 Expected<ArmScene> arm_reaching(const kinematics::InstrumentProfile& profile,
@@ -59,6 +60,14 @@ Eigen::Vector3d target_centre(const TrainerBox& box) {
   const Eigen::Vector3d centre(0.5 * board.squares_x * board.square_length,
                                0.5 * board.squares_y * board.square_length, 0.0);
   return base_T_tip_target(box, box.neutral_tip(Arm::right)) * centre;
+}
+
+// The shift (base frame) that brings `base_p` onto the endoscope's optical
+// axis and `closer` m nearer the lens: the calibration views are placed
+// about the middle of the picture, wherever the neutral tip puts the target.
+Eigen::Vector3d onto_the_axis(const TrainerBox& box, const Eigen::Vector3d& base_p, double closer) {
+  const Eigen::Vector3d cam_p = box.base_T_cam.inverse() * base_p;
+  return box.base_T_cam.linear() * Eigen::Vector3d(-cam_p.x(), -cam_p.y(), -closer);
 }
 
 }  // namespace
@@ -120,8 +129,13 @@ std::vector<Eigen::Isometry3d> registration_tip_targets(const TrainerBox& box) {
       {y + z, 14, {-2, -3, 2}}, {x + z, -14, {2, -2, -2}}, {x - z, 12, {0, 4, 0}},
       {y - z, -12, {4, 0, 0}}, {x, 8, {-4, -4, 0}},   {y, -8, {0, 0, 0}},
   }};
+  // Mid-picture and 15 mm nearer than the neutral target: the nearer and
+  // larger the target, the better each view's pose (and the registration).
+  const Eigen::Vector3d centring = onto_the_axis(box, pivot, kRegistrationCloser);
   std::vector<Eigen::Isometry3d> out;
-  for (const Turn& t : turns) out.push_back(turned(tip, pivot, about(t.axis, t.degrees), t.shift_mm * 1e-3));
+  for (const Turn& t : turns) {
+    out.push_back(turned(tip, pivot, about(t.axis, t.degrees), centring + t.shift_mm * 1e-3));
+  }
   return out;
 }
 
@@ -129,22 +143,30 @@ std::vector<Eigen::Isometry3d> intrinsics_tip_targets(const TrainerBox& box) {
   const Eigen::Isometry3d& tip = box.neutral_tip(Arm::right);
   const Eigen::Vector3d pivot = target_centre(box);
   std::vector<Eigen::Isometry3d> out;
-  // The endoscope looks down: base x runs up the image, base y to its left.
-  const std::array<double, 3> along_x{-0.016, 0.0, 0.016};
-  const std::array<double, 3> along_y{-0.028, 0.0, 0.028};
+  // In the endoscope's own directions (base_T_cam), wherever it looks from:
+  // a 3 × 3 grid across the picture (up, left), towards the lens, and tilts
+  // about the image's axes, so the corners spread over the image and the
+  // views are foreshortened enough to tell the focal length from the depth.
+  const Eigen::Matrix3d& base_R_cam = box.base_T_cam.linear();
+  const Eigen::Vector3d up = -base_R_cam.col(1);
+  const Eigen::Vector3d left = -base_R_cam.col(0);
+  const Eigen::Vector3d towards_lens = -base_R_cam.col(2);
+  // The grid is centred on the optical axis at the target's depth, not on
+  // the target's neutral place (which need not be mid-picture).
+  const Eigen::Vector3d to_axis = onto_the_axis(box, pivot, 0.0);
+  const std::array<double, 3> along_up{-0.016, 0.0, 0.016};
+  const std::array<double, 3> along_left{-0.028, 0.0, 0.028};
   struct Variant {
     Eigen::Vector3d axis;
     double degrees;
-    double depth;  // m along base z (towards the lens)
+    double depth;  // m towards the lens
   };
-  const std::array<Variant, 3> variants{{{Eigen::Vector3d::UnitX(), 20, 0.0},
-                                         {Eigen::Vector3d::UnitY(), -20, -0.012},
-                                         {Eigen::Vector3d(1, 1, 0), 12, 0.010}}};
+  const std::array<Variant, 3> variants{{{up, 28, 0.0}, {left, -28, -0.012}, {up + left, 18, 0.010}}};
   for (const Variant& v : variants) {
-    for (const double dx : along_x) {
-      for (const double dy : along_y) {
-        out.push_back(turned(tip, pivot, about(v.axis, (dx + dy >= 0 ? 1 : -1) * v.degrees),
-                             Eigen::Vector3d(dx, dy, v.depth)));
+    for (const double du : along_up) {
+      for (const double dl : along_left) {
+        out.push_back(turned(tip, pivot, about(v.axis, (du + dl >= 0 ? 1 : -1) * v.degrees),
+                             to_axis + du * up + dl * left + v.depth * towards_lens));
       }
     }
   }

@@ -21,7 +21,10 @@ using render::Rgb;
 constexpr int kSubpixelBits = 4;  // fillConvexPoly's `shift`: 1/16 px vertices
 constexpr int kMaxClipped = render::kMaxFaceVertices + 7;
 // Headlight: brightest at this distance, darker further away (m).
-constexpr double kLightReference = 0.12;
+constexpr double kLightReference = 0.16;
+// Inside the box: this much of a surface's light reaches it whatever its
+// slant (light scattered by the box), the rest is Lambert's cosine.
+constexpr double kAmbient = 0.25;
 // Outside the box: a grey table around it, room light from above.
 constexpr Rgb kTable{72.0, 72.0, 78.0};
 
@@ -171,7 +174,8 @@ struct EndoscopeRenderer::Impl {
       cam_lid_plane.head<3>() = cam_up;
       cam_lid_plane[3] = -cam_up.dot(cam_T_base * box.base_p_top_center);
     } else {
-      render::add_box_interior(builder, box);
+      const int floor = render::add_box_interior(builder, box);
+      render::add_shadows(builder, floor, scene, look);
       render::add_pegs_and_rings(builder, box);
     }
     for (const ArmScene& arm : scene.arms) render::add_instrument(builder, arm, look);
@@ -182,12 +186,14 @@ struct EndoscopeRenderer::Impl {
     }
   }
 
-  // Headlight at the lens inside the box; room light from above outside.
+  // Inside the box the endoscope's own light, at the eye: Lambert's cosine
+  // between the face's normal and the ray to the lens, over an ambient
+  // floor, dimming with distance. Outside, room light from above.
   [[nodiscard]] double light_of(const Eigen::Vector3d& cam_normal, const Eigen::Vector3d& centroid,
                                 double distance) const {
     if (exterior) return 0.45 + 0.55 * std::abs(cam_normal.dot(cam_up));
     const double facing = std::abs(cam_normal.dot(centroid) / distance);
-    return (0.5 + 0.5 * facing) * std::clamp(kLightReference / distance, 0.45, 1.35);
+    return (kAmbient + (1.0 - kAmbient) * facing) * std::clamp(kLightReference / distance, 0.5, 1.25);
   }
 
   Shade shade_of(Eye eye, const Face& face) const {
@@ -289,6 +295,10 @@ EndoscopeRenderer::EndoscopeRenderer(const StereoCamera& camera, const Instrumen
   impl_->planes = clip_planes(camera);
   impl_->yuv444.create(camera.eye_height, 2 * camera.eye_width, CV_8UC3);
   impl_->yuv444_half.create(camera.eye_height / 2, camera.eye_width, CV_8UC3);
+}
+
+Eigen::Vector3d EndoscopeRenderer::base_shadow_direction() {
+  return Eigen::Vector3d(-0.08, 0.06, -1.0).normalized();
 }
 
 EndoscopeRenderer::~EndoscopeRenderer() = default;

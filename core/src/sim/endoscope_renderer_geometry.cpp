@@ -8,16 +8,21 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Colours a person (and a test) can tell apart; the instrument is neutral.
+// Colours a person (and a test) can tell apart under any light: every
+// surface but the instrument keeps a chroma of at least a fifth of its luma
+// above black (|U − 128| or |V − 128| ≥ 0.2·(Y − 16), shading scales both),
+// so only the instrument reads neutral grey, whatever its shade.
 constexpr Rgb kFloorDark{38.0, 105.0, 58.0};
 constexpr Rgb kFloorLight{58.0, 140.0, 80.0};
-constexpr Rgb kWall{95.0, 120.0, 100.0};
-constexpr Rgb kWallBand{80.0, 102.0, 86.0};
-constexpr Rgb kPeg{230.0, 220.0, 180.0};
+constexpr Rgb kWall{70.0, 125.0, 95.0};
+constexpr Rgb kWallBand{58.0, 105.0, 80.0};
+constexpr Rgb kPeg{245.0, 215.0, 135.0};  // ivory
 constexpr std::array<Rgb, 2> kRingColours{Rgb{240.0, 120.0, 30.0}, Rgb{40.0, 170.0, 215.0}};
-constexpr Rgb kShaft{105.0, 105.0, 105.0};
-constexpr Rgb kWrist{175.0, 175.0, 175.0};
-constexpr Rgb kJaw{150.0, 150.0, 150.0};
+// The instrument is neutral (no chroma): a metal shaft, a darker wrist joint,
+// bright polished jaws.
+constexpr Rgb kShaft{150.0, 150.0, 150.0};
+constexpr Rgb kWrist{88.0, 88.0, 88.0};
+constexpr Rgb kJaw{195.0, 195.0, 195.0};
 
 constexpr double kTile = 0.02;          // m, floor checker and wall tiles
 constexpr int kPegSides = 16;
@@ -158,19 +163,21 @@ void FaceBuilder::cuboid(const Eigen::Vector3d& center, const Eigen::Matrix3d& a
   }
 }
 
-void add_box_interior(FaceBuilder& builder, const TrainerBox& box) {
+int add_box_interior(FaceBuilder& builder, const TrainerBox& box) {
   const Eigen::Vector3d& size = box.size;
   const Eigen::Vector3d low(box.base_p_top_center.x() - 0.5 * size.x(),
                             box.base_p_top_center.y() - 0.5 * size.y(), box.floor_z());
   const Eigen::Vector3d dx(size.x(), 0.0, 0.0);
   const Eigen::Vector3d dy(0.0, size.y(), 0.0);
   const Eigen::Vector3d dz(0.0, 0.0, size.z());
+  const int floor = builder.size();  // patterned's first face: the whole floor
   patterned(builder, low, dx, dy, Eigen::Vector3d::UnitZ(), kFloorDark, kFloorLight, true);
   // Walls with horizontal bands (a depth cue), normals pointing inwards.
   patterned(builder, low, dy, dz, Eigen::Vector3d::UnitX(), kWall, kWallBand, false);
   patterned(builder, low + dx, dy, dz, -Eigen::Vector3d::UnitX(), kWall, kWallBand, false);
   patterned(builder, low, dx, dz, Eigen::Vector3d::UnitY(), kWall, kWallBand, false);
   patterned(builder, low + dy, dx, dz, -Eigen::Vector3d::UnitY(), kWall, kWallBand, false);
+  return floor;
 }
 
 void add_pegs_and_rings(FaceBuilder& builder, const TrainerBox& box) {
@@ -199,26 +206,35 @@ void add_instrument(FaceBuilder& builder, const ArmScene& arm, const InstrumentL
     const Eigen::Vector3d b = h2 + (tip - h2) * (double(i + 1) / segments);
     builder.cylinder(a, b, radius, kShaftSides, kShaft, i == 0, i == segments - 1);
   }
-  const Eigen::Matrix3d& tt = arm.base_T_tt.linear();
-  const Eigen::Vector3d pivot = tip + look.wrist_length * tt.col(0);
-  builder.cylinder(tip, pivot, 0.9 * radius, kShaftSides, kWrist, false, true);
-  // The jaws open in the tip's x-z plane, symmetrically about its x axis.
-  const double half_angle = 0.5 * std::max(arm.jaw, 0.0);
-  for (const double side : {1.0, -1.0}) {
-    const Eigen::Vector3d along =
-        std::cos(half_angle) * tt.col(0) + side * std::sin(half_angle) * tt.col(2);
-    const Eigen::Vector3d across = along.cross(tt.col(1));  // towards +z, in the opening plane
+  const JawAxes jaws = jaw_axes(arm, look);
+  builder.cylinder(tip, jaws.pivot, 0.9 * radius, kShaftSides, kWrist, false, true);
+  const Eigen::Vector3d& normal = arm.base_T_tt.linear().col(1);  // of the opening plane
+  for (std::size_t k = 0; k < 2; ++k) {
     Eigen::Matrix3d axes;
-    axes.col(0) = along;
-    axes.col(1) = across;
-    axes.col(2) = tt.col(1);
+    axes.col(0) = jaws.along[k];
+    axes.col(1) = jaws.across[k];
+    axes.col(2) = normal;
     const Eigen::Vector3d center =
-        pivot + 0.5 * look.jaw_length * along + side * 0.5 * look.jaw_thickness * across;
+        jaws.pivot + 0.5 * look.jaw_length * jaws.along[k] + 0.5 * look.jaw_thickness * jaws.across[k];
     builder.cuboid(center, axes,
                    Eigen::Vector3d(0.5 * look.jaw_length, 0.5 * look.jaw_thickness,
                                    0.5 * look.jaw_width),
                    kJaw);
   }
+}
+
+JawAxes jaw_axes(const ArmScene& arm, const InstrumentLook& look) {
+  // The jaws open in the tip's x-z plane, symmetrically about its x axis.
+  const Eigen::Matrix3d& tt = arm.base_T_tt.linear();
+  const double half_angle = 0.5 * std::max(arm.jaw, 0.0);
+  JawAxes out;
+  out.pivot = arm.base_T_tt.translation() + look.wrist_length * tt.col(0);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double side = k == 0 ? 1.0 : -1.0;
+    out.along[k] = std::cos(half_angle) * tt.col(0) + side * std::sin(half_angle) * tt.col(2);
+    out.across[k] = side * out.along[k].cross(tt.col(1));  // towards side·z, in the opening plane
+  }
+  return out;
 }
 
 std::size_t max_face_count(const TrainerBox& box) {
@@ -231,7 +247,7 @@ std::size_t max_face_count(const TrainerBox& box) {
   const std::size_t pegs = box.pegs.size() * (kPegSides + 1);
   const std::size_t rings = box.rings.size() * 4 * kRingSegments;
   const std::size_t instrument = kMaxShaftSegments * kShaftSides + 2 + (kShaftSides + 1) + 2 * 6;
-  return interior + pegs + rings + 2 * instrument;
+  return interior + pegs + rings + 2 * instrument + max_shadow_count(box);
 }
 
 }  // namespace lapsurgie::sim::render

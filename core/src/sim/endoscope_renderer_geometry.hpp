@@ -23,8 +23,8 @@ struct Rgb {
 
 /// Drawn in this order: the box's surfaces (seen from inside, or the lid and
 /// outer walls from outside: they never overlap), then their pattern on top,
-/// then the objects far to near.
-enum class Layer : std::uint8_t { box = 0, box_pattern = 1, object = 2 };
+/// then the drop shadows on the floor, then the objects far to near.
+enum class Layer : std::uint8_t { box = 0, box_pattern = 1, shadow = 2, object = 3 };
 
 /// No anchor: the face is sorted on its own.
 inline constexpr int kNoAnchor = -1;
@@ -78,12 +78,30 @@ class FaceBuilder {
 };
 
 /// Floor (checkered) and walls of the trainer box, seen from inside.
-void add_box_interior(FaceBuilder& builder, const TrainerBox& box);
+/// Returns the index of the floor's face (the shadows take its light).
+int add_box_interior(FaceBuilder& builder, const TrainerBox& box);
 void add_pegs_and_rings(FaceBuilder& builder, const TrainerBox& box);
 /// Shaft from handle 2 to the tip, wrist segment, two jaws.
 void add_instrument(FaceBuilder& builder, const ArmScene& arm, const InstrumentLook& look);
 
-/// Faces add_* produce at most for this box (to reserve once).
+/// The jaws as add_instrument draws them: where each is hinged and the unit
+/// direction it points in (base frame), side +1 and −1.
+struct JawAxes {
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, 2> along{};  ///< [0]: side +1 (tip +z), [1]: side −1
+  std::array<Eigen::Vector3d, 2> across{};  ///< in the opening plane, away from the other jaw
+};
+JawAxes jaw_axes(const ArmScene& arm, const InstrumentLook& look);
+
+/// Drop shadows (endoscope_renderer_shadows.cpp): what lies below the lid —
+/// the shafts, wrists and jaws, the pegs and the rings — projected along
+/// EndoscopeRenderer::base_shadow_direction() onto the floor and cut to it,
+/// as flat Layer::shadow faces printed on `floor` (they take its light).
+void add_shadows(FaceBuilder& builder, int floor, const SceneSnapshot& scene,
+                 const InstrumentLook& look);
+
+/// Faces add_* produce at most for this box (to reserve once), shadows included.
 std::size_t max_face_count(const TrainerBox& box);
+std::size_t max_shadow_count(const TrainerBox& box);
 
 }  // namespace lapsurgie::sim::render

@@ -66,7 +66,7 @@ HmdWindow::HmdWindow(VideoFeed& feed, ViewBackend backend, QWidget* parent)
   setStyleSheet(QStringLiteral("background: black;"));
   setCursor(Qt::BlankCursor);
   view_->setOverlay([this](QPainter& painter, const lapsurgie::video::SbsLayout& sbs) {
-    paint_hud_in_both_eyes(painter, sbs, view_->sbsMode(), disparity_px_, hud_, hudVideo(), information_visible_);
+    for (const HudLayout& eye : hud_layouts_for(sbs)) paint_hud_layout(painter, eye);
   });
   connect(&feed_, &VideoFeed::frameArrived, view_, &StereoView::showFrame);
   connect(view_, &StereoView::presented, &feed_, &VideoFeed::presented);
@@ -103,6 +103,13 @@ void HmdWindow::setHudInformationVisible(bool visible) {
 HudVideo HmdWindow::hudVideo() const { return hud_video(feed_); }
 
 std::optional<VideoWarning> HmdWindow::warning() const { return video_warning(hudVideo(), locale()); }
+
+std::array<HudLayout, 2> HmdWindow::hudLayouts() const { return hud_layouts_for(view_->currentLayout()); }
+
+std::array<HudLayout, 2> HmdWindow::hud_layouts_for(const lapsurgie::video::SbsLayout& sbs) const {
+  // The view's font (the painter's on its surface), so that both give the same layout.
+  return hud_layouts(sbs, view_->sbsMode(), disparity_px_, hud_, hudVideo(), view_->font(), information_visible_);
+}
 
 void HmdWindow::setHudState(const HudState& state) {
   const bool changed = !same_on_screen(hud_, state);

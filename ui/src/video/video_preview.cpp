@@ -39,6 +39,7 @@ QString feed_status_text(const VideoFeed& feed) {
 VideoPreview::VideoPreview(VideoFeed& feed, ViewBackend backend, QWidget* parent)
     : QWidget(parent), feed_(feed) {
   view_ = new StereoView(backend, this);
+  view_->setObjectName(QStringLiteral("videoView"));
   view_->setSbsMode(lapsurgie::video::SbsMode::full);  // each eye fitted into its half
   view_->setOverlay([this](QPainter& painter, const lapsurgie::video::SbsLayout& layout) {
     paint_hud_in_both_eyes(painter, layout, lapsurgie::video::SbsMode::full, 0, HudState{}, hud_video(feed_),
@@ -50,6 +51,7 @@ VideoPreview::VideoPreview(VideoFeed& feed, ViewBackend backend, QWidget* parent
   stats_ = new QLabel(this);
   stats_->setTextFormat(Qt::PlainText);
   stats_->setObjectName(QStringLiteral("videoStats"));
+  stats_->setWordWrap(true);  // the figures take two lines on a narrow screen, never cut off
   status_ = new QLabel(this);
   status_->setTextFormat(Qt::PlainText);
   status_->setObjectName(QStringLiteral("videoStatus"));

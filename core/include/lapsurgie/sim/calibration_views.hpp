@@ -50,11 +50,14 @@ class CalibrationScenes {
 
 /// Registration: the neutral right tip turned about the tip target's centre
 /// by up to ±20° about three axes (≥ 36° between the extremes), with small
-/// shifts; 14 poses.
+/// shifts, all moved so that the target is on the endoscope's optical axis
+/// 15 mm nearer the lens than at the neutral tip; 14 poses.
 std::vector<Eigen::Isometry3d> registration_tip_targets(const TrainerBox& box);
 
 /// Intrinsics: the tip target moved across the endoscope image (3 × 3
-/// positions) at three depths and tilts; 27 poses.
+/// positions about the optical axis, in the camera's directions) at three
+/// depths, tilted by up to 28° about the image's axes and 18° about their
+/// diagonal; 27 poses.
 std::vector<Eigen::Isometry3d> intrinsics_tip_targets(const TrainerBox& box);
 
 }  // namespace lapsurgie::sim

@@ -36,9 +36,23 @@ class MainWindow : public QMainWindow {
   void show_notice(const QString& text, bool warning);
   [[nodiscard]] QString notice() const;
 
-  /// Window geometry and dock layout from / to QSettings ("window/…").
-  void restore_layout();
+  /// Shows the window on its screen (docs/gui.md): with the saved geometry
+  /// and dock layout ("window/…" in QSettings) when that geometry fits one of
+  /// the current screens, otherwise maximised there with the default layout.
+  void present();
+  /// Window geometry and dock layout from QSettings; false (nothing
+  /// changed) when none is saved or the saved geometry fits no screen now.
+  bool restore_layout();
   void save_layout() const;
+  /// View ▸ Reset layout: every dock where it started, sized for the screen.
+  void reset_layout();
+  /// The default sizes for the window's screen: the docks as narrow as their
+  /// contents allow (a share of the width at most), the centre split into
+  /// picture (at the eyes' aspect where the height allows), arms and plots (≥ ⅓).
+  void apply_default_sizes();
+  /// On a narrow screen (a laptop) the left column's docks join the right
+  /// column's tabs, Controls in front: the centre keeps its width.
+  void arrange_for_screen();
 
   [[nodiscard]] InstrumentPanel* instrument_panel() const { return instrument_panel_; }
   [[nodiscard]] ConsolePanels* console_panels() const { return console_panels_; }
@@ -63,8 +77,10 @@ class MainWindow : public QMainWindow {
   ConsolePanels* console_panels_ = nullptr;
   QSplitter* centre_splitter_ = nullptr;
   QWidget* video_preview_ = nullptr;
+  QWidget* video_preview_barrier_ = nullptr;  ///< the preview's place in the centre
   QLabel* notice_;
   QMenu* view_menu_ = nullptr;
+  QByteArray default_state_;  ///< the docks as attach_console() arranged them
 };
 
 }  // namespace lapsurgie::ui

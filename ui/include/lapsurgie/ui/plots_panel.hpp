@@ -3,7 +3,9 @@
 // time against the instrument's limit and the warning band, with insertion
 // depth (mm) on a second axis. It only presents the telemetry it is given
 // (connect SessionPump::telemetryArrived to appendTelemetry); the limit and
-// the band come from the configuration and the preferences.
+// the band come from the configuration and the preferences. Each chart writes
+// the limit's and the band's values on their lines and shows the values under
+// the mouse; the PNG export has them too (it grabs the charts as drawn).
 //
 // Cost on the GUI thread: the records are decimated into 10 ms buckets as
 // they come, and the charts are redrawn once per batch (≤ 30 Hz) with one

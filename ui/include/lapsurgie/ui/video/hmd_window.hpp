@@ -6,6 +6,7 @@
 
 #include <QString>
 #include <QWidget>
+#include <array>
 
 #include "lapsurgie/ui/video/hud.hpp"
 #include "lapsurgie/ui/video/stereo_view.hpp"
@@ -53,6 +54,9 @@ class HmdWindow : public QWidget {
   [[nodiscard]] HudVideo hudVideo() const;
   /// The warning the HUD shows now (nullopt: the image is live).
   [[nodiscard]] std::optional<VideoWarning> warning() const;
+  /// Where the HUD's texts go in each eye now, exactly as painted (for the
+  /// tests: what is drawn, without guessing from pixels).
+  [[nodiscard]] std::array<HudLayout, 2> hudLayouts() const;
 
  public slots:
   void setHudState(const lapsurgie::ui::video::HudState& state);
@@ -66,6 +70,8 @@ class HmdWindow : public QWidget {
   void closeEvent(QCloseEvent* event) override;
 
  private:
+  [[nodiscard]] std::array<HudLayout, 2> hud_layouts_for(const lapsurgie::video::SbsLayout& sbs) const;
+
   VideoFeed& feed_;
   StereoView* view_;
   HudState hud_;

@@ -6,6 +6,8 @@
 // frame rate, and a large FROZEN / NO VIDEO warning that nothing hides.
 
 #include <QColor>
+#include <QFont>
+#include <QList>
 #include <QLocale>
 #include <QRect>
 #include <QString>
@@ -43,10 +45,17 @@ struct HudState {
 struct HudVideo {
   lapsurgie::video::VideoSummary summary;
   QString source_problem;  ///< the last source event's message while stalled or lost; "" otherwise
+  /// Share of the picture's height at its top that the timestamp strip of
+  /// the newest frame occupies (0: no frame yet). The information keeps
+  /// below it, so that a camera or a person checking the strip on the
+  /// display sees it whole (the console reads it from the decoded frame,
+  /// not from the screen: the HUD never changes the latency measured).
+  double stamp_strip_share = 0.0;
 };
 
 class VideoFeed;
-/// The feed's summary, and its last event's message while stalled or lost.
+/// The feed's summary, its last event's message while stalled or lost, and
+/// its newest frame's strip share.
 HudVideo hud_video(const VideoFeed& feed);
 
 /// The arms of one telemetry record: state, and the worse passive angle
@@ -65,6 +74,42 @@ std::optional<VideoWarning> video_warning(const HudVideo& video, const QLocale& 
 /// "60 fps · latency p50 45 / p99 62 ms" (glass-to-glass over the last ~2 s;
 /// "latency —" while none was measured).
 QString hud_stream_text(const lapsurgie::video::VideoSummary& summary, const QLocale& locale = QLocale());
+
+/// One text of the HUD as drawn, in output pixels (after the disparity
+/// shift and, in half SBS, the squeeze): one line each.
+struct HudItem {
+  enum class Role { arm_state, theta, unsecured_link, fault, more_faults, stream, warning_title, warning_detail };
+  Role role = Role::arm_state;
+  int index = 0;     ///< arm_state, theta: the arm (0 left); fault: which fault
+  QRect rect;        ///< the band filled with `background`; contains text_rect
+  QRect text_rect;   ///< exactly the text's advance × line height
+  QString text;
+  QFont font;        ///< as drawn (stretched to 50 % in half SBS)
+  QColor background; ///< invalid: none (the warning's texts lie on its box)
+  QColor foreground;
+};
+
+struct HudLayout {
+  QRect clip;         ///< the eye: nothing is drawn outside it
+  QList<HudItem> items;
+  QRect warning_box;  ///< FROZEN / NO VIDEO, white-framed red; empty while the image is live
+  int warning_border = 0;
+};
+
+/// Where every text of one eye's HUD goes (see paint_hud). Fonts scale with
+/// the eye's height (information 2.6 %, the warning's title 10 %; `font`
+/// gives only the family), margins 5 % of the eye, and the information
+/// stays below the timestamp strip and above the warning box's place (from
+/// 45 % of the height). State words and θ values are never shortened; a
+/// fault wraps onto two lines, then elides with "…"; beyond three faults
+/// the third one's place says "+N more faults".
+HudLayout hud_layout(const QRect& eye, int dx, double squeeze_x, const HudState& state, const HudVideo& video,
+                     const QFont& font, bool show_information = true);
+/// Both eyes' layouts, as paint_hud_in_both_eyes draws them.
+std::array<HudLayout, 2> hud_layouts(const lapsurgie::video::SbsLayout& layout, lapsurgie::video::SbsMode mode,
+                                     int disparity_px, const HudState& state, const HudVideo& video,
+                                     const QFont& font, bool show_information = true);
+void paint_hud_layout(QPainter& painter, const HudLayout& layout);
 
 /// The HUD for one eye whose image occupies `eye` (output pixels), shifted
 /// right by dx (clipped to `eye`). squeeze_x 0.5 for half side-by-side (the
