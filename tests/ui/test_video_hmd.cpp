@@ -119,7 +119,17 @@ void save(const QImage& image, const QString& name) {
 }
 
 /// A shown window of `width` × 1080 in `mode`, with the frame on screen.
+// Both eyes the same plain image (border only), so that only the HUD differs.
+const EyePattern kPlainEye{QColor(90, 90, 90), QColor(90, 90, 90), 1 << 20};
+
 struct Rig {
+  /// kPlainEye in both eyes, stamped 45 ms before now.
+  void deliver_plain_frame() {
+    auto frame = lapsurgie::gui_test::bgrx_frame(kEyeWidth, kEyeHeight, kPlainEye, kPlainEye);
+    frame.stamp = lapsurgie::video::FrameStamp{time.realtime_ns - 45'000'000, 7};
+    feed.deliver(frame);
+  }
+
   ManualClocks time;
   VideoFeed feed{nullptr, VideoFeed::kDefaultFreezeAfter, time.clocks()};
   HmdWindow window{feed, ViewBackend::raster};
@@ -190,11 +200,7 @@ class HmdWindowTest : public QObject {
     hud.faults << QStringLiteral("left: master sample 32 ms old (limit 20 ms): holding");
     rig.window.setHudState(hud);
     QVERIFY(QTest::qWaitForWindowExposed(&rig.window));
-    // Both eyes the same plain image (border only), so that only the HUD differs.
-    const EyePattern plain{QColor(90, 90, 90), QColor(90, 90, 90), 1 << 20};
-    auto frame = lapsurgie::gui_test::bgrx_frame(kEyeWidth, kEyeHeight, plain, plain);
-    frame.stamp = lapsurgie::video::FrameStamp{rig.time.realtime_ns - 45'000'000, 7};
-    rig.feed.deliver(frame);
+    rig.deliver_plain_frame();
     QTRY_COMPARE(rig.feed.summary().presented, 1u);
     rig.feed.refreshSummary();
 
@@ -204,11 +210,11 @@ class HmdWindowTest : public QObject {
     const auto disparity = lapsurgie::video::hud_disparity(mode, 24);
     QVERIFY(disparity.left_dx > 0);
     QCOMPARE(disparity.right_dx, -disparity.left_dx);
-    const EyeComparison eyes = compare_eyes(image, layout, disparity.left_dx, disparity.right_dx, plain.fill);
+    const EyeComparison eyes = compare_eyes(image, layout, disparity.left_dx, disparity.right_dx, kPlainEye.fill);
     QVERIFY2(eyes.hud_pixels > 5000, qPrintable(QStringLiteral("HUD pixels: %1").arg(eyes.hud_pixels)));
     QCOMPARE(eyes.mismatches, 0);
     // Without the disparity the two eyes would not match: the check can fail.
-    QVERIFY(compare_eyes(image, layout, 0, 0, plain.fill).mismatches > 100);
+    QVERIFY(compare_eyes(image, layout, 0, 0, kPlainEye.fill).mismatches > 100);
     // The left arm's state band is on screen in its colour.
     QVERIFY(count_colour(image, qrect(layout.left),
                          lapsurgie::ui::arm_state_background(lapsurgie::teleop::ArmState::engaged)) > 500);
@@ -290,10 +296,7 @@ class HmdWindowTest : public QObject {
     const auto state = lapsurgie::gui_test::crowded_hud_state();
     rig.window.setHudState(state);
     QVERIFY(QTest::qWaitForWindowExposed(&rig.window));
-    const EyePattern plain{QColor(90, 90, 90), QColor(90, 90, 90), 1 << 20};
-    auto frame = lapsurgie::gui_test::bgrx_frame(kEyeWidth, kEyeHeight, plain, plain);
-    frame.stamp = lapsurgie::video::FrameStamp{rig.time.realtime_ns - 45'000'000, 7};
-    rig.feed.deliver(frame);
+    rig.deliver_plain_frame();
     QTRY_COMPARE(rig.feed.summary().presented, 1u);
     rig.feed.deliverEvent({lapsurgie::devices::video::SourceEventKind::lost, rig.time.steady_ns,
                            lapsurgie::gui_test::long_source_problem().toStdString()});
@@ -327,7 +330,7 @@ class HmdWindowTest : public QObject {
     }
     const auto sbs = rig.window.view()->currentLayout();
     const auto disparity = lapsurgie::video::hud_disparity(mode, 24);
-    const EyeComparison compared = compare_eyes(image, sbs, disparity.left_dx, disparity.right_dx, plain.fill);
+    const EyeComparison compared = compare_eyes(image, sbs, disparity.left_dx, disparity.right_dx, kPlainEye.fill);
     QVERIFY2(compared.hud_pixels > 50000, qPrintable(QStringLiteral("HUD pixels: %1").arg(compared.hud_pixels)));
     QCOMPARE(compared.mismatches, 0);
   }

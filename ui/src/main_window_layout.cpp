@@ -120,9 +120,10 @@ void MainWindow::apply_default_sizes() {
     const int minimum = part->minimumSizeHint().height();
     int size = minimum;
     if (part == video_preview_barrier_) {
-      const int figures = part->minimumSizeHint().height() - video_preview_->minimumHeight() +
-                          5 * fontMetrics().lineSpacing();
-      size = std::max(minimum, static_cast<int>(centre_splitter_->width() / kPreviewAspect) + figures);
+      // Room beside the picture: the preview's own minimum (its figure lines
+      // and button) and a few lines more; a short screen cuts it back below.
+      const int around_picture = minimum + 5 * fontMetrics().lineSpacing();
+      size = std::max(minimum, static_cast<int>(centre_splitter_->width() / kPreviewAspect) + around_picture);
     } else if (i == centre_splitter_->count() - 1 && console_panels_) {
       plots_index = i;
       size = std::max(minimum, static_cast<int>(kPlotsShare * total));
