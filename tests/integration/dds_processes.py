@@ -134,3 +134,12 @@ def wait_for_log(process, text, timeout=30.0):
 def events(report, name=None, arm=None):
     return [e for e in report["events"]
             if (name is None or e["name"] == name) and (arm is None or e["arm"] == arm)]
+
+
+def sim_stalled(sim_report):
+    """Whether the simulator's own loop stopped for longer than its command
+    timeout (this VM pauses a process for up to ~330 ms now and then): it
+    then holds mid-motion and takes the next command as a resume, a jump
+    that no console caused."""
+    longest_cycle = sim_report["loop"]["compute_s"]["max"]
+    return longest_cycle > sim_report["settings"]["command_timeout_s"]

@@ -11,7 +11,8 @@ on real Fast DDS:
    says so; start a new console → it engages anew, again without a jump.
 
 A run that fails after a machine stall (a console saw its master stream go
-stale) is repeated, up to three times, and says so.
+stale, or the simulator's loop stopped longer than its command timeout) is
+repeated, up to three times, and says so.
 """
 import argparse
 import time
@@ -102,7 +103,8 @@ def run_scenario(args):
             raise RuntimeError("the simulator did not stop cleanly:\n" + sim2.log())
         sim_report = sim2.read_report()
         console2_report = console2.read_report()
-        stalled = "master_stale" in console1.log() or "master_stale" in console2.log()
+        stalled = ("master_stale" in console1.log() or "master_stale" in console2.log()
+                   or dp.sim_stalled(sim_report))
     except Exception as error:
         harness.dump_logs()
         harness.cleanup()
@@ -139,7 +141,7 @@ def main():
             dp.fail(NAME, "; ".join(found) + f" ({context}"
                     + (", after a machine stall on every attempt)" if stalled else ")"))
         print(f"{NAME}: attempt {attempt}: {found[0]} ({context}), after a machine stall (master_stale in a "
-              f"console's log): repeating the run")
+              f"console's log or a simulator cycle beyond its command timeout): repeating the run")
 
 
 if __name__ == "__main__":
