@@ -34,6 +34,7 @@ add_library(lapsurgie_core STATIC
   src/teleop/teleop_loop_thread.cpp
   src/teleop/master_script.cpp
   src/teleop/demo_script.cpp
+  src/teleop/demo_protocol.cpp
   src/teleop/realtime.cpp
   src/teleop/phase_aligner.cpp
   src/tools/replay_session.cpp
@@ -61,6 +62,8 @@ include(calibration_files.cmake)
 include(robot.cmake)
 include(robot_bridge.cmake)
 include(safe_io.cmake)
+include(study.cmake)
+include(sim_task.cmake)
 target_include_directories(lapsurgie_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(lapsurgie_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

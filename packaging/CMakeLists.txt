@@ -5,7 +5,7 @@
 set(LAPSURGIE_APP_ID org.lapsurgie.Console)
 
 install(TARGETS lapsurgie-console lapsurgie-sim lapsurgie-kin lapsurgie-calib lapsurgie-replay
-                lapsurgie-g1-bridge lapsurgie-pki
+                lapsurgie-g1-bridge lapsurgie-pki lapsurgie-study
         RUNTIME DESTINATION bin)
 
 # The shipped data, for technicians to read and copy (the programs have it

@@ -66,7 +66,7 @@ case "$command" in
     ;;
   appimage)
     configure_and_build release --target lapsurgie-console lapsurgie-sim lapsurgie-kin lapsurgie-calib \
-      lapsurgie-replay lapsurgie-g1-bridge lapsurgie-pki lapsurgie-icon lapsurgie-appimage-runtime
+      lapsurgie-replay lapsurgie-g1-bridge lapsurgie-pki lapsurgie-study lapsurgie-icon lapsurgie-appimage-runtime
     /usr/bin/python3 packaging/appimage/make_appimage.py --build-dir build/release \
       --runtime build/release/packaging/appimage/runtime-x86_64 --output-dir build/appimage "$@"
     ;;

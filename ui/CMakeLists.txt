@@ -41,6 +41,7 @@ include(master_pad.cmake)
 include(video.cmake)
 include(calibration.cmake)
 include(robot.cmake)
+include(study.cmake)
 
 add_library(lapsurgie::ui ALIAS lapsurgie_ui)
 # moc runs for this target only; core and devices stay free of Qt tooling.

@@ -30,6 +30,7 @@
 #include "lapsurgie/ui/settings_dialog.hpp"
 #include "console_application.hpp"
 #include "gui_calibration.hpp"
+#include "gui_study.hpp"
 #include "gui_video.hpp"
 #include "security_setup.hpp"
 #include "session_setup.hpp"
@@ -289,6 +290,7 @@ int run_gui(const GuiOptions& options) {
   if (security) video.set_unsecured_link(!security->secured);
   if (calibration && session) calibration->attach(window, *session, video);
   if (calibration && session && options.calibrate) calibration->open_wizard(*options.calibrate);
+  const GuiStudy study(window, options.study_db, session ? &session->options().dds : nullptr);
   ui::Preferences& live_preferences = preferences;
   QObject::connect(&window, &ui::MainWindow::settingsRequested, &window,
                    [&] { open_settings(window, source, live_preferences, video); });

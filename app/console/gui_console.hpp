@@ -19,6 +19,7 @@ struct GuiOptions {
   bool open_hmd = false;                   ///< open the HMD window at start (--hmd)
   std::optional<std::string> calibrate;    ///< open this calibration wizard at start (--calibrate)
   std::optional<std::string> screenshot_dir;  ///< --screenshot DIR (window_screenshot.hpp)
+  std::optional<std::string> study_db;        ///< --study-db FILE (gui_study.hpp)
   kinematics::InstrumentProfile profile;   ///< of the instrument panel
 };
 

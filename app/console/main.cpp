@@ -124,6 +124,10 @@ const QCommandLineOption kScreenshotOption(
                    "DIR/hmd.png (with the HMD window open) and DIR/window.json (what is on screen and what "
                    "does not fit) for a review of the layout."),
     QStringLiteral("DIR"));
+const QCommandLineOption kStudyDbOption(
+    QStringLiteral("study-db"),
+    QStringLiteral("Open this study database (SQLite; created if missing) in the Study menu's view (docs/study.md)."),
+    QStringLiteral("FILE"));
 const QCommandLineOption kHmdOption(
     QStringLiteral("hmd"),
     QStringLiteral("Open the head-mounted display's window at start, on the screen and in the side-by-side mode "
@@ -147,7 +151,7 @@ void add_options(QCommandLineParser& parser) {
        {&kHeadlessOption, &kDemoOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
         &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kAutoEngageOption, &kFreeRunningOption, &kQuietOption,
         &kVideoOption, &kHmdOption, &kScreenshotOption, &kCalibrationDirOption, &kCalibrateOption, &kRobotOption, &kSecurityOption,
-        &kInsecureOption}) {
+        &kInsecureOption, &kStudyDbOption}) {
     parser.addOption(*option);
   }
 }
@@ -355,6 +359,7 @@ int main(int argc, char** argv) {
     }
     gui.calibrate = wizard;
   }
+  gui.study_db = file_option(parser, kStudyDbOption);
   gui.quit_after_s = launch->quit_after_s;
   gui.profile = launch->profile;
   return lapsurgie::app::run_gui(gui);

@@ -6,6 +6,7 @@ add_executable(lapsurgie-sim
   command_mailbox.cpp
   sim_loop.cpp
   sim_report.cpp
+  task_event_relay.cpp
   shutdown_signal.cpp
   ../common/loop_thread.cpp
   sim_setup.cpp

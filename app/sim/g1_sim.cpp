@@ -7,6 +7,7 @@
 #include "g1_sim_loop.hpp"
 #include "lapsurgie/devices/dds/g1_link.hpp"
 #include "lapsurgie/devices/dds/patient_side_link.hpp"
+#include "lapsurgie/devices/dds/task_event_publisher.hpp"
 #include "lapsurgie/robot/g1_bridge_config.hpp"
 #include "lapsurgie/teleop/loop_clock.hpp"
 #include "shutdown_signal.hpp"
@@ -108,6 +109,12 @@ int run_g1(const SimOptions& options, const SimInputs& inputs) {
     std::cerr << kSimName << ": DDS: " << jaw_link.error().message << "\n";
     return 1;
   }
+  // The task's events on the console's domain, as in main.cpp (docs/study.md).
+  auto task_publisher = dds::TaskEventPublisher::create(console_settings);
+  if (!task_publisher) {
+    std::cerr << kSimName << ": DDS (task events): " << task_publisher.error().message
+              << " (the task's events are not published; docs/security.md)\n";
+  }
 
   const double t0 = clock.now();
   sim::SimulatorOptions simulator_options;
@@ -121,6 +128,7 @@ int run_g1(const SimOptions& options, const SimInputs& inputs) {
   }
   sim::G1PatientSimulator simulator = std::move(created).value();
   G1SimLoop loop(simulator, *robot_link.value(), *jaw_link.value(), arm_sdk, jaw_commands, clock, options.rate);
+  TaskEventRelay task_relay(task_publisher ? task_publisher.value().get() : nullptr, t0, options.quiet);
   auto created_video = endoscope_stream(options, inputs, loop.scene());
   if (!created_video) {
     std::cerr << kSimName << ": video: " << created_video.error().message << "\n";
@@ -151,6 +159,7 @@ int run_g1(const SimOptions& options, const SimInputs& inputs) {
     for (const auto& event : loop.take_events()) {
       if (!options.quiet) print_sim_event(event.t - t0, event.name, event.message);
     }
+    task_relay.relay(loop.take_task_events());
     for (const auto& text : jaw_commands.take_rejected()) {
       if (!options.quiet) print_sim_event(clock.now() - t0, "message_rejected", text);
     }
@@ -193,6 +202,8 @@ int run_g1(const SimOptions& options, const SimInputs& inputs) {
     summary.second_writer_samples_dropped = jaw_link.value()->statistics().second_writer_samples_dropped;
     summary.video = video.get();
     summary.calib_camera = calib.get();
+    summary.task = &task_relay.tally();
+    if (task_publisher) summary.task_link = task_publisher.value()->statistics();
     nlohmann::ordered_json report = make_sim_report(simulator.patient(), summary);
     report["g1"] = g1_json(simulator, placement.value().source, loop.lowstate_published(),
                            robot_link.value()->statistics());

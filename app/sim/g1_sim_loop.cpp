@@ -23,7 +23,10 @@ void G1SimLoop::start() {
   thread_.start([this](const teleop::CycleTiming& timing) { run_cycle(timing); });
 }
 
-void G1SimLoop::stop() { thread_.stop(); }
+void G1SimLoop::stop() {
+  thread_.stop();
+  task_events_.flush();  // none of the task's events stays behind
+}
 
 std::vector<teleop::Event> G1SimLoop::take_events() { return events_.take(); }
 
@@ -70,6 +73,7 @@ void G1SimLoop::run_cycle(const teleop::CycleTiming& timing) {
   for (teleop::Event& event : refusal_events_) events.push_back(std::move(event));
   refusal_events_.clear();
   events_.offer(std::move(events));
+  task_events_.offer(simulator_.take_task_events());
 }
 
 }  // namespace lapsurgie::app

@@ -15,6 +15,7 @@
 #include "lapsurgie/devices/dds/patient_side_link.hpp"
 #include "lapsurgie/sim/g1_patient_simulator.hpp"
 #include "lapsurgie/teleop/fixed_rate_loop.hpp"
+#include "task_event_relay.hpp"
 
 namespace lapsurgie::app {
 
@@ -37,6 +38,8 @@ class G1SimLoop {
   void start();
   void stop();
   std::vector<teleop::Event> take_events();
+  /// The task's events (docs/study.md) handed over since the last call (any thread).
+  std::vector<sim::TaskEvent> take_task_events() { return task_events_.take(); }
   [[nodiscard]] const sim::SceneMailbox& scene() const { return scene_; }
   [[nodiscard]] const teleop::LoopStatistics& statistics() const { return thread_.statistics(); }
   [[nodiscard]] std::uint64_t lowstate_published() const { return lowstate_published_; }
@@ -62,6 +65,7 @@ class G1SimLoop {
   std::uint64_t lowstate_published_ = 0;
 
   EventHandover events_;
+  TaskEventHandover task_events_;
   sim::SceneMailbox scene_;
   LoopThread thread_;
 };

@@ -15,6 +15,7 @@
 #include "command_mailbox.hpp"
 #include "lapsurgie/build_info.hpp"
 #include "lapsurgie/devices/dds/patient_side_link.hpp"
+#include "lapsurgie/devices/dds/task_event_publisher.hpp"
 #include "lapsurgie/devices/runtime_info.hpp"
 #include "lapsurgie/devices/video/srtp_key.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
@@ -28,6 +29,7 @@
 #include "g1_sim.hpp"
 #include "sim_report.hpp"
 #include "sim_setup.hpp"
+#include "task_event_relay.hpp"
 #include "video_stream.hpp"
 
 namespace {
@@ -103,6 +105,14 @@ int run(const app::SimOptions& options) {
     std::cerr << kName << ": DDS: " << link.error().message << "\n";
     return 1;
   }
+  // The task's events (docs/study.md), on the link's participant. Without
+  // their writer (a keystore issued before the topic existed denies it) the
+  // arms still work: said once, even when quiet, and the events are only printed.
+  auto task_publisher = dds::TaskEventPublisher::create(valid.value());
+  if (!task_publisher) {
+    std::cerr << kName << ": DDS (task events): " << task_publisher.error().message
+              << " (the task's events are not published; docs/security.md)\n";
+  }
 
   // Time starts here, after the DDS set-up: --run-for and the report's
   // duration are the simulated time.
@@ -118,6 +128,7 @@ int run(const app::SimOptions& options) {
   }
   sim::PatientSimulator simulator = std::move(created).value();
   app::SimLoop loop(simulator, *link.value(), mailbox, clock, options.rate);
+  app::TaskEventRelay task_relay(task_publisher ? task_publisher.value().get() : nullptr, t0, options.quiet);
   auto created_video = app::endoscope_stream(options, *inputs, loop.scene());
   if (!created_video) {
     // A requested stream that cannot exist is an error, never a silent absence.
@@ -162,6 +173,7 @@ int run(const app::SimOptions& options) {
     for (const auto& event : loop.take_events()) {
       if (!options.quiet) app::print_sim_event(event.t - t0, event.name, event.message);
     }
+    task_relay.relay(loop.take_task_events());
     for (const auto& text : mailbox.take_rejected()) {
       if (!options.quiet) app::print_sim_event(clock.now() - t0, "message_rejected", text);
     }
@@ -187,6 +199,7 @@ int run(const app::SimOptions& options) {
   for (const auto& event : simulator.take_events()) {
     if (!options.quiet) app::print_sim_event(event.t - t0, event.name, event.message);
   }
+  task_relay.relay(simulator.take_task_events());
 
   const auto link_statistics = link.value()->statistics();
   if (!options.quiet) {
@@ -228,6 +241,8 @@ int run(const app::SimOptions& options) {
     summary.second_writer_samples_dropped = link_statistics.second_writer_samples_dropped;
     summary.video = video.get();
     summary.calib_camera = calib.get();
+    summary.task = &task_relay.tally();
+    if (task_publisher) summary.task_link = task_publisher.value()->statistics();
     const auto written =
         app::write_sim_report(app::make_sim_report(simulator, summary), *options.report_file);
     if (!written) {

@@ -37,7 +37,10 @@ void SimLoop::start() {
   thread_.start([this](const teleop::CycleTiming& timing) { run_cycle(timing); });
 }
 
-void SimLoop::stop() { thread_.stop(); }
+void SimLoop::stop() {
+  thread_.stop();
+  task_events_.flush();  // none of the task's events stays behind
+}
 
 std::vector<teleop::Event> SimLoop::take_events() { return events_.take(); }
 
@@ -81,6 +84,7 @@ void SimLoop::run_cycle(const teleop::CycleTiming& timing) {
   publish(timing.started);
   scene_.offer(simulator_.scene());
   events_.offer(simulator_.take_events());
+  task_events_.offer(simulator_.take_task_events());
 }
 
 }  // namespace lapsurgie::app

@@ -5,7 +5,9 @@
 // arms' measured state, publishes operating_state at 10 Hz and on change,
 // and offers the scene to the renderer's mailbox. Events go to whoever
 // calls take_events() (the main thread prints them): the loop hands them
-// over with try_lock and never blocks on a reader.
+// over with try_lock and never blocks on a reader. The task's events
+// (docs/study.md) go the same way to take_task_events(): the main thread
+// publishes them, off the real-time path.
 
 #include <array>
 #include <cstdint>
@@ -17,6 +19,7 @@
 #include "lapsurgie/sim/patient_simulator.hpp"
 #include "lapsurgie/sim/scene_snapshot.hpp"
 #include "lapsurgie/teleop/fixed_rate_loop.hpp"
+#include "task_event_relay.hpp"
 
 namespace lapsurgie::app {
 
@@ -38,6 +41,8 @@ class SimLoop {
 
   /// Events the loop handed over since the last call (any thread).
   std::vector<teleop::Event> take_events();
+  /// The task's events the loop handed over since the last call (any thread).
+  std::vector<sim::TaskEvent> take_task_events() { return task_events_.take(); }
   /// The newest scene (the video stream renders it).
   [[nodiscard]] const sim::SceneMailbox& scene() const { return scene_; }
 
@@ -67,6 +72,7 @@ class SimLoop {
   std::uint64_t state_published_ = 0;
 
   EventHandover events_;
+  TaskEventHandover task_events_;
   sim::SceneMailbox scene_;
   LoopThread thread_;
 };

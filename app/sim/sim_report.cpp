@@ -124,7 +124,10 @@ ordered_json make_sim_report(const sim::PatientSimulator& simulator, const RunSu
                     {"messages_rejected", run.link_rejected},
                     {"second_writers_refused", run.second_writers_refused},
                     {"second_writer_samples_dropped", run.second_writer_samples_dropped},
-                    {"mailbox_dropped", run.mailbox_dropped}};
+                    {"mailbox_dropped", run.mailbox_dropped},
+                    {"task_events_published", run.task_link.published},
+                    {"task_events_failed", run.task_link.failed},
+                    {"matched_task_event_readers", run.task_link.matched_readers}};
   ordered_json arms;
   for (teleop::Arm arm : teleop::kArms) {
     arms[std::string(teleop::to_string(arm))] = arm_json(simulator.arm(arm));
@@ -133,6 +136,7 @@ ordered_json make_sim_report(const sim::PatientSimulator& simulator, const RunSu
   report["video"] = run.video != nullptr ? video_json(*run.video) : ordered_json(nullptr);
   report["calibration_camera_video"] =
       run.calib_camera != nullptr ? video_json(*run.calib_camera) : ordered_json(nullptr);
+  report["task"] = run.task != nullptr ? run.task->to_json(simulator.task()) : ordered_json(nullptr);
   return report;
 }
 

@@ -9,6 +9,7 @@
 #include "lapsurgie/sim/patient_simulator.hpp"
 #include "lapsurgie/teleop/fixed_rate_loop.hpp"
 #include "sim_options.hpp"
+#include "task_event_relay.hpp"
 #include "video_stream.hpp"
 
 namespace lapsurgie::app {
@@ -34,6 +35,8 @@ struct RunSummary {
   std::uint64_t second_writer_samples_dropped = 0;  ///< their samples
   const VideoStream* video = nullptr;      ///< stopped; none: no stream ("video": null)
   const VideoStream* calib_camera = nullptr;  ///< stopped; none: "calibration_camera_video": null
+  const TaskTally* task = nullptr;  ///< the task's events (docs/study.md); none: "task": null
+  devices::dds::TaskEventPublisherStatistics task_link;  ///< their publication
 };
 
 nlohmann::ordered_json make_sim_report(const sim::PatientSimulator& simulator,

@@ -18,6 +18,7 @@ set(LAPSURGIE_IDL_FILES
   lapsurgie_msgs/msg/BridgeArmState
   lapsurgie_msgs/msg/BridgeState
   lapsurgie_msgs/msg/BridgeRequest
+  lapsurgie_msgs/msg/TaskEvent
 )
 # The Unitree G1's own types (docs/g1.md "Wire format"). Their IDL spells
 # the dds_ module and the trailing _ already, so they are generated WITHOUT

@@ -24,6 +24,7 @@ add_executable(lapsurgie_core_tests
   calibration_config_test.cpp
   teleop_measured_state_test.cpp
   teleop_demo_script_test.cpp
+  teleop_demo_protocol_test.cpp
   sim_trainer_box_test.cpp
   sim_arm_follower_test.cpp
   sim_instrument_test.cpp
@@ -37,6 +38,8 @@ include(robot.cmake)
 include(robot_bridge.cmake)
 include(kinematics.cmake)
 include(safe_io.cmake)
+include(study.cmake)
+include(sim_task.cmake)
 include(common.cmake)
 target_link_libraries(lapsurgie_core_tests PRIVATE lapsurgie::core GTest::gtest_main)
 target_compile_definitions(lapsurgie_core_tests PRIVATE

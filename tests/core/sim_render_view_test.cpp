@@ -352,16 +352,23 @@ TEST(EndoscopeView, InstrumentsThrowDropShadowsOnTheFloor) {
   ASSERT_LT(light.z(), -0.9) << "from above";
   for (Arm a : teleop::kArms) {
     const ArmScene& arm = scene.arm(a);
-    const Eigen::Vector3d base_p =
-        arm.base_T_tt.translation() - 0.06 * arm.base_T_tt.linear().col(0);  // 6 cm up the shaft
-    const Eigen::Vector3d on_floor = base_p + light * ((box()->floor_z() - base_p.z()) / light.z());
     for (Eye eye : kEyes) {
       SCOPED_TRACE(std::string(teleop::to_string(a)) + ", " + name(eye));
-      const Eigen::Vector2d px = with.project(eye, on_floor);
-      ASSERT_TRUE(with.inside_below_strip(px, 10.0)) << px.transpose();
+      // A point 4-9 cm up the shaft whose shadow falls on open floor (not on
+      // a peg, a ring or a straw) in sight (not behind the instrument).
+      std::optional<Eigen::Vector2d> floor_px;
+      for (double up = 0.04; up <= 0.09 && !floor_px; up += 0.01) {
+        const Eigen::Vector3d base_p = arm.base_T_tt.translation() - up * arm.base_T_tt.linear().col(0);
+        const Eigen::Vector3d on_floor = base_p + light * ((box()->floor_z() - base_p.z()) / light.z());
+        const Eigen::Vector2d px = with.project(eye, on_floor);
+        if (with.inside_below_strip(px, 10.0) && without.at(eye, px).v < 124 &&
+            !is_instrument(with.at(eye, px)))
+          floor_px = px;
+      }
+      ASSERT_TRUE(floor_px) << "no shadow of the shaft falls on open floor";
+      const Eigen::Vector2d px = *floor_px;
       const Pixel shadowed = with.at(eye, px);
       const Pixel lit = without.at(eye, px);
-      ASSERT_LT(lit.v, 124) << "the shadow falls on open floor, not on a peg or a ring";
       EXPECT_FALSE(is_instrument(shadowed));
       EXPECT_LT(shadowed.v, 124) << "green: V below neutral";
       EXPECT_LT(shadowed.y, lit.y - 15) << "shadowed Y " << shadowed.y << ", lit " << lit.y;

@@ -62,9 +62,59 @@ TEST(TrainerBox, ShippedFileLoadsWithItsGeometry) {
   }
   for (const Ring& ring : box.rings) {
     EXPECT_EQ(ring.base_axis, Eigen::Vector3d::UnitZ());
-    EXPECT_LT(ring.inner_diameter, ring.outer_diameter);
+    EXPECT_DOUBLE_EQ(ring.inner_diameter, 0.012);
+    EXPECT_DOUBLE_EQ(ring.outer_diameter, 0.020);
+    EXPECT_DOUBLE_EQ(ring.thickness, 0.004);
   }
+  // The protocol starts with both rings on the left pegs, front then back
+  // (docs/study.md, "The simulated task"), each lying flat on a straw.
+  EXPECT_EQ(box.rings[0].base_p_center.head<2>(), box.pegs[0].base_p_foot.head<2>());
+  EXPECT_EQ(box.rings[1].base_p_center.head<2>(), box.pegs[2].base_p_foot.head<2>());
+  EXPECT_GT(box.pegs[0].base_p_foot.y(), 0.0) << "peg 0 is on the left";
+  EXPECT_LT(box.pegs[0].base_p_foot.x(), box.pegs[2].base_p_foot.x()) << "peg 0 is in front of peg 2";
+  ASSERT_EQ(box.straws.size(), 4u);
+  for (std::size_t s = 0; s < box.straws.size(); ++s) {
+    const Straw& straw = box.straws[s];
+    EXPECT_NEAR(straw.base_p_center.z(), box.floor_z() + 0.5 * straw.diameter, 1e-12);
+    EXPECT_EQ(straw.base_axis, Eigen::Vector3d::UnitY());
+    EXPECT_NEAR(straw.base_p_center.x() - box.pegs[s].base_p_foot.x(), 0.008, 1e-12) << "under peg " << s << "'s ring";
+  }
+  EXPECT_NEAR(box.rings[0].base_p_center.z(),
+              box.floor_z() + box.straws[0].diameter + 0.5 * box.rings[0].thickness, 1e-12);
   EXPECT_FALSE(box.note.empty());
+}
+
+TEST(TrainerBox, StrawsAreOptionalAndCheckedLikeTheOtherKeys) {
+  json document = reference_document();
+  document.erase("straws");
+  const auto without = parse_trainer_box(document.dump(), "ok.json");
+  ASSERT_TRUE(without) << without.error().message;
+  EXPECT_TRUE(without->straws.empty());
+  document = reference_document();
+  document["straws"][1].erase("length");
+  EXPECT_EQ(refusal(document), "bad.json: key 'straws[1].length': missing (every key is required)");
+  document = reference_document();
+  document["straws"][0]["colour"] = "pink";
+  EXPECT_EQ(refusal(document).rfind("bad.json: key 'straws[0].colour'", 0), 0u) << refusal(document);
+  document = reference_document();
+  document["straws"][2]["diameter"] = 0.0;
+  EXPECT_EQ(refusal(document), "bad.json: key 'straws[2].diameter': must be a positive number in m (got 0)");
+  document = reference_document();
+  document["straws"][0]["axis"] = {0.0, 1.0, 0.5};
+  EXPECT_EQ(refusal(document).rfind("bad.json: key 'straws[0].axis': must be horizontal", 0), 0u)
+      << refusal(document);
+  document = reference_document();
+  document["straws"][3]["center"][2] = -0.29;
+  EXPECT_EQ(refusal(document),
+            "bad.json: key 'straws[3].center': must lie on the floor: z = floor + diameter / 2 = "
+            "-0.2975 m (got -0.29)");
+  document = reference_document();
+  document["straws"] = json::array();
+  for (int i = 0; i < 9; ++i) document["straws"].push_back(reference_document()["straws"][0]);
+  EXPECT_EQ(refusal(document), "bad.json: key 'straws': must hold at most 8 straws (got 9)");
+  document = reference_document();
+  for (int i = 0; i < 7; ++i) document["rings"].push_back(reference_document()["rings"][0]);
+  EXPECT_EQ(refusal(document), "bad.json: key 'rings': must hold at most 8 rings (got 9)");
 }
 
 TEST(TrainerBox, CompiledInCopyEqualsTheResourceFile) {

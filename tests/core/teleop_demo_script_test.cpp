@@ -1,18 +1,21 @@
 // The embedded demo's master cycle, run through the console's own cycle
 // with a robot that follows every command: both arms engage, clutch and
 // carry on without a single fault, θ stays inside the instrument's limit,
-// and each pass ends with both tips back at neutral, so it can repeat.
-// Plus the live controls the GUI forwards: scale and absolute orientation.
+// and each pass ends with both tips back at neutral, so it can repeat. The
+// hands stay within the master's reach, and their engaged travel follows
+// the scale. (The rings themselves: teleop_demo_protocol_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "lapsurgie/teleop/config_file.hpp"
 #include "lapsurgie/teleop/demo_script.hpp"
 #include "lapsurgie/teleop/master_script.hpp"
 #include "lapsurgie/teleop/teleop_cycle.hpp"
+#include "demo_script_lines.hpp"
 #include "lapsurgie/teleop/telemetry.hpp"
 
 namespace lapsurgie::teleop {
@@ -49,13 +52,7 @@ std::vector<PassSummary> run_demo(const TeleopConfig& config, int passes) {
     const double t0 = pass * demo.period;
     for (double t = t0; t < t0 + demo.period; t += period) {
       while (next < lines.size() && t0 + lines[next].t <= t) {
-        const MasterScriptLine& line = lines[next++];
-        if (line.operator_present) pedals.operator_present = *line.operator_present;
-        if (line.clutch) pedals.clutch = *line.clutch;
-        cycle.set_pedals(pedals);
-        if (line.arm && line.pose) hands[index_of(*line.arm)].master_T_m = *line.pose;
-        if (line.arm && line.gripper) hands[index_of(*line.arm)].gripper = *line.gripper;
-        if (line.arm && line.engage) cycle.request_engage(*line.arm, *line.engage);
+        apply_script_line(lines[next++], pedals, hands, cycle);
       }
       for (Arm arm : kArms) {
         MasterSample sample = hands[index_of(arm)];
@@ -108,6 +105,18 @@ TEST(TeleopDemoScript, LinesParseAndTheCycleClosesInMasterSpace) {
     }
   }
   EXPECT_LE(previous_t, demo.period);
+  // A short headless run of the console (16 s, engaging after a few seconds
+  // of RCM calibration) must see a whole clutch.
+  double first_press = -1.0, first_release = -1.0;
+  for (const std::string& text : demo.lines) {
+    auto line = parse_master_script_line(text);
+    if (!line || !line->clutch) continue;
+    if (*line->clutch && first_press < 0.0) first_press = line->t;
+    if (!*line->clutch && first_press >= 0.0 && first_release < 0.0) first_release = line->t;
+  }
+  std::printf("demo: period %.1f s, first clutch %.1f-%.1f s\n", demo.period, first_press, first_release);
+  EXPECT_GE(first_press, kDemoLeadIn) << "the hands rest until the arms have engaged";
+  EXPECT_LT(first_release, kDemoLeadIn + 3.0);
   for (Arm arm : kArms) {
     ASSERT_TRUE(first[index_of(arm)] && last[index_of(arm)]);
     EXPECT_TRUE(first[index_of(arm)]->isApprox(*last[index_of(arm)], 1e-6)) << to_string(arm);
@@ -139,22 +148,48 @@ TEST(TeleopDemoScript, BothArmsEngageClutchAndReturnToNeutralEveryPass) {
   }
 }
 
-TEST(TeleopDemoScript, MasterTravelFollowsTheScale) {
+/// Per arm: the hand's path length while the clutch is up (m of master),
+/// and its largest distance from its start along a view axis.
+struct HandTravel {
+  std::array<double, 2> engaged{};
+  std::array<double, 2> reach{};
+};
+
+HandTravel hand_travel(const TeleopConfig& config) {
+  HandTravel out;
+  const auto start = demo_hand_start(config);
+  std::array<std::optional<Eigen::Vector3d>, 2> last;
+  bool clutch = false;
+  for (const std::string& text : make_demo_script(config).lines) {
+    auto line = parse_master_script_line(text);
+    if (!line) continue;
+    if (line->clutch) clutch = *line->clutch;
+    if (!line->arm || !line->pose) continue;
+    const std::size_t i = index_of(*line->arm);
+    const Eigen::Vector3d p = line->pose->translation();
+    const Eigen::Vector3d view_from_start = config.view_R_master * (p - start[i].translation());
+    out.reach[i] = std::max(out.reach[i], view_from_start.cwiseAbs().maxCoeff());
+    if (last[i] && !clutch) out.engaged[i] += (p - *last[i]).norm();
+    last[i] = p;
+  }
+  return out;
+}
+
+TEST(TeleopDemoScript, HandsStayWithinTheMastersReachAndTheirTravelFollowsTheScale) {
   TeleopConfig config = default_config();
-  auto span = [](const TeleopConfig& c) {
-    double low = 1e9, high = -1e9;
-    for (const std::string& text : make_demo_script(c).lines) {
-      auto line = parse_master_script_line(text);
-      if (line && line->arm == Arm::right && line->pose) {
-        low = std::min(low, line->pose->translation().y());
-        high = std::max(high, line->pose->translation().y());
-      }
-    }
-    return high - low;
-  };
-  const double at_default = span(config);
+  const HandTravel at_default = hand_travel(config);
   config.scale = 2.0 * config.scale;
-  EXPECT_NEAR(span(config), at_default / 2.0, 1e-6);
+  const HandTravel doubled = hand_travel(config);
+  for (Arm arm : kArms) {
+    const std::size_t i = index_of(arm);
+    SCOPED_TRACE(std::string(to_string(arm)));
+    EXPECT_LE(at_default.reach[i], kDemoMasterReach + 1e-6);
+    EXPECT_GT(at_default.reach[i], 0.5 * kDemoMasterReach) << "the hands use their reach";
+    EXPECT_LE(doubled.reach[i], kDemoMasterReach + 1e-6);
+    EXPECT_GT(at_default.engaged[i], 0.5) << "m of master for a whole protocol";
+    // The same tip path: twice the scale, half the hand's engaged travel.
+    EXPECT_NEAR(doubled.engaged[i], at_default.engaged[i] / 2.0, 1e-3 * at_default.engaged[i]);
+  }
 }
 
 }  // namespace

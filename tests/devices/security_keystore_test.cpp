@@ -343,7 +343,8 @@ TEST_F(KeystoreTest, EachRoleMayPublishOnlyItsOwnTopics) {
   const std::vector<std::string> robot_topics{
       "rt/lapsurgie/left/measured_cp", "rt/lapsurgie/right/measured_js",
       "rt/lapsurgie/left/jaw/measured_js", "rt/lapsurgie/right/tool/measured_cp",
-      "rt/lapsurgie/robot/operating_state", "rt/lapsurgie/robot/bridge_state"};
+      "rt/lapsurgie/robot/operating_state", "rt/lapsurgie/robot/bridge_state",
+      "rt/lapsurgie/task/event"};
   const std::vector<std::string> dvrk_topics{
       "rt/MTML/measured_cp", "rt/MTMR/measured_cp", "rt/MTML/gripper/measured_js",
       "rt/MTMR/gripper/measured_js", "rt/console/clutch", "rt/console/operator_present",

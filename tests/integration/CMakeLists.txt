@@ -120,3 +120,5 @@ add_test(NAME integration.window_screenshot
                  --console $<TARGET_FILE:lapsurgie-console>
                  --artifacts ${CMAKE_BINARY_DIR}/test-artifacts/screenshots)
 set_tests_properties(integration.window_screenshot PROPERTIES LABELS "integration;gui" TIMEOUT 240 PROCESSORS 2)
+include(study.cmake)
+include(sim_task_events.cmake)

@@ -23,6 +23,7 @@
 #include "lapsurgie/ui/master_pad.hpp"
 #include "lapsurgie/ui/plots_panel.hpp"
 #include "lapsurgie/ui/robot_panel.hpp"
+#include "lapsurgie/ui/study/study_controller.hpp"
 
 namespace lapsurgie::ui {
 namespace {
@@ -243,6 +244,9 @@ void MainWindow::build_menus() {
     action->setObjectName(QString::fromLatin1(wizard.name));
     connect(action, &QAction::triggered, this, wizard.signal);
   }
+
+  // The study's menu and windows live in their own class (docs/study.md).
+  menuBar()->addMenu((new study::StudyController(this))->menu());
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->setObjectName(QStringLiteral("helpMenu"));

@@ -176,7 +176,7 @@ struct EndoscopeRenderer::Impl {
     } else {
       const int floor = render::add_box_interior(builder, box);
       render::add_shadows(builder, floor, scene, look);
-      render::add_pegs_and_rings(builder, box);
+      render::add_pegs_and_rings(builder, scene);
     }
     for (const ArmScene& arm : scene.arms) render::add_instrument(builder, arm, look);
     if (content.tip_target) {

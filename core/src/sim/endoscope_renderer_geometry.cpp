@@ -18,6 +18,7 @@ constexpr Rgb kWall{70.0, 125.0, 95.0};
 constexpr Rgb kWallBand{58.0, 105.0, 80.0};
 constexpr Rgb kPeg{245.0, 215.0, 135.0};  // ivory
 constexpr std::array<Rgb, 2> kRingColours{Rgb{240.0, 120.0, 30.0}, Rgb{40.0, 170.0, 215.0}};
+constexpr Rgb kStraw{225.0, 95.0, 170.0};  // pink: neither floor, peg nor ring
 // The instrument is neutral (no chroma): a metal shaft, a darker wrist joint,
 // bright polished jaws.
 constexpr Rgb kShaft{150.0, 150.0, 150.0};
@@ -27,6 +28,7 @@ constexpr Rgb kJaw{195.0, 195.0, 195.0};
 constexpr double kTile = 0.02;          // m, floor checker and wall tiles
 constexpr int kPegSides = 16;
 constexpr int kRingSegments = 24;
+constexpr int kStrawSides = 10;
 constexpr int kShaftSides = 12;
 constexpr double kShaftSegment = 0.01;  // m: short pieces keep the depth order right
 constexpr int kMaxShaftSegments = 100;
@@ -180,14 +182,39 @@ int add_box_interior(FaceBuilder& builder, const TrainerBox& box) {
   return floor;
 }
 
-void add_pegs_and_rings(FaceBuilder& builder, const TrainerBox& box) {
+Eigen::Isometry3d ring_pose(const SceneSnapshot& scene, std::size_t i) {
+  if (scene.has_task && i < scene.ring_count) return scene.rings[i].base_T_ring;
+  const Ring& ring = scene.box->rings[i];
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), ring.base_axis)
+                      .toRotationMatrix();
+  pose.translation() = ring.base_p_center;
+  return pose;
+}
+
+StrawPose straw_pose(const SceneSnapshot& scene, std::size_t i) {
+  if (scene.has_task && i < scene.straw_count) {
+    return {scene.straws[i].base_p_center, scene.straws[i].base_axis};
+  }
+  return {scene.box->straws[i].base_p_center, scene.box->straws[i].base_axis};
+}
+
+void add_pegs_and_rings(FaceBuilder& builder, const SceneSnapshot& scene) {
+  const TrainerBox& box = *scene.box;
   for (const Peg& peg : box.pegs) {
     builder.cylinder(peg.base_p_foot, peg.base_p_foot + peg.height * Eigen::Vector3d::UnitZ(),
                      0.5 * peg.diameter, kPegSides, kPeg, false, true);
   }
+  for (std::size_t i = 0; i < box.straws.size(); ++i) {
+    const StrawPose pose = straw_pose(scene, i);
+    const Eigen::Vector3d half = 0.5 * box.straws[i].length * pose.axis;
+    builder.cylinder(pose.center - half, pose.center + half, 0.5 * box.straws[i].diameter, kStrawSides,
+                     kStraw, true, true);
+  }
   for (std::size_t i = 0; i < box.rings.size(); ++i) {
     const Ring& ring = box.rings[i];
-    builder.annulus(ring.base_p_center, ring.base_axis, 0.5 * ring.inner_diameter,
+    const Eigen::Isometry3d pose = ring_pose(scene, i);
+    builder.annulus(pose.translation(), pose.linear().col(2), 0.5 * ring.inner_diameter,
                     0.5 * ring.outer_diameter, ring.thickness, kRingSegments,
                     kRingColours[i % kRingColours.size()]);
   }
@@ -246,8 +273,9 @@ std::size_t max_face_count(const TrainerBox& box) {
       5 + tiles(s.x(), s.y()) + 2 * tiles(s.y(), s.z()) + 2 * tiles(s.x(), s.z());
   const std::size_t pegs = box.pegs.size() * (kPegSides + 1);
   const std::size_t rings = box.rings.size() * 4 * kRingSegments;
+  const std::size_t straws = box.straws.size() * (kStrawSides + 2);
   const std::size_t instrument = kMaxShaftSegments * kShaftSides + 2 + (kShaftSides + 1) + 2 * 6;
-  return interior + pegs + rings + 2 * instrument + max_shadow_count(box);
+  return interior + pegs + rings + straws + 2 * instrument + max_shadow_count(box);
 }
 
 }  // namespace lapsurgie::sim::render

@@ -80,7 +80,17 @@ class FaceBuilder {
 /// Floor (checkered) and walls of the trainer box, seen from inside.
 /// Returns the index of the floor's face (the shadows take its light).
 int add_box_interior(FaceBuilder& builder, const TrainerBox& box);
-void add_pegs_and_rings(FaceBuilder& builder, const TrainerBox& box);
+/// The pegs, the straws and the rings where `scene` has them (or where the
+/// box starts them when the snapshot has no task state).
+void add_pegs_and_rings(FaceBuilder& builder, const SceneSnapshot& scene);
+
+/// Where ring `i` / straw `i` is in `scene` (its pose, or its start pose).
+Eigen::Isometry3d ring_pose(const SceneSnapshot& scene, std::size_t i);
+struct StrawPose {
+  Eigen::Vector3d center;
+  Eigen::Vector3d axis;
+};
+StrawPose straw_pose(const SceneSnapshot& scene, std::size_t i);
 /// Shaft from handle 2 to the tip, wrist segment, two jaws.
 void add_instrument(FaceBuilder& builder, const ArmScene& arm, const InstrumentLook& look);
 
@@ -94,7 +104,7 @@ struct JawAxes {
 JawAxes jaw_axes(const ArmScene& arm, const InstrumentLook& look);
 
 /// Drop shadows (endoscope_renderer_shadows.cpp): what lies below the lid —
-/// the shafts, wrists and jaws, the pegs and the rings — projected along
+/// the shafts, wrists and jaws, the pegs, the straws and the rings — projected along
 /// EndoscopeRenderer::base_shadow_direction() onto the floor and cut to it,
 /// as flat Layer::shadow faces printed on `floor` (they take its light).
 void add_shadows(FaceBuilder& builder, int floor, const SceneSnapshot& scene,

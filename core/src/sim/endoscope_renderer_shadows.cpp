@@ -172,18 +172,24 @@ void add_shadows(FaceBuilder& builder, int floor, const SceneSnapshot& scene, co
     caster.cylinder(peg.base_p_foot, peg.base_p_foot + peg.height * Eigen::Vector3d::UnitZ(),
                     0.5 * peg.diameter);
   }
-  for (const Ring& ring : box.rings) {  // pieces of the annulus, each convex
-    const Eigen::Vector3d helper =
-        std::abs(ring.base_axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-    const Eigen::Vector3d u = ring.base_axis.cross(helper).normalized();
-    const Eigen::Vector3d v = ring.base_axis.cross(u);
+  for (std::size_t s = 0; s < box.straws.size(); ++s) {
+    const StrawPose pose = straw_pose(scene, s);
+    const Eigen::Vector3d half = 0.5 * box.straws[s].length * pose.axis;
+    caster.cylinder(pose.center - half, pose.center + half, 0.5 * box.straws[s].diameter);
+  }
+  for (std::size_t r = 0; r < box.rings.size(); ++r) {  // pieces of the annulus, each convex
+    const Ring& ring = box.rings[r];
+    const Eigen::Isometry3d pose = ring_pose(scene, r);
+    const Eigen::Vector3d axis = pose.linear().col(2);
+    const Eigen::Vector3d u = pose.linear().col(0);
+    const Eigen::Vector3d v = pose.linear().col(1);
     for (int i = 0; i < kRingShadowSegments; ++i) {
       for (const int edge : {i, i + 1}) {
         const double angle = 2.0 * kPi * edge / kRingShadowSegments;
         const Eigen::Vector3d radial = std::cos(angle) * u + std::sin(angle) * v;
-        for (const double r : {0.5 * ring.inner_diameter, 0.5 * ring.outer_diameter}) {
+        for (const double r_edge : {0.5 * ring.inner_diameter, 0.5 * ring.outer_diameter}) {
           for (const double h : {-0.5, 0.5}) {
-            caster.add(ring.base_p_center + r * radial + h * ring.thickness * ring.base_axis);
+            caster.add(pose.translation() + r_edge * radial + h * ring.thickness * axis);
           }
         }
       }
@@ -195,7 +201,8 @@ void add_shadows(FaceBuilder& builder, int floor, const SceneSnapshot& scene, co
 
 std::size_t max_shadow_count(const TrainerBox& box) {
   const std::size_t per_instrument = 2 + 2;  // shaft, wrist, two jaws
-  return box.pegs.size() + box.rings.size() * kRingShadowSegments + 2 * per_instrument;
+  return box.pegs.size() + box.straws.size() + box.rings.size() * kRingShadowSegments +
+         2 * per_instrument;
 }
 
 }  // namespace lapsurgie::sim::render

@@ -23,7 +23,8 @@ PatientSimulator::PatientSimulator(std::shared_ptr<const TrainerBox> box,
       arms_(std::move(arms)),
       operating_state_(start_disabled ? teleop::RobotOperatingState::disabled
                                       : teleop::RobotOperatingState::enabled),
-      t_(t) {}
+      t_(t),
+      task_(*box_) {}
 
 std::optional<std::string> PatientSimulator::submit_servo_cp(teleop::Arm arm,
                                                              const ServoCpCommand& command) {
@@ -62,7 +63,21 @@ void PatientSimulator::set_operating_state(teleop::RobotOperatingState state, do
 void PatientSimulator::step(double t) {
   for (SimulatedArm& arm : arms_) arm.step(t, events_);
   if (t > t_) t_ = t;
+  step_task(t);
 }
+
+void PatientSimulator::step_task(double t) {
+  std::array<TaskTool, 2> tools;
+  for (teleop::Arm a : teleop::kArms) {
+    const ArmOutput& out = output(a);
+    tools[teleop::index_of(a)] = TaskTool{out.instrument.base_T_tt, out.jaw};
+  }
+  task_.step(t, tools);
+}
+
+std::vector<TaskEvent> PatientSimulator::take_task_events() { return task_.take_events(); }
+
+void PatientSimulator::reset_task(double t) { task_.reset(t); }
 
 std::array<bool, 2> PatientSimulator::step_wrists(double t, const std::array<Eigen::Isometry3d, 2>& base_T_ee) {
   std::array<bool, 2> taken{true, true};
@@ -71,6 +86,7 @@ std::array<bool, 2> PatientSimulator::step_wrists(double t, const std::array<Eig
     taken[i] = arms_[i].drive(base_T_ee[i], t, events_);
   }
   if (t > t_) t_ = t;
+  step_task(t);
   return taken;
 }
 
@@ -96,6 +112,7 @@ SceneSnapshot PatientSimulator::scene() const {
     scene.base_p_rcm = source.instrument().port();
     scene.jaw = out.jaw;
   }
+  task_.fill(snapshot);
   return snapshot;
 }
 

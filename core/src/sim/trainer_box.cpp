@@ -1,6 +1,8 @@
 #include "lapsurgie/sim/trainer_box.hpp"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "../io/json_rules.hpp"
 #include "lapsurgie/io/json_document.hpp"
@@ -56,14 +58,46 @@ std::vector<Ring> read_rings(const json& document) {
     ring.thickness = io::rules::positive_number(items[i], path, "thickness", "m");
     rings.push_back(ring);
   }
+  if (rings.size() > kMaxRings) {
+    io::rules::refuse("rings", "must hold at most " + std::to_string(kMaxRings) + " rings (got " +
+                                   std::to_string(rings.size()) + ")");
+  }
   return rings;
+}
+
+// Optional: a box without straws has its rings lying on the floor.
+std::vector<Straw> read_straws(const json& document) {
+  std::vector<Straw> straws;
+  if (!document.contains("straws")) return straws;
+  const json& items = io::rules::array(document, "", "straws");
+  if (items.size() > kMaxStraws) {
+    io::rules::refuse("straws", "must hold at most " + std::to_string(kMaxStraws) + " straws (got " +
+                                    std::to_string(items.size()) + ")");
+  }
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string path = element("straws", i);
+    check_object(items[i], path, {"center", "axis", "length", "diameter"});
+    Straw straw;
+    straw.base_p_center = io::rules::bounded_point(items[i], path, "center", kBound, kBase);
+    straw.base_axis = io::rules::direction(items[i], path, "axis");
+    if (std::abs(straw.base_axis.z()) > 1e-6) {
+      io::rules::refuse(join(path, "axis"), "must be horizontal: it lies on the floor (got z = " +
+                                                describe(straw.base_axis.z()) + " after normalising)");
+    }
+    straw.base_axis.z() = 0.0;
+    straw.base_axis.normalize();
+    straw.length = io::rules::positive_number(items[i], path, "length", "m");
+    straw.diameter = io::rules::positive_number(items[i], path, "diameter", "m");
+    straws.push_back(straw);
+  }
+  return straws;
 }
 
 TrainerBox box_from_json(const json& document) {
   check_object(document, "",
                {"box", "ports", "pegs", "rings", "base_T_cam", "neutral_tips", "board",
                 "calibration_camera"},
-               {"note"});
+               {"note", "straws"});
   TrainerBox out;
   io::rules::optional_string(document, "", "note");
   if (document.contains("note")) out.note = document.at("note").get<std::string>();
@@ -86,6 +120,16 @@ TrainerBox box_from_json(const json& document) {
   out.base_p_camera_port = io::rules::bounded_point(ports, "ports", "camera", kBound, kBase);
   out.pegs = read_pegs(document);
   out.rings = read_rings(document);
+  out.straws = read_straws(document);
+  for (std::size_t i = 0; i < out.straws.size(); ++i) {
+    const Straw& straw = out.straws[i];
+    const double lying = out.floor_z() + 0.5 * straw.diameter;
+    if (std::abs(straw.base_p_center.z() - lying) > 1e-6) {
+      io::rules::refuse(join(element("straws", i), "center"),
+                        "must lie on the floor: z = floor + diameter / 2 = " + describe(lying) +
+                            " m (got " + describe(straw.base_p_center.z()) + ")");
+    }
+  }
   out.base_T_cam = io::rules::bounded_pose(document, "", "base_T_cam", kBound, kBase);
 
   check_object(document.at("board"), "board", {"base_T_board"});

@@ -5,51 +5,37 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 
 namespace lapsurgie::teleop {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-// Tip travel of the cycle (view frame, m) and the hand's wrist roll (rad).
-constexpr double kRowOffset = 0.020;     ///< from the neutral tip to a peg row, along view y
-constexpr double kPlunge = 0.015;        ///< along view z (depth)
-/// A wrist bend that swings θ; slow enough that a stream arriving in bursts
-/// (two lines in one 1 kHz cycle) stays under the 3 rad/s angular limit.
-constexpr double kRoll = 50.0 * kPi / 180.0;
-constexpr double kGripperRest = 0.3;     ///< rad of master gripper: jaw slightly open
-constexpr double kGripperOpen = 0.8;
-constexpr double kGripperClosed = 0.0;
-
-/// The hand's state in the view frame relative to its start.
-struct Hand {
-  Eigen::Vector3d view_p = Eigen::Vector3d::Zero();  ///< m of master motion
-  double roll = 0.0;                                 ///< rad about view x (a wrist bend)
-  double gripper = kGripperRest;
-};
-
-/// One stretch of the cycle: from `begin` to `end` the hand moves by
-/// `view_delta` (m of master), rolls to `roll` and sets the gripper to
-/// `gripper`, with a minimum-jerk profile.
-struct Move {
-  double begin, end;
-  Eigen::Vector3d view_delta;
-  double roll_to;
-  double gripper_to;
-};
+constexpr double kMasterReach = kDemoMasterReach;
+/// Master speed while clutched (m/s peak): the tips hold, only the hands move.
+constexpr double kClutchedSpeed = 0.35;
+constexpr double kClutchPress = 0.1;    ///< s from the pedal to the hands moving
+constexpr double kClutchRelease = 0.2;  ///< s from the hands stopping to the pedal's release
+constexpr double kAfterClutch = 0.2;    ///< s from the release to the next move
 
 double minimum_jerk(double s) {
   s = std::clamp(s, 0.0, 1.0);
   return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
 }
 
+/// One hand of the master: where it is in the view frame relative to its start.
+struct Hand {
+  Eigen::Vector3d view_p = Eigen::Vector3d::Zero();  ///< m of master motion
+  double gripper = kDemoGripperClosed;
+};
+using Hands = std::array<Hand, 2>;
+
+bool within_reach(const Eigen::Vector3d& view_p) { return view_p.cwiseAbs().maxCoeff() <= kMasterReach + 1e-12; }
+
 class ScriptWriter {
  public:
-  ScriptWriter(const TeleopConfig& config, const std::array<Eigen::Isometry3d, 2>& start)
-      : view_R_master_(config.view_R_master), start_(start) {}
+  ScriptWriter(const TeleopConfig& config, const std::array<Eigen::Isometry3d, 2>& start, double line_rate_hz)
+      : view_R_master_(config.view_R_master), start_(start), step_(1.0 / line_rate_hz) {}
 
-  void pedals(double t, const char* key, bool value) {
+  void pedal(double t, const char* key, bool value) {
     char line[96];
     std::snprintf(line, sizeof line, R"({"t":%.3f,"%s":%s})", t, key, value ? "true" : "false");
     lines.emplace_back(line);
@@ -64,18 +50,13 @@ class ScriptWriter {
     }
   }
 
-  /// Both hands' samples at t; the left hand mirrors the right across view x.
-  void sample(double t, const Hand& hand) {
+  /// Both hands' samples at t; the hands keep the orientation they started with.
+  void sample(double t, const Hands& hands) {
     for (Arm arm : kArms) {
-      Eigen::Vector3d view_p = hand.view_p;
-      // Mirrored across the view's x: a bend about view x stays the same bend.
-      const double roll = hand.roll;
-      if (arm == Arm::left) view_p.x() = -view_p.x();
-      const Eigen::Matrix3d view_R_roll = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      const Hand& hand = hands[index_of(arm)];
       const Eigen::Isometry3d& master_T_start = start_[index_of(arm)];
-      const Eigen::Vector3d master_p = master_T_start.translation() + view_R_master_.transpose() * view_p;
-      const Eigen::Quaterniond master_q(view_R_master_.transpose() * view_R_roll * view_R_master_ *
-                                        master_T_start.linear());
+      const Eigen::Vector3d master_p = master_T_start.translation() + view_R_master_.transpose() * hand.view_p;
+      const Eigen::Quaterniond master_q(master_T_start.linear());
       char line[256];
       std::snprintf(line, sizeof line,
                     R"({"t":%.3f,"arm":"%s","pose":{"p":[%.6f,%.6f,%.6f],"q":[%.9f,%.9f,%.9f,%.9f]},"gripper":%.4f})",
@@ -85,11 +66,114 @@ class ScriptWriter {
     }
   }
 
+  /// Minimum-jerk motion of both hands from `from` to `to` over [begin, end].
+  void glide(double begin, double end, const Hands& from, const Hands& to) {
+    const int steps = std::max(1, static_cast<int>(std::ceil((end - begin) / step_)));
+    Hands now = from;
+    for (int k = 1; k <= steps; ++k) {
+      const double s = minimum_jerk(static_cast<double>(k) / steps);
+      for (int i = 0; i < 2; ++i) {
+        now[i].view_p = from[i].view_p + s * (to[i].view_p - from[i].view_p);
+        now[i].gripper = from[i].gripper + s * (to[i].gripper - from[i].gripper);
+      }
+      sample(begin + (end - begin) * k / steps, now);
+    }
+  }
+
   std::vector<std::string> lines;
 
  private:
   Eigen::Matrix3d view_R_master_;
   std::array<Eigen::Isometry3d, 2> start_;
+  double step_;
+};
+
+/// Plays the phases on the hands, clutching (both arms: the pedal is shared)
+/// whenever a stroke would leave the master's reach.
+class Player {
+ public:
+  Player(const TeleopConfig& config, double line_rate_hz)
+      : writer_(config, demo_hand_start(config), line_rate_hz),
+        view_R_base_(Eigen::Quaterniond(config.base_T_cam.linear()).normalized().toRotationMatrix().transpose()),
+        per_tip_(1.0 / config.scale) {}
+
+  void start(double engage_at, double first_move) {
+    writer_.pedal(0.0, "operator_present", true);
+    writer_.pedal(0.0, "clutch", false);
+    writer_.sample(0.0, hands_);
+    writer_.engage(engage_at);
+    t_ = first_move;
+  }
+
+  void play(const DemoPhase& phase, const std::array<Eigen::Vector3d, 2>& tip_from) {
+    // The mapping moves the tip by scale · base_R_cam · (view motion of the hand).
+    std::array<Eigen::Vector3d, 2> stroke;
+    double longest = 0.0;
+    for (int i = 0; i < 2; ++i) {
+      stroke[i] = per_tip_ * view_R_base_ * (phase.tip[i] - tip_from[i]);
+      longest = std::max(longest, stroke[i].cwiseAbs().maxCoeff());
+    }
+    const int pieces = std::max(1, static_cast<int>(std::ceil(longest / (1.9 * kMasterReach))));
+    const Hands begin = hands_;
+    for (int piece = 1; piece <= pieces; ++piece) {
+      Hands to = hands_;
+      bool fits = true;
+      for (int i = 0; i < 2; ++i) {
+        to[i].view_p += stroke[i] / pieces;
+        to[i].gripper = begin[i].gripper + (phase.gripper[i] - begin[i].gripper) * piece / pieces;
+        fits = fits && within_reach(to[i].view_p);
+      }
+      if (!fits) {
+        recentre(stroke, pieces);
+        for (int i = 0; i < 2; ++i) to[i].view_p = hands_[i].view_p + stroke[i] / pieces;
+      }
+      const double duration = phase.duration / pieces;
+      writer_.glide(t_, t_ + duration, hands_, to);
+      hands_ = to;
+      t_ += duration;
+    }
+  }
+
+  /// Clutches the hands back to their starts (the tips hold) and stops at `period`.
+  double finish() {
+    if (hands_[0].view_p.norm() > 0.0 || hands_[1].view_p.norm() > 0.0) {
+      Hands to = hands_;
+      for (Hand& hand : to) hand.view_p.setZero();
+      clutched_glide(to);
+    }
+    t_ = std::ceil((t_ + 0.5) * 1000.0) / 1000.0;  // on the lines' millisecond grid
+    writer_.sample(t_, hands_);
+    return t_;
+  }
+
+  std::vector<std::string> take_lines() { return std::move(writer_.lines); }
+  [[nodiscard]] double now() const { return t_; }
+
+ private:
+  /// Clutched, each hand goes where the next stroke is centred on its start.
+  void recentre(const std::array<Eigen::Vector3d, 2>& stroke, int pieces) {
+    Hands to = hands_;
+    for (int i = 0; i < 2; ++i) to[i].view_p = -0.5 * stroke[i] / pieces;
+    clutched_glide(to);
+  }
+
+  void clutched_glide(const Hands& to) {
+    double distance = 0.0;
+    for (int i = 0; i < 2; ++i) distance = std::max(distance, (to[i].view_p - hands_[i].view_p).norm());
+    const double duration = std::max(0.6, 1.875 * distance / kClutchedSpeed);
+    writer_.pedal(t_, "clutch", true);
+    writer_.glide(t_ + kClutchPress, t_ + kClutchPress + duration, hands_, to);
+    hands_ = to;
+    t_ += kClutchPress + duration + kClutchRelease;
+    writer_.pedal(t_, "clutch", false);
+    t_ += kAfterClutch;
+  }
+
+  ScriptWriter writer_;
+  Eigen::Matrix3d view_R_base_;
+  double per_tip_;
+  Hands hands_{};
+  double t_ = 0.0;
 };
 
 }  // namespace
@@ -102,61 +186,23 @@ std::array<Eigen::Isometry3d, 2> demo_hand_start(const TeleopConfig& config) {
   return start;
 }
 
-DemoScript make_demo_script(const TeleopConfig& config, double line_rate_hz) {
-  // Master travel for a tip travel: the mapping divides by nothing, it multiplies by scale.
-  const double per_tip = 1.0 / config.scale;
-  const double row = kRowOffset * per_tip;
-  const double plunge = kPlunge * per_tip;
-  const Eigen::Vector3d along_y = Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d along_z = Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d still = Eigen::Vector3d::Zero();
-
-  // Engaged moves sum to zero and so do clutched ones: the cycle closes in
-  // master space and in tip space.
-  struct Stretch {
-    Move move;
-    bool clutched;
-  };
-  const std::vector<Stretch> stretches{
-      {{1.0, 3.0, row * along_y, 0.0, kGripperRest}, false},            // over the first row
-      {{3.0, 4.5, plunge * along_z, 0.0, kGripperOpen}, false},         // plunge, open
-      {{4.5, 5.0, still, 0.0, kGripperClosed}, false},                  // grasp
-      {{5.0, 6.5, -plunge * along_z, 0.0, kGripperClosed}, false},      // lift
-      {{6.5, 9.0, -row * along_y, kRoll, kGripperClosed}, false},       // carry, rolling the wrist
-      {{9.2, 11.0, row * along_y, kRoll, kGripperClosed}, true},        // clutched: re-centre the hand
-      {{11.5, 14.0, -row * along_y, 0.0, kGripperClosed}, false},       // carry to the second row
-      {{14.0, 15.5, plunge * along_z, 0.0, kGripperClosed}, false},     // lower
-      {{15.5, 16.0, still, 0.0, kGripperOpen}, false},                  // release
-      {{16.0, 17.5, -plunge * along_z, 0.0, kGripperRest}, false},      // lift
-      {{17.7, 19.5, -row * along_y, 0.0, kGripperRest}, true},          // clutched: re-centre
-      {{20.0, 22.5, row * along_y, 0.0, kGripperRest}, false},          // back to the middle
-  };
-  const double period = 23.0;
-
-  ScriptWriter writer(config, demo_hand_start(config));
-
-  Hand hand;
-  writer.pedals(0.0, "operator_present", true);
-  writer.pedals(0.0, "clutch", false);
-  writer.sample(0.0, hand);
-  writer.engage(0.5);
-  const double step = 1.0 / line_rate_hz;
-  for (const Stretch& stretch : stretches) {
-    const Move& move = stretch.move;
-    if (stretch.clutched) writer.pedals(move.begin - 0.1, "clutch", true);
-    const Hand from = hand;
-    const int steps = std::max(1, static_cast<int>(std::ceil((move.end - move.begin) / step)));
-    for (int k = 1; k <= steps; ++k) {
-      const double s = minimum_jerk(static_cast<double>(k) / steps);
-      hand.view_p = from.view_p + s * move.view_delta;
-      hand.roll = from.roll + s * (move.roll_to - from.roll);
-      hand.gripper = from.gripper + s * (move.gripper_to - from.gripper);
-      writer.sample(move.begin + (move.end - move.begin) * k / steps, hand);
-    }
-    if (stretch.clutched) writer.pedals(move.end + 0.2, "clutch", false);
+DemoScript make_demo_script(const TeleopConfig& config, const PegTransferLayout& layout, double line_rate_hz) {
+  const std::array<Eigen::Vector3d, 2> neutral{config.arm(Arm::left).base_T_tt_neutral.translation(),
+                                               config.arm(Arm::right).base_T_tt_neutral.translation()};
+  const std::vector<DemoPhase> phases = peg_transfer_phases(layout, neutral);
+  Player player(config, line_rate_hz);
+  player.start(0.5, kDemoLeadIn);
+  std::array<Eigen::Vector3d, 2> tips = neutral;
+  for (const DemoPhase& phase : phases) {
+    player.play(phase, tips);
+    tips = phase.tip;
   }
-  writer.sample(period, hand);
-  return DemoScript{std::move(writer.lines), period};
+  const double period = player.finish();
+  return DemoScript{player.take_lines(), period};
+}
+
+DemoScript make_demo_script(const TeleopConfig& config, double line_rate_hz) {
+  return make_demo_script(config, default_peg_transfer_layout(), line_rate_hz);
 }
 
 }  // namespace lapsurgie::teleop

@@ -20,7 +20,8 @@ const std::vector<std::string>& robot_published() {
   static const std::vector<std::string> topics{
       "rt/lapsurgie/*/measured_cp",      "rt/lapsurgie/*/measured_js",
       "rt/lapsurgie/*/jaw/measured_js",  "rt/lapsurgie/*/tool/measured_cp",
-      "rt/lapsurgie/robot/operating_state", "rt/lapsurgie/robot/bridge_state"};
+      "rt/lapsurgie/robot/operating_state", "rt/lapsurgie/robot/bridge_state",
+      "rt/lapsurgie/task/event"};  // the simulated task's events (docs/study.md)
   return topics;
 }
 

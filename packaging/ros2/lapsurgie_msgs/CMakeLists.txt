@@ -16,6 +16,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/BridgeArmState.msg"
   "msg/BridgeRequest.msg"
   "msg/BridgeState.msg"
+  "msg/TaskEvent.msg"
   DEPENDENCIES std_msgs
 )
 

@@ -5,7 +5,8 @@
   <version>0.1.0</version>
   <description>
     The messages LapSurgie Console publishes and reads besides the standard
-    ones (console state, robot bridge state and requests), so that ROS 2
+    ones (console state, robot bridge state and requests, the
+    simulated task's events), so that ROS 2
     tools (ros2 topic echo, ros2 bag, PlotJuggler) decode them.
   </description>
   <maintainer email="dev@lapsurgie">LapSurgie</maintainer>

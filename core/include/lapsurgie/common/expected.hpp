@@ -2,6 +2,7 @@
 // A value or an explanation of why there is none. C++20 has no std::expected;
 // this is the small part of it the project needs.
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -31,6 +32,21 @@ class Expected {
 
  private:
   std::variant<T, Error> state_;
+};
+
+/// Success, or an explanation of why not.
+template <>
+class Expected<void> {
+ public:
+  Expected() = default;
+  Expected(Error error) : error_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
+
+  [[nodiscard]] bool has_value() const noexcept { return !error_.has_value(); }
+  explicit operator bool() const noexcept { return has_value(); }
+  [[nodiscard]] const Error& error() const& { return *error_; }
+
+ private:
+  std::optional<Error> error_;
 };
 
 }  // namespace lapsurgie

@@ -25,7 +25,8 @@
 // within 0.5–1.25 of that, so near parts do not wash out). Facing
 // the lens a face is lit fully, at a grazing angle it keeps the ambient
 // quarter, so cylinders and boxes read as solids. The floor carries drop
-// shadows: what lies below the lid (shafts, wrists, jaws, pegs, rings) is
+// shadows: what lies below the lid (shafts, wrists, jaws, pegs, straws,
+// rings) is
 // projected along base_shadow_direction() — a lamp high above the far side
 // of the box, which the lid has not got in reality but which shows how high
 // a tip is above the floor — onto the floor plane, cut to the floor, and
@@ -33,7 +34,10 @@
 // Outside the box (calibration camera) a room light from above, no shadows.
 //
 // What is drawn: the box interior (checkered floor, walls), the shadows,
-// the pegs (cylinders), the rings (annuli with a thickness), and per
+// the pegs (cylinders), the straws (thin cylinders lying on the floor) and
+// the rings (annuli with a thickness) where the snapshot's task has them
+// (SceneSnapshot::rings/straws; a snapshot without task state shows them
+// where the trainer box starts them), and per
 // instrument its shaft from handle 2 through the port to the tool tip, then,
 // beyond the tip frame along its x axis, the wrist segment and two jaws
 // opened by `jaw` (the full opening angle, symmetric about the tip's x axis)
@@ -51,7 +55,7 @@
 //
 // Colours are chosen so that a test (or a person) can tell the parts
 // apart: floor green (shadows darker green), walls grey-green, pegs ivory,
-// rings orange/cyan, and only the instrument neutral grey (no chroma): a
+// straws pink, rings orange/cyan, and only the instrument neutral grey (no chroma): a
 // metal shaft, a darker wrist, brighter jaws. Inside the box every other
 // surface (but the tip target's black-and-white print) keeps a chroma of at
 // least a fifth of its luma above black, so no shade of it reads neutral.

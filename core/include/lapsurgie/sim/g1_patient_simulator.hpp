@@ -41,6 +41,8 @@ class G1PatientSimulator {
   [[nodiscard]] robot::g1::LowState lowstate() const { return robot_.lowstate(); }
   [[nodiscard]] SceneSnapshot scene() const { return patient_.scene(); }
   std::vector<teleop::Event> take_events() { return patient_.take_events(); }
+  std::vector<TaskEvent> take_task_events() { return patient_.take_task_events(); }
+  void reset_task(double t) { patient_.reset_task(t); }
   [[nodiscard]] const PatientSimulator& patient() const { return patient_; }
   [[nodiscard]] const SimulatedG1& robot() const { return robot_; }
   [[nodiscard]] const MotorPositions& hold_posture() const { return hold_; }

@@ -8,6 +8,11 @@
 // wrist pose from the inverse map), jaw closed, holding until its first
 // command. The robot is ENABLED unless started DISABLED; while DISABLED the
 // arms hold and every command is refused (counted, with the reason).
+//
+// The peg-transfer task (PegTransferTask, docs/study.md "The simulated
+// task") runs on every step with both tool tips: rings grasped, handed off,
+// placed or dropped, straws pushed, and the paper's error rules; its events
+// come out of take_task_events(), its rings and straws in scene().
 
 #include <array>
 #include <memory>
@@ -18,6 +23,7 @@
 #include "lapsurgie/common/expected.hpp"
 #include "lapsurgie/kinematics/instrument_profile.hpp"
 #include "lapsurgie/sim/commands.hpp"
+#include "lapsurgie/sim/peg_transfer_task.hpp"
 #include "lapsurgie/sim/scene_snapshot.hpp"
 #include "lapsurgie/sim/simulated_arm.hpp"
 #include "lapsurgie/sim/trainer_box.hpp"
@@ -58,6 +64,11 @@ class PatientSimulator {
 
   /// Events since the last call (follower, arm and operating-state events), in order.
   std::vector<teleop::Event> take_events();
+  /// Task events since the last call (touch, grasp, …, errors), in order.
+  std::vector<TaskEvent> take_task_events();
+  /// Rings and straws back to where the box starts them, at `t`.
+  void reset_task(double t);
+  [[nodiscard]] const PegTransferTask& task() const { return task_; }
 
   [[nodiscard]] const SimulatedArm& arm(teleop::Arm a) const { return arms_[teleop::index_of(a)]; }
   [[nodiscard]] const ArmOutput& output(teleop::Arm a) const { return arm(a).output(); }
@@ -72,12 +83,14 @@ class PatientSimulator {
   PatientSimulator(std::shared_ptr<const TrainerBox> box, std::array<SimulatedArm, 2> arms,
                    bool start_disabled, double t);
   SimulatedArm& mutable_arm(teleop::Arm a) { return arms_[teleop::index_of(a)]; }
+  void step_task(double t);
 
   std::shared_ptr<const TrainerBox> box_;
   std::array<SimulatedArm, 2> arms_;
   teleop::RobotOperatingState operating_state_;
   double t_;
   std::vector<teleop::Event> events_;
+  PegTransferTask task_;
 };
 
 }  // namespace lapsurgie::sim

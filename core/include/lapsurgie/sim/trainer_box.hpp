@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -37,6 +38,20 @@ struct Ring {
   double thickness = 0.0;                                    ///< m, along the axis
 };
 
+/// A straw lying on the floor under a ring (the paper's grasping clearance):
+/// a horizontal cylinder the ring rests on; a tool tip can push it along.
+struct Straw {
+  Eigen::Vector3d base_p_center = Eigen::Vector3d::Zero();  ///< centre of its axis, m
+  Eigen::Vector3d base_axis = Eigen::Vector3d::UnitY();      ///< unit, horizontal
+  double length = 0.0;                                       ///< m
+  double diameter = 0.0;                                     ///< m
+};
+
+/// Most rings and straws a box may hold: the scene snapshot carries their
+/// poses in fixed arrays of this size (no allocation per snapshot).
+inline constexpr std::size_t kMaxRings = 8;
+inline constexpr std::size_t kMaxStraws = 8;
+
 /// The static stereo camera the RCM calibration looks at the lid with.
 struct CalibrationCamera {
   Eigen::Isometry3d base_T_cam = Eigen::Isometry3d::Identity();  ///< left eye's optical frame (OpenCV)
@@ -51,7 +66,8 @@ struct TrainerBox {
   std::array<Eigen::Vector3d, 2> base_p_port{};    ///< instrument ports (RCM), by teleop::index_of(arm)
   Eigen::Vector3d base_p_camera_port = Eigen::Vector3d::Zero();
   std::vector<Peg> pegs;
-  std::vector<Ring> rings;
+  std::vector<Ring> rings;    ///< their start poses (at most kMaxRings)
+  std::vector<Straw> straws;  ///< their start poses (at most kMaxStraws), optional key
   Eigen::Isometry3d base_T_cam = Eigen::Isometry3d::Identity();  ///< endoscope optical frame (OpenCV)
   std::array<Eigen::Isometry3d, 2> base_T_tt_neutral{Eigen::Isometry3d::Identity(),
                                                      Eigen::Isometry3d::Identity()};
@@ -72,7 +88,7 @@ struct TrainerBox {
 
 /// Parses a trainer-box document. `source` names the file in messages:
 /// "<source>: key 'pegs[1].height': must be a positive number in m (got -0.04)".
-/// Every key is required except "note"; unknown keys are refused.
+/// Every key is required except "note" and "straws"; unknown keys are refused.
 Expected<TrainerBox> parse_trainer_box(std::string_view json_text, std::string_view source);
 
 /// Reads and parses a trainer-box file.
