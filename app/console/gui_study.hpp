@@ -24,10 +24,6 @@ class StudyController;
 
 namespace lapsurgie::app {
 
-/// The trial's end as the task defines it: every ring on the peg opposite
-/// its start peg in the same row (the other peg with the nearest depth x).
-[[nodiscard]] study::TrialRecorderSettings trial_settings_for(const sim::TrainerBox& box);
-
 class GuiStudy {
  public:
   /// `dds`: the session's settings (null without a session: no task events).

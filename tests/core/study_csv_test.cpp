@@ -70,6 +70,25 @@ TEST(StudyCsv, AcceptsColumnsInAnyOrderBomCrlfBlankLinesAndQuotes) {
   EXPECT_EQ(parsed->trials[0].time_s, 61.5);
 }
 
+// A hand-typed file: spaces and tabs around fields (quoted or not) and a
+// line of spaces are not data.
+TEST(StudyCsv, IgnoresSpacesAroundFields) {
+  const std::string text =
+      "participant, group ,platform,trial,official,time_s,failed_pickup,stretch_pegs,"
+      "stretch_handoff,drop,collision,straw\n"
+      "   \n"
+      " N01 ,\tnovice, \"dVRK\" ,2, 1, 61.5 ,0,1,0,0,0,2\n";
+  auto parsed = study::parse_trials_csv(text, "trials.csv");
+  ASSERT_TRUE(parsed.has_value()) << parsed.error().message;
+  ASSERT_EQ(parsed->trials.size(), 1U);
+  EXPECT_EQ(parsed->trials[0].participant, "N01");
+  EXPECT_EQ(parsed->trials[0].platform, study::Platform::dvrk);
+  EXPECT_EQ(parsed->trials[0].number, 2);
+  EXPECT_EQ(parsed->trials[0].time_s, 61.5);
+  EXPECT_EQ(parsed->trials[0].errors, (study::ErrorCounts{0, 1, 0, 0, 0, 2}));
+  EXPECT_EQ(parsed->participants.at(0).group, study::Group::novice);
+}
+
 TEST(StudyCsv, RefusesAHeaderThatIsNotTheContract) {
   EXPECT_EQ(trials_error(""),
             "trials.csv:1: header: missing (expected participant,group,platform,trial,official,"
@@ -114,8 +133,8 @@ TEST(StudyCsv, RefusesEachTrialsRuleWithLineColumnRuleAndText) {
        "column 'time_s': must be a finite number > 0 (seconds) (got 'inf')"},
       {"N01,novice,Humanoid,1,1,nan,0,0,0,0,0,0",
        "column 'time_s': must be a finite number > 0 (seconds) (got 'nan')"},
-      {"N01,novice,Humanoid,1,1, 61.5,0,0,0,0,0,0",
-       "column 'time_s': must be a finite number > 0 (seconds) (got ' 61.5')"},
+      {"N01,novice,Humanoid,1,1, 6 1.5,0,0,0,0,0,0",
+       "column 'time_s': must be a finite number > 0 (seconds) (got '6 1.5')"},
       {"N01,novice,Humanoid,1,1,61.5,-1,0,0,0,0,0",
        "column 'failed_pickup': must be an integer >= 0 (got '-1')"},
       {"N01,novice,Humanoid,1,1,61.5,0,x,0,0,0,0",

@@ -129,11 +129,17 @@ TEST(StudyPairedT, OneDegreeOfFreedomIsCauchy) {
   EXPECT_NEAR(*p, cauchy_p(2.0), 1e-12);
 }
 
+// scipy.stats.ttest_rel([1, 2, 3], [0, 1, 2]) is t = inf, p = 0.0.
+TEST(StudyPairedT, OneAndTheSameNonZeroDifferenceIsPZero) {
+  const auto p = paired_t_test_p({1, 2, 3}, {0, 1, 2});  // every d = 1: sd 0
+  ASSERT_TRUE(p);
+  EXPECT_EQ(*p, 0.0);
+}
+
 TEST(StudyPairedT, UndefinedCasesAreNullopt) {
   EXPECT_FALSE(paired_t_test_p({}, {}));
   EXPECT_FALSE(paired_t_test_p({1.0}, {2.0}));                // one pair
-  EXPECT_FALSE(paired_t_test_p({1, 2, 3}, {0, 1, 2}));         // every d = 1: sd 0
-  EXPECT_FALSE(paired_t_test_p({1, 2, 3}, {1, 2, 3}));         // every d = 0
+  EXPECT_FALSE(paired_t_test_p({1, 2, 3}, {1, 2, 3}));         // every d = 0: t = 0/0
   EXPECT_FALSE(paired_t_test_p({1, 2, 3}, {1, 2}));            // not pairs
   EXPECT_TRUE(paired_t_test_p({1, 2, 3}, {1, 2, 4}));          // one d differs
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "lapsurgie/sim/shipped_trainer_box.hpp"
 #include "lapsurgie/study/trial_recorder.hpp"
 
 namespace {
@@ -33,17 +34,19 @@ TaskEvent error_event(double t, ErrorType type) {
   return e;
 }
 
-/// Two rings: ring 0 belongs on peg 3, ring 1 on peg 2.
-TrialRecorderSettings two_rings() { return TrialRecorderSettings{2, {3, 2}}; }
+/// Two rings, four pegs in two rows: 0 across from 1, 2 across from 3.
+TrialRecorderSettings two_rings() { return TrialRecorderSettings{2, {1, 0, 3, 2}}; }
 
 }  // namespace
 
 TEST(StudyTrialRecorder, TouchStartsAndLastRingOnTargetStopsWithSimulatorTime) {
   FakeClock clock;
   TrialRecorder recorder(two_rings(), clock.clock());
-  recorder.on_task_event(make_task_event(4.0, TaskEventKind::grasp, 0));  // not a touch: still idle
+  recorder.on_task_event(make_task_event(4.0, TaskEventKind::release, 0));  // not a touch: still idle
   EXPECT_EQ(recorder.state(), TrialState::idle);
-  recorder.on_task_event(make_task_event(5.0, TaskEventKind::touch, 0));
+  recorder.on_task_event(make_task_event(5.0, TaskEventKind::touch, 0, 2));  // ring 0 on peg 2
+  EXPECT_EQ(recorder.state(), TrialState::running);
+  recorder.on_task_event(make_task_event(6.0, TaskEventKind::grasp, 1, 3));  // ring 1 lifted from peg 3
   EXPECT_EQ(recorder.state(), TrialState::running);
   EXPECT_TRUE(recorder.simulator_timed());
   recorder.on_task_event(make_task_event(9.0, TaskEventKind::placed, 0, 3));
@@ -64,8 +67,10 @@ TEST(StudyTrialRecorder, TouchStartsAndLastRingOnTargetStopsWithSimulatorTime) {
 TEST(StudyTrialRecorder, RingOnWrongPegOrLiftedAgainDoesNotCount) {
   FakeClock clock;
   TrialRecorder recorder(two_rings(), clock.clock());
-  recorder.on_task_event(make_task_event(0.0, TaskEventKind::touch, 0));
-  recorder.on_task_event(make_task_event(1.0, TaskEventKind::placed, 0, 0));  // its start peg
+  recorder.on_task_event(make_task_event(0.0, TaskEventKind::touch, 0, 2));
+  recorder.on_task_event(make_task_event(1.0, TaskEventKind::placed, 0, 2));  // its start peg
+  EXPECT_EQ(recorder.rings_placed(), 0);
+  recorder.on_task_event(make_task_event(1.5, TaskEventKind::placed, 0, 1));  // another row
   EXPECT_EQ(recorder.rings_placed(), 0);
   recorder.on_task_event(make_task_event(2.0, TaskEventKind::placed, 0, 3));
   recorder.on_task_event(make_task_event(3.0, TaskEventKind::grasp, 0));  // lifted off again
@@ -74,6 +79,22 @@ TEST(StudyTrialRecorder, RingOnWrongPegOrLiftedAgainDoesNotCount) {
   EXPECT_EQ(recorder.state(), TrialState::running);
   recorder.on_task_event(make_task_event(5.0, TaskEventKind::placed, 0, 3));
   EXPECT_EQ(recorder.state(), TrialState::finished);
+}
+
+// The demo moves the rings back: the next trial starts on a grasp (a ring
+// is touched only once) and its targets are across from where they are now.
+TEST(StudyTrialRecorder, TheReturnTripIsATrialToo) {
+  FakeClock clock;
+  TrialRecorder recorder(two_rings(), clock.clock());
+  recorder.on_task_event(make_task_event(1.0, TaskEventKind::grasp, 0, 3));  // lifted from peg 3
+  ASSERT_EQ(recorder.state(), TrialState::running);
+  recorder.on_task_event(make_task_event(2.0, TaskEventKind::grasp, 1, 1));  // from peg 1
+  recorder.on_task_event(make_task_event(3.0, TaskEventKind::placed, 0, 3));  // back where it was
+  EXPECT_EQ(recorder.rings_placed(), 0);
+  recorder.on_task_event(make_task_event(4.0, TaskEventKind::placed, 0, 2));
+  recorder.on_task_event(make_task_event(6.0, TaskEventKind::placed, 1, 0));
+  ASSERT_EQ(recorder.state(), TrialState::finished);
+  EXPECT_DOUBLE_EQ(recorder.elapsed_s(), 5.0);
 }
 
 TEST(StudyTrialRecorder, RunningTimeExtrapolatesFromTheLastEvent) {
@@ -173,4 +194,11 @@ TEST(StudyTrialRecorder, ManualTrialValidatesEachField) {
   const auto negative = manual_trial("S01", Platform::manual, 1, false, 10.0, {0, 0, -1, 0, 0, 0});
   ASSERT_FALSE(negative);
   EXPECT_NE(negative.error().message.find("stretch_handoff"), std::string::npos);
+}
+
+TEST(StudyTrialRecorder, TheShippedBoxsPegsFaceEachOtherAcrossTheirRows) {
+  const auto settings = lapsurgie::study::trial_settings_for(lapsurgie::sim::shipped_trainer_box());
+  EXPECT_EQ(settings.rings_to_place, 2);
+  // Pegs: 0 front-left, 1 front-right, 2 back-left, 3 back-right.
+  EXPECT_EQ(settings.opposite_peg, (std::vector<int>{1, 0, 3, 2}));
 }

@@ -167,6 +167,21 @@ class StudyTest : public QObject {
     QVERIFY(rig.session.load()->trials.empty());
   }
 
+  // On the real system the observer times the trial: F9 starts, F10 stops
+  // (F5-F7 stay the pedal keys).
+  void theObserversKeysStartAndStopATrial() {
+    Rig rig;
+    TrialPanel panel(rig.session, st::TrialRecorderSettings{2, {}});
+    choose(panel, st::Platform::humanoid, false);
+    QTest::keyClick(&panel, Qt::Key_F5);
+    QCOMPARE(panel.recorder().state(), st::TrialState::idle);
+    QTest::keyClick(&panel, Qt::Key_F9);
+    QCOMPARE(panel.recorder().state(), st::TrialState::running);
+    QVERIFY(!panel.recorder().simulator_timed());
+    QTest::keyClick(&panel, Qt::Key_F10);
+    QCOMPARE(panel.recorder().state(), st::TrialState::finished);
+  }
+
   void aTrialEnteredByHandIsValidatedAndSaved() {
     Rig rig;
     TrialPanel panel(rig.session, st::TrialRecorderSettings{});

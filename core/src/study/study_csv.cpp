@@ -39,8 +39,21 @@ Error bad(std::string_view source, int line, std::string_view column, std::strin
                 std::string(got) + "')");
 }
 
+bool blank(char c) { return c == ' ' || c == '\t'; }
+
+// Spaces and tabs around an unquoted field are not part of it (a hand-typed
+// "P01, novice" means "novice").
+std::string trimmed(std::string field) {
+  std::size_t first = 0;
+  while (first < field.size() && blank(field[first])) ++first;
+  std::size_t last = field.size();
+  while (last > first && blank(field[last - 1])) --last;
+  return field.substr(first, last - first);
+}
+
 // RFC 4180 records: quoted fields with "" for a quote (and line breaks inside
-// quotes); CRLF or LF line ends; a leading UTF-8 BOM; blank lines skipped.
+// quotes); CRLF or LF line ends; a leading UTF-8 BOM; blank lines skipped;
+// spaces and tabs around a field ignored.
 Expected<std::vector<Record>> split_records(std::string_view text, std::string_view source) {
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   std::vector<Record> records;
@@ -51,10 +64,16 @@ Expected<std::vector<Record>> split_records(std::string_view text, std::string_v
   bool quoted_field = false;  // the field being read began with a quote
   bool record_open = false;   // something was read since the last line end
   current.line = 1;
+  auto end_field = [&] {
+    current.fields.push_back(quoted_field ? std::move(field) : trimmed(std::move(field)));
+    field.clear();
+    quoted_field = false;
+  };
   auto end_record = [&] {
     if (record_open) {
-      current.fields.push_back(std::move(field));
-      records.push_back(std::move(current));
+      end_field();
+      const bool only_blanks = current.fields.size() == 1 && current.fields.front().empty();
+      if (!only_blanks) records.push_back(std::move(current));
     }
     current = Record{};
     field.clear();
@@ -87,17 +106,17 @@ Expected<std::vector<Record>> split_records(std::string_view text, std::string_v
     if (!record_open) current.line = line;
     record_open = true;
     if (c == ',') {
-      current.fields.push_back(std::move(field));
-      field.clear();
-      quoted_field = false;
+      end_field();
     } else if (c == '"') {
-      if (!field.empty() || quoted_field)
+      if (!trimmed(field).empty() || quoted_field)
         return at(source, line, "a quote inside an unquoted field (RFC 4180 quotes a whole field)");
+      field.clear();
       in_quotes = true;
       quoted_field = true;
-    } else {
-      if (quoted_field)
+    } else if (quoted_field) {
+      if (!blank(c))
         return at(source, line, "text after a closing quote (RFC 4180 quotes a whole field)");
+    } else {
       field.push_back(c);
     }
   }

@@ -40,7 +40,10 @@ std::optional<double> paired_t_test_p(const std::vector<double>& a, const std::v
     differences.push_back(a[i] - b[i]);
     if (differences.back() != differences.front()) all_equal = false;
   }
-  if (all_equal) return std::nullopt;  // sd of the differences is 0: t undefined
+  // The SD of the differences is 0: no difference at all leaves t undefined
+  // (0/0); one and the same non-zero difference makes |t| infinite, p = 0
+  // (as scipy.stats.ttest_rel answers).
+  if (all_equal) return differences.front() == 0.0 ? std::nullopt : std::optional<double>(0.0);
   const MeanSd d = mean_sd(differences);
   if (!d.mean || !d.sd || !(*d.sd > 0.0) || !std::isfinite(*d.sd)) return std::nullopt;
   const double n = static_cast<double>(differences.size());

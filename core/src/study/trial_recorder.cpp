@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace lapsurgie::study {
@@ -28,19 +29,32 @@ void TrialRecorder::finish(std::optional<double> event_t) {
 }
 
 bool TrialRecorder::on_target(int ring, int peg) const {
-  if (ring < 0) return false;
-  const auto index = static_cast<std::size_t>(ring);
-  if (index >= settings_.target_peg.size() || settings_.target_peg[index] < 0) return peg >= 0;
-  return settings_.target_peg[index] == peg;
+  if (ring < 0 || peg < 0) return false;
+  const auto origin = origin_peg_.find(ring);
+  if (origin == origin_peg_.end()) return true;  // its start unknown: any peg
+  const auto from = static_cast<std::size_t>(origin->second);
+  if (from < settings_.opposite_peg.size() && settings_.opposite_peg[from] >= 0) {
+    return peg == settings_.opposite_peg[from];
+  }
+  return peg != origin->second;
+}
+
+void TrialRecorder::note_origin(const sim::TaskEvent& event) {
+  const bool lifts = event.kind == sim::TaskEventKind::touch || event.kind == sim::TaskEventKind::grasp;
+  if (lifts && event.ring >= 0 && event.peg >= 0) origin_peg_.try_emplace(event.ring, event.peg);
 }
 
 void TrialRecorder::on_task_event(const sim::TaskEvent& event) {
   using sim::TaskEventKind;
   if (state_ == TrialState::idle) {
-    if (event.kind == TaskEventKind::touch) begin(event.t);
+    if (event.kind == TaskEventKind::touch || event.kind == TaskEventKind::grasp) {
+      begin(event.t);
+      note_origin(event);
+    }
     return;
   }
   if (state_ != TrialState::running) return;
+  note_origin(event);
   if (simulator_timed_ && event.t >= last_event_t_) {
     last_event_t_ = event.t;
     clock_at_last_ = clock_();
@@ -86,6 +100,7 @@ void TrialRecorder::reset() {
   simulator_timed_ = false;
   final_s_ = 0;
   placed_.clear();
+  origin_peg_.clear();
   counts_ = {};
   tallies_.clear();
   pending_.clear();
@@ -168,6 +183,30 @@ Expected<Trial> manual_trial(const std::string& participant, Platform platform, 
     }
   }
   return Trial{participant, platform, number, official, time_s, counts};
+}
+
+TrialRecorderSettings trial_settings_for(const sim::TrainerBox& box) {
+  TrialRecorderSettings settings;
+  settings.rings_to_place = std::max<int>(1, static_cast<int>(box.rings.size()));
+  // Across from a peg: the nearest other peg in its row (the same depth x).
+  for (std::size_t from = 0; from < box.pegs.size(); ++from) {
+    int across = -1;
+    double best_dx = std::numeric_limits<double>::infinity();
+    double best_dy = std::numeric_limits<double>::infinity();
+    const Eigen::Vector3d& foot = box.pegs[from].base_p_foot;
+    for (std::size_t i = 0; i < box.pegs.size(); ++i) {
+      if (i == from) continue;
+      const double dx = std::abs(box.pegs[i].base_p_foot.x() - foot.x());
+      const double dy = std::abs(box.pegs[i].base_p_foot.y() - foot.y());
+      if (dx < best_dx - 1e-9 || (std::abs(dx - best_dx) <= 1e-9 && dy < best_dy)) {
+        best_dx = dx;
+        best_dy = dy;
+        across = static_cast<int>(i);
+      }
+    }
+    settings.opposite_peg.push_back(across);
+  }
+  return settings;
 }
 
 }  // namespace lapsurgie::study

@@ -123,8 +123,8 @@ QWidget* TrialPanel::build_timed_page() {
   layout->addWidget(state_);
 
   auto* controls = new QHBoxLayout;
-  QPushButton* start = button(tr("Start (F5)"), "studyStart", page);
-  QPushButton* stop = button(tr("Stop (F6)"), "studyStop", page);
+  QPushButton* start = button(tr("Start (F9)"), "studyStart", page);
+  QPushButton* stop = button(tr("Stop (F10)"), "studyStop", page);
   QPushButton* undo = button(tr("Undo (Backspace)"), "studyUndo", page);
   QPushButton* again = button(tr("New trial"), "studyNewTrial", page);
   connect(start, &QPushButton::clicked, this, [this] { recorder_->start(); refresh(); });
@@ -275,9 +275,9 @@ void TrialPanel::keyPressEvent(QKeyEvent* event) {
     recorder_->tally(st::kErrorTypes[static_cast<std::size_t>(key - Qt::Key_1)]);
   } else if (key == Qt::Key_Backspace) {
     recorder_->undo();
-  } else if (key == Qt::Key_F5) {
+  } else if (key == Qt::Key_F9) {
     recorder_->start();
-  } else if (key == Qt::Key_F6) {
+  } else if (key == Qt::Key_F10) {
     recorder_->stop();
   } else {
     QWidget::keyPressEvent(event);

@@ -25,7 +25,8 @@ struct MeanSd {
 [[nodiscard]] MeanSd mean_sd(const std::vector<double>& values);
 
 /// The two-sided p-value of a paired t-test on (a[i], b[i]); nullopt with
-/// fewer than two pairs or when every difference is equal (t undefined).
+/// fewer than two pairs or when every difference is zero (t = 0/0); 0 when
+/// every difference is the same non-zero value (|t| infinite), as SciPy.
 [[nodiscard]] std::optional<double> paired_t_test_p(const std::vector<double>& a,
                                                     const std::vector<double>& b);
 

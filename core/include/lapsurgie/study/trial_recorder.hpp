@@ -1,12 +1,14 @@
 #pragma once
 // One trial as the observer runs it (docs/study.md, "Study mode in the
 // console"): idle → running → finished. The simulator's task events start it
-// (first touch) and stop it (every ring placed on its target); on the real
+// (first touch, or a grasp: a ring touched in an earlier trial is not told
+// again) and stop it (every ring placed on its target); on the real
 // system the observer's start/stop key does. The observer tallies the six
 // error types and confirms or dismisses the errors the simulator suggests.
 // Pure logic: the study view drives it and shows what it holds.
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -14,6 +16,7 @@
 
 #include "lapsurgie/common/expected.hpp"
 #include "lapsurgie/sim/task_events.hpp"
+#include "lapsurgie/sim/trainer_box.hpp"
 #include "lapsurgie/study/study_types.hpp"
 
 namespace lapsurgie::study {
@@ -21,9 +24,11 @@ namespace lapsurgie::study {
 struct TrialRecorderSettings {
   /// The trial ends when this many distinct rings rest on their targets (≥ 1).
   int rings_to_place = 6;
-  /// Target peg by ring index (the peg opposite its start in the same row);
-  /// a ring without an entry, or with -1, counts on any peg.
-  std::vector<int> target_peg;
+  /// By peg index, the peg across from it in the same row: a ring lifted
+  /// from peg p in this trial (the peg of its first touch or grasp event)
+  /// counts once it rests on opposite_peg[p]; without an entry (or -1) on
+  /// any other peg, and a ring whose start is unknown on any peg.
+  std::vector<int> opposite_peg;
 };
 
 enum class TrialState { idle, running, finished };
@@ -44,7 +49,7 @@ class TrialRecorder {
 
   TrialRecorder(TrialRecorderSettings settings, Clock clock);
 
-  /// Feeds one task event: touch starts an idle trial, placed on the target
+  /// Feeds one task event: touch or grasp starts an idle trial, placed on the target
   /// may finish it, error adds a suggestion; grasping a placed ring takes it
   /// off the count again. Events while idle (but touch) or finished are ignored.
   void on_task_event(const sim::TaskEvent& event);
@@ -90,6 +95,7 @@ class TrialRecorder {
   void begin(std::optional<double> event_t);
   void finish(std::optional<double> event_t);
   [[nodiscard]] bool on_target(int ring, int peg) const;
+  void note_origin(const sim::TaskEvent& event);
 
   TrialRecorderSettings settings_;
   Clock clock_;
@@ -101,11 +107,17 @@ class TrialRecorder {
   double clock_at_last_ = 0;   ///< clock_() when the latest event arrived
   double final_s_ = 0;
   std::set<int> placed_;
+  std::map<int, int> origin_peg_;  ///< ring → the peg it was lifted from in this trial
   ErrorCounts counts_{};
   std::vector<Tally> tallies_;
   std::vector<SuggestedError> pending_;
   int next_id_ = 1;
 };
+
+/// The trial's end as the trainer box defines it: every ring on the peg
+/// across from the one it was lifted from, in the same row (the other peg
+/// at the nearest depth x, then the nearest sideways).
+[[nodiscard]] TrialRecorderSettings trial_settings_for(const sim::TrainerBox& box);
 
 /// A trial typed in by hand (dVRK, manual): refused unless the time is a
 /// finite number of seconds > 0 and each count is ≥ 0, naming the field.
