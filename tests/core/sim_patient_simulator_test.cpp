@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "servo_command.hpp"
 #include "lapsurgie/kinematics/inverse_map.hpp"
 #include "lapsurgie/math/rotations.hpp"
 #include "lapsurgie/sim/patient_simulator.hpp"
@@ -29,14 +30,7 @@ PatientSimulator make_simulator(SimulatorOptions options = {}) {
   return std::move(created).value();
 }
 
-ServoCpCommand servo(const Isometry3d& base_T_ee, double t) {
-  ServoCpCommand command;
-  command.t = t;
-  command.frame_id = "base";
-  command.base_p_ee = base_T_ee.translation();
-  command.q_xyzw = Eigen::Quaterniond(base_T_ee.linear()).coeffs();  // x, y, z, w
-  return command;
-}
+using lapsurgie::test::servo_command;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -75,7 +69,7 @@ TEST(SimPatientSimulator, FollowsAReachableTargetSoTheTipArrives) {
   ASSERT_EQ(solved.status, kinematics::Status::ok) << solved.error;
   for (int k = 1; k <= 500; ++k) {
     const double t = k * 0.002;
-    ASSERT_FALSE(sim.submit_servo_cp(Arm::right, servo(*solved.base_T_ee, t)));
+    ASSERT_FALSE(sim.submit_servo_cp(Arm::right, servo_command(*solved.base_T_ee, t)));
     sim.step(t);
   }
   const ArmOutput& out = sim.output(Arm::right);
@@ -100,13 +94,13 @@ TEST(SimPatientSimulator, RefusedCommandsLeaveTheArmUnchangedAndSayWhy) {
   Isometry3d elsewhere = start;
   elsewhere.translation() += Vector3d(0.0, 0.0, -0.02);
 
-  ServoCpCommand nan = servo(elsewhere, 0.001);
+  ServoCpCommand nan = servo_command(elsewhere, 0.001);
   nan.base_p_ee.y() = std::nan("");
-  ServoCpCommand non_unit = servo(elsewhere, 0.002);
+  ServoCpCommand non_unit = servo_command(elsewhere, 0.002);
   non_unit.q_xyzw *= 1.01;
-  ServoCpCommand wrong_frame = servo(elsewhere, 0.003);
+  ServoCpCommand wrong_frame = servo_command(elsewhere, 0.003);
   wrong_frame.frame_id = "world";
-  ServoCpCommand nan_q = servo(elsewhere, 0.004);
+  ServoCpCommand nan_q = servo_command(elsewhere, 0.004);
   nan_q.q_xyzw.w() = std::nan("");
 
   EXPECT_EQ(sim.submit_servo_cp(Arm::left, nan), "position is not finite");
@@ -141,9 +135,9 @@ TEST(SimPatientSimulator, TheBaseFrameIsTheConfiguredOne) {
   const Isometry3d start = sim.output(Arm::left).instrument.base_T_ee;
   Isometry3d elsewhere = start;
   elsewhere.translation() += Vector3d(0.0, 0.0, -0.005);
-  ServoCpCommand in_base = servo(elsewhere, 0.001);  // frame "base"
+  ServoCpCommand in_base = servo_command(elsewhere, 0.001);  // frame "base"
   EXPECT_EQ(sim.submit_servo_cp(Arm::left, in_base), "servo_cp in frame \"base\", not \"pelvis\"");
-  ServoCpCommand in_pelvis = servo(elsewhere, 0.002);
+  ServoCpCommand in_pelvis = servo_command(elsewhere, 0.002);
   in_pelvis.frame_id = "pelvis";
   EXPECT_EQ(sim.submit_servo_cp(Arm::left, in_pelvis), std::nullopt);
   for (int k = 2; k <= 20; ++k) sim.step(k * 0.002);
@@ -155,7 +149,7 @@ TEST(SimPatientSimulator, TheBaseFrameIsTheConfiguredOne) {
 
 TEST(SimPatientSimulator, ManyRefusalsAreCountedButNotAllTold) {
   PatientSimulator sim = make_simulator();
-  ServoCpCommand bad = servo(sim.output(Arm::right).instrument.base_T_ee, 0.0);
+  ServoCpCommand bad = servo_command(sim.output(Arm::right).instrument.base_T_ee, 0.0);
   bad.frame_id = "";
   for (int k = 0; k < 2500; ++k) sim.submit_servo_cp(Arm::right, bad);
   EXPECT_EQ(sim.statistics(Arm::right).commands_refused, 2500u);
@@ -170,7 +164,7 @@ TEST(SimPatientSimulator, DisabledRobotHoldsAndRefusesCommands) {
   EXPECT_EQ(sim.operating_state(), RobotOperatingState::disabled);
   Isometry3d target = sim.output(Arm::left).instrument.base_T_ee;
   target.translation().z() -= 0.01;
-  EXPECT_EQ(sim.submit_servo_cp(Arm::left, servo(target, 0.001)),
+  EXPECT_EQ(sim.submit_servo_cp(Arm::left, servo_command(target, 0.001)),
             "robot DISABLED: servo_cp is not followed");
   EXPECT_EQ(sim.submit_jaw(Arm::left, {0.001, 0.0, 0.5}), "robot DISABLED: jaw/servo_jp is not followed");
   sim.step(0.01);
@@ -179,7 +173,7 @@ TEST(SimPatientSimulator, DisabledRobotHoldsAndRefusesCommands) {
 
   sim.set_operating_state(RobotOperatingState::enabled, 0.02);
   sim.take_events();
-  EXPECT_FALSE(sim.submit_servo_cp(Arm::left, servo(target, 0.02)));
+  EXPECT_FALSE(sim.submit_servo_cp(Arm::left, servo_command(target, 0.02)));
   sim.step(0.03);
   EXPECT_LT(sim.output(Arm::left).instrument.base_T_ee.translation().z(),
             target.translation().z() + 0.01);
@@ -198,7 +192,7 @@ TEST(SimPatientSimulator, RecordsServoLatencyFromTheHeaderStamp) {
   PatientSimulator sim = make_simulator();
   const Isometry3d here = sim.output(Arm::left).instrument.base_T_ee;
   for (int k = 1; k <= 100; ++k) {
-    ServoCpCommand command = servo(here, k * 0.002);
+    ServoCpCommand command = servo_command(here, k * 0.002);
     command.stamp = 1000.0 + k * 0.002;
     command.received_wall = command.stamp + (k <= 90 ? 0.0005 : 0.003);
     sim.submit_servo_cp(Arm::left, command);
@@ -208,10 +202,10 @@ TEST(SimPatientSimulator, RecordsServoLatencyFromTheHeaderStamp) {
   EXPECT_NEAR(latency.quantile(0.5), 0.0005, 2e-6);
   EXPECT_NEAR(latency.quantile(0.99), 0.003, 2e-6);
   EXPECT_NEAR(latency.max(), 0.003, 1e-9);
-  ServoCpCommand unstamped = servo(here, 0.3);
+  ServoCpCommand unstamped = servo_command(here, 0.3);
   sim.submit_servo_cp(Arm::left, unstamped);
   EXPECT_EQ(latency.count(), 100u) << "no stamp, no latency";
-  ServoCpCommand republished = servo(here, 0.32);
+  ServoCpCommand republished = servo_command(here, 0.32);
   republished.stamp = 1000.1;  // a held command re-sent with its old stamp
   republished.received_wall = 1000.5;
   sim.submit_servo_cp(Arm::left, republished);
@@ -223,18 +217,18 @@ TEST(SimPatientSimulator, ReportsHowFarACommandAfterAHoldIsFromTheWrist) {
   const Isometry3d here = sim.output(Arm::left).instrument.base_T_ee;
   Isometry3d near = here;
   near.translation().z() -= 0.0002;
-  ASSERT_FALSE(sim.submit_servo_cp(Arm::left, servo(near, 0.0)));
+  ASSERT_FALSE(sim.submit_servo_cp(Arm::left, servo_command(near, 0.0)));
   EXPECT_NEAR(sim.statistics(Arm::left).max_resume_offset, 0.0002, 1e-12);
   Isometry3d far = here;
   far.translation().z() -= 0.004;
-  ASSERT_FALSE(sim.submit_servo_cp(Arm::left, servo(far, 0.002)));
+  ASSERT_FALSE(sim.submit_servo_cp(Arm::left, servo_command(far, 0.002)));
   EXPECT_NEAR(sim.statistics(Arm::left).max_resume_offset, 0.0002, 1e-12) << "following: not a resume";
   EXPECT_NEAR(sim.statistics(Arm::left).max_command_offset, 0.004, 1e-12);
   sim.step(0.2);  // no command for 198 ms: the arm holds
   const Isometry3d held = sim.output(Arm::left).instrument.base_T_ee;
   Isometry3d jump = held;
   jump.translation().x() += 0.01;
-  ASSERT_FALSE(sim.submit_servo_cp(Arm::left, servo(jump, 0.2)));
+  ASSERT_FALSE(sim.submit_servo_cp(Arm::left, servo_command(jump, 0.2)));
   EXPECT_NEAR(sim.statistics(Arm::left).max_resume_offset, 0.01, 1e-9) << "a jump after a hold";
   // Each resume is kept with its time: the start (t 0) and the one after the hold.
   const auto& resumes = sim.statistics(Arm::left).first_resumes;

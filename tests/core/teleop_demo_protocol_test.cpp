@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "servo_command.hpp"
 #include "lapsurgie/sim/patient_simulator.hpp"
 #include "lapsurgie/sim/peg_transfer_geometry.hpp"
 #include "lapsurgie/sim/trainer_box.hpp"
@@ -49,14 +50,7 @@ struct ClosedLoopRun {
   double nearest_tips = 1e9;         ///< m between the two tips
 };
 
-sim::ServoCpCommand servo(const Eigen::Isometry3d& base_T_ee, double t) {
-  sim::ServoCpCommand command;
-  command.t = t;
-  command.frame_id = "base";
-  command.base_p_ee = base_T_ee.translation();
-  command.q_xyzw = Eigen::Quaterniond(base_T_ee.linear()).coeffs();  // x, y, z, w
-  return command;
-}
+using lapsurgie::test::servo_command;
 
 double horizontal_offset(const sim::Peg& peg, const Eigen::Vector3d& p) {
   return sim::peg_transfer::peg_axis_offset(peg, p);
@@ -128,7 +122,7 @@ std::vector<ClosedLoopRun> run_closed_loop(const TeleopConfig& config, const Peg
       if (out.speed_clamped) ++run.speed_clamped;
       if (!out.published) continue;
       run.max_theta = std::max({run.max_theta, std::abs(out.theta1), std::abs(out.theta2)});
-      if (auto why = simulator.submit_servo_cp(arm, servo(out.base_T_ee, t))) run.simulator_refusals.push_back(*why);
+      if (auto why = simulator.submit_servo_cp(arm, servo_command(out.base_T_ee, t))) run.simulator_refusals.push_back(*why);
       sim::JawCommand jaw;
       jaw.t = t;
       jaw.jaw = out.jaw;
