@@ -3,8 +3,8 @@ add_executable(lapsurgie-kin kin/main.cpp)
 target_link_libraries(lapsurgie-kin PRIVATE lapsurgie::core)
 lapsurgie_strict_warnings(lapsurgie-kin)
 
-add_executable(lapsurgie-replay replay/main.cpp)
-target_link_libraries(lapsurgie-replay PRIVATE lapsurgie::core)
+add_executable(lapsurgie-replay replay/main.cpp replay/bag_input.cpp)
+target_link_libraries(lapsurgie-replay PRIVATE lapsurgie::core lapsurgie::devices)
 lapsurgie_strict_warnings(lapsurgie-replay)
 
 add_subdirectory(sim)

@@ -44,3 +44,9 @@ add_executable(bench_secure_link bench_secure_link.cpp)
 target_include_directories(bench_secure_link PRIVATE ${PROJECT_SOURCE_DIR}/devices/src)
 target_link_libraries(bench_secure_link PRIVATE lapsurgie::devices lapsurgie_dds_types fastrtps fastcdr)
 lapsurgie_strict_warnings(bench_secure_link)
+
+# The session recorder's writer thread at 1 kHz telemetry and master inputs
+# (docs/recording.md): `bench_recorder [--seconds S]`, JSON of its CPU share.
+add_executable(bench_recorder recorder_bench.cpp)
+target_link_libraries(bench_recorder PRIVATE lapsurgie::devices)
+lapsurgie_strict_warnings(bench_recorder)

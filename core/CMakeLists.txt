@@ -64,6 +64,8 @@ include(robot_bridge.cmake)
 include(safe_io.cmake)
 include(study.cmake)
 include(sim_task.cmake)
+include(recording.cmake)
+include(bag_replay.cmake)
 target_include_directories(lapsurgie_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(lapsurgie_core SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -37,6 +37,7 @@ add_library(lapsurgie_devices STATIC
 add_library(lapsurgie::devices ALIAS lapsurgie_devices)
 include(video.cmake)
 include(task_events.cmake)
+include(recording.cmake)
 target_include_directories(lapsurgie_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(lapsurgie_devices

@@ -7,6 +7,9 @@ target_sources(lapsurgie_devices PRIVATE
   src/video/stream_probes.cpp
   src/video/source_health.cpp
   src/video/gst_stereo_source.cpp
+  src/video/gst_stereo_source_recording.cpp
+  src/video/h264_recorder.cpp
+  src/video/recorded_video.cpp
   src/video/stereo_source.cpp
   src/video/h264_sender.cpp
   src/video/h264_replay.cpp

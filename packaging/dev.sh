@@ -42,7 +42,7 @@ case "$command" in
   bench)
     configure_and_build release --target bench_kinematics bench_teleop bench_gui_plots bench_video_replay \
       bench_g1_ik lapsurgie-kin lapsurgie-sim lapsurgie-console lapsurgie-cyclone-peer lapsurgie-g1-bridge \
-      lapsurgie-calib
+      lapsurgie-calib bench_recorder
     build/release/bench/bench_kinematics --benchmark_min_time=1 "$@"
     /usr/bin/python3 bench/compare_scipy.py --kin build/release/app/lapsurgie-kin \
       --profile resources/instruments/artisential-fenestrated.json
@@ -52,6 +52,8 @@ case "$command" in
     build/release/bench/bench_teleop cycle
     build/release/bench/bench_teleop loop --seconds 60 --rate 1000
     build/release/bench/bench_teleop loop --seconds 60 --rate 500
+    # The session recorder's writer thread at 1 kHz (goal: <= 5 % of a core).
+    build/release/bench/bench_recorder --seconds 20
     /usr/bin/python3 bench/end_to_end_latency.py --build build/release --rate 1000 --samples 10000
     # Through lapsurgie-g1-bridge to the simulated G1: servo_cp -> rt/arm_sdk and master -> rt/arm_sdk.
     /usr/bin/python3 bench/g1_latency.py --build build/release --rate 500 --seconds 30

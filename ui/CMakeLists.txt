@@ -42,6 +42,7 @@ include(video.cmake)
 include(calibration.cmake)
 include(robot.cmake)
 include(study.cmake)
+include(review.cmake)
 
 add_library(lapsurgie::ui ALIAS lapsurgie_ui)
 # moc runs for this target only; core and devices stay free of Qt tooling.

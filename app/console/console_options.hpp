@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace lapsurgie::app {
 
@@ -28,6 +29,13 @@ struct SessionArguments {
   /// --insecure: plain DDS knowingly (UNSECURED LINK in the window, HUD and
   /// report); without it a dVRK master needs a keystore (docs/security.md).
   bool insecure = false;
+  /// --record DIR: record the session from its start into this rosbag2
+  /// directory (docs/recording.md); it must not exist or be empty.
+  std::optional<std::string> record_dir;
+  /// --journal FILE: the session journal (default: SessionJournal::default_file()).
+  std::optional<std::string> journal_file;
+  /// The command line as given, for the journal's session_start.
+  std::vector<std::string> command_line;
 };
 
 }  // namespace lapsurgie::app

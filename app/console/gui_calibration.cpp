@@ -47,9 +47,11 @@ GuiCalibration::GuiCalibration(const teleop::TeleopConfig& config, std::filesyst
 
 GuiCalibration::~GuiCalibration() = default;
 
-void GuiCalibration::attach(ui::MainWindow& window, devices::TeleopSession& session, GuiVideo& video) {
+void GuiCalibration::attach(ui::MainWindow& window, devices::TeleopSession& session, GuiVideo& video,
+                            devices::ConsoleControl* control) {
   window_ = &window;
   session_ = &session;
+  control_ = control;
   video_ = &video;
   if (demo_camera_) {
     auto started = DemoRcmCalibration::start(config_.calibration, demo_camera_->port, watcher_.directory());
@@ -105,7 +107,7 @@ void GuiCalibration::poll() {
       changed = true;
     }
   }
-  if (session_) watcher_.poll(*session_, changed);
+  if (session_) watcher_.poll(control_ != nullptr ? *control_ : *session_, changed);
 }
 
 void GuiCalibration::say(const std::string& line) {
@@ -136,7 +138,7 @@ void GuiCalibration::show_wizard(ui::calibration::CalibrationWizard* wizard,
                    [this] { ++last_wizard_frames_; });
   QObject::connect(wizard, &ui::calibration::CalibrationWizard::saved, this, [this](const QString& path) {
     say("saved " + path.toStdString() + ": applying");
-    if (session_) watcher_.poll(*session_, true);
+    if (session_) watcher_.poll(control_ != nullptr ? *control_ : *session_, true);
   });
   wizard->show();
 }

@@ -43,7 +43,9 @@ class GuiCalibration : public QObject {
 
   /// Once the session runs: watches the files, runs the demo's RCM
   /// calibration, and opens the wizards from the window's Calibration menu.
-  void attach(ui::MainWindow& window, devices::TeleopSession& session, GuiVideo& video);
+  /// `control`: where judged calibrations go (the journaling control); the session when null.
+  void attach(ui::MainWindow& window, devices::TeleopSession& session, GuiVideo& video,
+              devices::ConsoleControl* control = nullptr);
 
   /// Opens the wizard ("intrinsics", "rcm", "registration") now, or for the
   /// demo once its own RCM calibration is done (it listens to the same camera).
@@ -76,6 +78,7 @@ class GuiCalibration : public QObject {
   std::string demo_outcome_;
   ui::MainWindow* window_ = nullptr;
   devices::TeleopSession* session_ = nullptr;
+  devices::ConsoleControl* control_ = nullptr;  ///< calibrations go here (null: session_)
   GuiVideo* video_ = nullptr;
   CalibrationCameras* cameras_ = nullptr;  ///< child
   std::unique_ptr<TipTracker> tip_;

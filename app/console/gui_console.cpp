@@ -30,6 +30,9 @@
 #include "lapsurgie/ui/settings_dialog.hpp"
 #include "console_application.hpp"
 #include "gui_calibration.hpp"
+#include "gui_recording.hpp"
+#include "journaling_control.hpp"
+#include "session_recording.hpp"
 #include "gui_study.hpp"
 #include "gui_video.hpp"
 #include "security_setup.hpp"
@@ -146,6 +149,14 @@ void open_settings(ui::MainWindow& window, const ConfigurationSource& source, ui
 }  // namespace
 
 int run_gui(const GuiOptions& options) {
+  if (options.review_dir) return run_review(*options.review_dir, options.quit_after_s, options.screenshot_dir);
+  auto memory = SessionRecording::open(options.session.journal_file);
+  if (!memory) {
+    std::cerr << "lapsurgie-console: journal: " << memory.error().message << "\n";
+    return 1;
+  }
+  SessionRecording& recording = *memory.value();
+  recording.journal_session_start(options.session.command_line, master_spec(options.session), options.session.demo);
   QString preferences_warning;
   QSettings settings;
   ui::Preferences preferences = ui::Preferences::load(settings, &preferences_warning);
@@ -156,6 +167,7 @@ int run_gui(const GuiOptions& options) {
   DemoPatientSide simulator;
   std::unique_ptr<GuiCalibration> calibration;  // its demo directory outlives the session
   std::unique_ptr<devices::TeleopSession> session;
+  std::unique_ptr<JournalingControl> control;  // the panels' ConsoleControl: outlives the window
   ui::InstrumentPanelController instrument(options.profile);
   ui::MainWindow window(instrument);
   window.resize(1440, 900);
@@ -225,12 +237,26 @@ int run_gui(const GuiOptions& options) {
       return 1;
     }
     session = std::move(created).value();
+    recording.journal_config({source.file.empty() ? "shipped" : source.file,
+                              source.file.empty() ? std::filesystem::current_path()
+                                                  : std::filesystem::absolute(source.file).parent_path(),
+                              source.json_text},
+                             session->options().config);
+    recording.journal_session_calibration(session->options());
+    recording.attach(*session, master_spec(options.session) == "dvrk");
+    if (options.session.record_dir) {  // before the first cycle: the bag holds the whole session
+      if (auto started = recording.start_recording(*options.session.record_dir); !started) {
+        std::cerr << "lapsurgie-console: --record: " << started.error().message << "\n";
+        return 1;
+      }
+    }
+    control = std::make_unique<JournalingControl>(*session, recording);
     if (auto started = session->start(); !started) {
       std::cerr << "lapsurgie-console: " << started.error().message << "\n";
       return 1;
     }
     if (const auto warning = realtime_warning(*session)) std::cerr << "lapsurgie-console: " << *warning << "\n";
-    panels = new ui::ConsolePanels(*session, preferences, chosen.hands, &window);
+    panels = new ui::ConsolePanels(*control, preferences, chosen.hands, &window);
     QObject::connect(panels, &ui::ConsolePanels::internalError, &window, [&window](const QString& text) {
       window.show_notice(QObject::tr("Internal error, both arms hold (acknowledge faults to resume): %1").arg(text),
                          true);
@@ -288,9 +314,11 @@ int run_gui(const GuiOptions& options) {
   GuiVideo video(*video_plan, preferences, window);
   if (panels && source.config) video.follow_session(*panels, *source.config);
   if (security) video.set_unsecured_link(!security->secured);
-  if (calibration && session) calibration->attach(window, *session, video);
+  if (calibration && session) calibration->attach(window, *session, video, control.get());
+  const GuiRecording gui_recording(window, recording, video, session != nullptr);
   if (calibration && session && options.calibrate) calibration->open_wizard(*options.calibrate);
-  const GuiStudy study(window, options.study_db, session ? &session->options().dds : nullptr);
+  const GuiStudy study(window, options.study_db, session ? &session->options().dds : nullptr,
+                       session ? &recording : nullptr);
   ui::Preferences& live_preferences = preferences;
   QObject::connect(&window, &ui::MainWindow::settingsRequested, &window,
                    [&] { open_settings(window, source, live_preferences, video); });
@@ -338,7 +366,8 @@ int run_gui(const GuiOptions& options) {
 
   bool report_written = true;
   if (session) {
-    session->stop();
+    session->stop();  // first: the recorder then takes the loop's last cycles and samples too
+    recording.stop_recording("the console closed");
     const devices::SessionReport report = session->report();
     std::cout << "lapsurgie-console: " << report.loop.cycles << " cycles, "
               << report.observations.arms[0].published + report.observations.arms[1].published
@@ -352,6 +381,7 @@ int run_gui(const GuiOptions& options) {
     }
   }
   simulator.stop();
+  recording.journal_session_end(session ? "the console closed" : "the console closed (no session ran)");
   return exit_code == 0 && !report_written ? 1 : exit_code;
 }
 

@@ -20,6 +20,7 @@ struct GuiOptions {
   std::optional<std::string> calibrate;    ///< open this calibration wizard at start (--calibrate)
   std::optional<std::string> screenshot_dir;  ///< --screenshot DIR (window_screenshot.hpp)
   std::optional<std::string> study_db;        ///< --study-db FILE (gui_study.hpp)
+  std::optional<std::string> review_dir;      ///< --review DIR: a recording, no session (gui_recording.hpp)
   kinematics::InstrumentProfile profile;   ///< of the instrument panel
 };
 

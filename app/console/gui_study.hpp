@@ -28,7 +28,10 @@ class GuiStudy {
  public:
   /// `dds`: the session's settings (null without a session: no task events).
   /// A database that does not open is shown as the window's notice.
-  GuiStudy(ui::MainWindow& window, const std::optional<std::string>& study_db, const devices::dds::DdsSettings* dds);
+  /// `recording`: each trial that runs is recorded (docs/recording.md), into
+  /// recordings/ beside the study database; null: trials are not recorded.
+  GuiStudy(ui::MainWindow& window, const std::optional<std::string>& study_db, const devices::dds::DdsSettings* dds,
+           class SessionRecording* recording = nullptr);
   ~GuiStudy();
   GuiStudy(const GuiStudy&) = delete;
   GuiStudy& operator=(const GuiStudy&) = delete;
@@ -36,6 +39,7 @@ class GuiStudy {
  private:
   QPointer<ui::study::StudyController> controller_;
   std::unique_ptr<devices::TaskEventSource> source_;
+  bool trial_recording_ = false;  ///< the running recording is a trial's (it stops with it)
 };
 
 }  // namespace lapsurgie::app

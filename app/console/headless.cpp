@@ -21,6 +21,8 @@
 #include "demo_patient_side.hpp"
 #include "robot_bridge_report.hpp"
 #include "video_monitor.hpp"
+#include "journaling_control.hpp"
+#include "session_recording.hpp"
 #include "video_setup.hpp"
 
 namespace lapsurgie::app {
@@ -48,10 +50,19 @@ void print_event(const teleop::Event& event, double t0) {
 
 int run_headless(const HeadlessOptions& options) {
   const SessionArguments& arguments = options.session;
+  auto memory = SessionRecording::open(arguments.journal_file);
+  if (!memory) {
+    std::cerr << "lapsurgie-console: journal: " << memory.error().message << "\n";
+    return 1;
+  }
+  SessionRecording& recording = *memory.value();
+  std::cerr << "lapsurgie-console: journal: " << recording.journal().file().string() << "\n";
+  recording.journal_session_start(arguments.command_line, master_spec(arguments), arguments.demo);
   auto config = arguments.config_file ? teleop::load_config(*arguments.config_file)
                                       : Expected<teleop::TeleopConfig>(teleop::default_config());
   if (!config) {
     std::cerr << "lapsurgie-console: " << config.error().message << "\n";
+    recording.journal_line(recording::JournalKind::config, "config_refused", config.error().message);
     return 1;
   }
   devices::SessionOptions session_options = session_options_for(config.value(), arguments);
@@ -136,23 +147,41 @@ int run_headless(const HeadlessOptions& options) {
     return 1;
   }
   devices::TeleopSession& session = *created.value();
+  recording.journal_config(config_in_use(arguments.config_file), session.options().config);
+  recording.journal_session_calibration(session.options());
+  recording.attach(session, master_name == "dvrk");
+  JournalingControl control(session, recording);
   // After the session, so that it goes first: each decoded frame is its
   // video heartbeat (headless, decoded is presented: there is no screen).
   std::unique_ptr<VideoMonitor> video;
   if (video_plan->enabled) {
-    auto started = VideoMonitor::start(*video_plan, !options.quiet, [&session] { session.frame_presented(); });
+    auto started = VideoMonitor::start(*video_plan, !options.quiet, [&session] { session.frame_presented(); },
+                                       [&recording](const devices::video::StereoFrame& frame) {
+                                         recording.on_video_frame(frame);
+                                       });
     if (!started) {
       std::cerr << "lapsurgie-console: video (" << video_plan->describe() << "): " << started.error().message << "\n";
       return 1;
     }
     video = std::move(started).value();
     std::cerr << "lapsurgie-console: video: " << video_plan->describe() << "\n";
+    recording.set_video_hooks({[&video](const std::string& file) { return video->start_recording(file); },
+                               [&video] { video->stop_recording(); },
+                               [&video] { return video->recording_file(); }});
   }
   if (const std::string warning = video_supervision_warning(video_supervision); !warning.empty()) {
     std::cerr << "lapsurgie-console: " << warning << "\n";
   }
   std::cerr << "lapsurgie-console: " << describe_operator_inputs(session.options()) << "\n";
   install_signal_handlers();
+  if (arguments.record_dir) {  // before the first cycle: the bag holds the whole session
+    auto recording_started = recording.start_recording(*arguments.record_dir);
+    if (!recording_started) {
+      std::cerr << "lapsurgie-console: --record: " << recording_started.error().message << "\n";
+      return 1;
+    }
+    std::cerr << "lapsurgie-console: recording to " << recording_started.value().string() << "\n";
+  }
   if (auto started = session.start(); !started) {
     std::cerr << "lapsurgie-console: " << started.error().message << "\n";
     return 1;
@@ -167,12 +196,18 @@ int run_headless(const HeadlessOptions& options) {
   auto on_event = [&](const teleop::Event& event) {
     if (!options.quiet) print_event(event, t0);
   };
+  std::string recording_stop_seen;
   CalibrationWatcher watcher(directory.value(), max_age_s, calibration, config.value().base_T_cam,
                              [](const std::string& line) { std::cerr << "lapsurgie-console: calibration " << line << "\n"; });
   std::string demo_rcm_outcome;
   std::string bridge_seen;
   while (!g_stop_requested) {
-    session.poll(on_event);
+    control.poll(on_event);
+    recording.poll();
+    if (const std::string why = recording.stopped_reason(); !why.empty() && why != recording_stop_seen) {
+      recording_stop_seen = why;
+      std::cerr << "lapsurgie-console: " << why << "\n";  // teleoperation goes on
+    }
     if (const auto bridge = session.bridge_state(); bridge && !options.quiet) {
       if (const std::string line = describe_bridge_change(bridge->state, bridge_seen); !line.empty()) {
         std::cerr << "lapsurgie-console: " << line << "\n";
@@ -187,12 +222,16 @@ int run_headless(const HeadlessOptions& options) {
         demo_rcm.reset();
       }
     }
-    watcher.poll(session, calibration_changed);
+    watcher.poll(control, calibration_changed);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (options.run_for_s && elapsed >= *options.run_for_s) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  session.stop();
+  if (const auto status = recording.recorder_status()) {
+    std::cerr << "lapsurgie-console: " << describe_recording(*status) << "\n";
+  }
+  session.stop();  // first: the recorder then takes the loop's last cycles and samples too
+  recording.stop_recording("the session ended");
   if (video) video->stop();
   const devices::SessionReport report = session.report();
   std::cout << "lapsurgie-console: " << report.loop.cycles << " cycles, "
@@ -221,6 +260,7 @@ int run_headless(const HeadlessOptions& options) {
       return 1;
     }
   }
+  recording.journal_session_end(std::to_string(report.loop.cycles) + " cycles");
   return 0;
 }
 

@@ -128,6 +128,20 @@ const QCommandLineOption kStudyDbOption(
     QStringLiteral("study-db"),
     QStringLiteral("Open this study database (SQLite; created if missing) in the Study menu's view (docs/study.md)."),
     QStringLiteral("FILE"));
+const QCommandLineOption kRecordOption(
+    QStringLiteral("record"),
+    QStringLiteral("Record the session from its start into DIR, a rosbag2 directory (sqlite3) with the video beside "
+                   "it (docs/recording.md); DIR must not exist or be empty."),
+    QStringLiteral("DIR"));
+const QCommandLineOption kJournalOption(
+    QStringLiteral("journal"),
+    QStringLiteral("The session journal (JSON lines, durable within 1 s). Default: "
+                   "$XDG_STATE_HOME/lapsurgie/journal/session-DATE-TIME-PID.jsonl."),
+    QStringLiteral("FILE"));
+const QCommandLineOption kReviewOption(
+    QStringLiteral("review"),
+    QStringLiteral("Open the recording DIR for review, without a robot: plots, events and video on one timeline."),
+    QStringLiteral("DIR"));
 const QCommandLineOption kHmdOption(
     QStringLiteral("hmd"),
     QStringLiteral("Open the head-mounted display's window at start, on the screen and in the side-by-side mode "
@@ -151,7 +165,7 @@ void add_options(QCommandLineParser& parser) {
        {&kHeadlessOption, &kDemoOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
         &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kAutoEngageOption, &kFreeRunningOption, &kQuietOption,
         &kVideoOption, &kHmdOption, &kScreenshotOption, &kCalibrationDirOption, &kCalibrateOption, &kRobotOption, &kSecurityOption,
-        &kInsecureOption, &kStudyDbOption}) {
+        &kInsecureOption, &kStudyDbOption, &kRecordOption, &kJournalOption, &kReviewOption}) {
     parser.addOption(*option);
   }
 }
@@ -184,6 +198,9 @@ bool session_arguments(const QCommandLineParser& parser, SessionArguments& out) 
   out.calibration_dir = file_option(parser, kCalibrationDirOption);
   out.security_keystore = file_option(parser, kSecurityOption);
   out.insecure = parser.isSet(kInsecureOption);
+  out.record_dir = file_option(parser, kRecordOption);
+  out.journal_file = file_option(parser, kJournalOption);
+  for (const QString& argument : QCoreApplication::arguments()) out.command_line.push_back(argument.toStdString());
   bool bad = false;
   if (out.security_keystore && out.insecure) {
     std::cerr << "lapsurgie-console: --security and --insecure: give one of them\n";
@@ -360,6 +377,7 @@ int main(int argc, char** argv) {
     gui.calibrate = wizard;
   }
   gui.study_db = file_option(parser, kStudyDbOption);
+  gui.review_dir = file_option(parser, kReviewOption);
   gui.quit_after_s = launch->quit_after_s;
   gui.profile = launch->profile;
   return lapsurgie::app::run_gui(gui);

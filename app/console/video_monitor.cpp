@@ -23,11 +23,13 @@ constexpr std::size_t kEventsKept = 1000;
 }  // namespace
 
 Expected<std::unique_ptr<VideoMonitor>> VideoMonitor::start(const VideoPlan& plan, bool print_events,
-                                                            std::function<void()> on_decoded) {
+                                                            std::function<void()> on_decoded,
+                                                            std::function<void(const devices::video::StereoFrame&)> on_frame) {
   auto source = devices::video::make_stereo_source(plan.source);
   if (!source) return source.error();
   std::unique_ptr<VideoMonitor> monitor(
       new VideoMonitor(plan, std::move(source).value(), print_events, std::move(on_decoded)));
+  monitor->on_frame_ = std::move(on_frame);
   VideoMonitor* self = monitor.get();
   auto started = monitor->source_->start({[self](const devices::video::StereoFrame& frame) { self->on_frame(frame); },
                                           [self](const devices::video::SourceEvent& event) { self->on_event(event); }});
@@ -56,8 +58,13 @@ void VideoMonitor::on_frame(const devices::video::StereoFrame& frame) {
     stats_.on_received(frame.stamp, frame.delivered_steady_ns);
     stats_.on_presented(frame.stamp, frame.first_packet_steady_ns, steady_ns(), realtime_ns());
   }
+  if (on_frame_) on_frame_(frame);
   if (on_decoded_) on_decoded_();
 }
+
+Expected<void> VideoMonitor::start_recording(const std::string& file) { return source_->start_recording(file); }
+
+void VideoMonitor::stop_recording() { source_->stop_recording(); }
 
 void VideoMonitor::on_event(const devices::video::SourceEvent& event) {
   if (print_events_) {

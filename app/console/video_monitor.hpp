@@ -21,13 +21,19 @@ class VideoMonitor {
   /// Builds and starts the plan's source; `print_events` writes its events
   /// to stderr; `on_decoded` (the source's thread, must not block) hears
   /// each frame: the session's video heartbeat. It must outlive the monitor.
-  static Expected<std::unique_ptr<VideoMonitor>> start(const VideoPlan& plan, bool print_events,
-                                                       std::function<void()> on_decoded = {});
+  /// `on_frame` (the source's thread, must not block) sees each frame (the recorder's feed).
+  static Expected<std::unique_ptr<VideoMonitor>> start(
+      const VideoPlan& plan, bool print_events, std::function<void()> on_decoded = {},
+      std::function<void(const devices::video::StereoFrame&)> on_frame = {});
   ~VideoMonitor();
   VideoMonitor(const VideoMonitor&) = delete;
   VideoMonitor& operator=(const VideoMonitor&) = delete;
 
   void stop();
+  /// The source's H.264 recording (StereoSource::start_recording).
+  Expected<void> start_recording(const std::string& file);
+  void stop_recording();
+  [[nodiscard]] std::string recording_file() const { return source_->recording_file(); }
   [[nodiscard]] nlohmann::json report() const;
 
  private:
@@ -40,6 +46,7 @@ class VideoMonitor {
   std::unique_ptr<devices::video::StereoSource> source_;
   bool print_events_;
   std::function<void()> on_decoded_;
+  std::function<void(const devices::video::StereoFrame&)> on_frame_;
   std::int64_t start_steady_ns_;
   mutable std::mutex mutex_;
   video::VideoStats stats_;

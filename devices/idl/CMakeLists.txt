@@ -19,6 +19,11 @@ set(LAPSURGIE_IDL_FILES
   lapsurgie_msgs/msg/BridgeState
   lapsurgie_msgs/msg/BridgeRequest
   lapsurgie_msgs/msg/TaskEvent
+  lapsurgie_msgs/msg/ArmLoopTelemetry
+  lapsurgie_msgs/msg/LoopTelemetry
+  lapsurgie_msgs/msg/MasterInput
+  lapsurgie_msgs/msg/JournalEntry
+  lapsurgie_msgs/msg/VideoFrame
 )
 # The Unitree G1's own types (docs/g1.md "Wire format"). Their IDL spells
 # the dds_ module and the trailing _ already, so they are generated WITHOUT

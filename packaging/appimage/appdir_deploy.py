@@ -21,7 +21,8 @@ QT_REQUIRED_PLATFORM_PLUGINS = ["libqxcb.so", "libqoffscreen.so"]
 # The GStreamer plugins holding the elements the video pipelines use
 # (devices/src/video, app/sim; debian-packages.txt names their packages).
 GSTREAMER_PLUGINS = {
-    "libgstcoreelements.so": "queue, identity, capsfilter, filesrc, filesink",
+    "libgstcoreelements.so": "queue, identity, capsfilter, filesrc, filesink, tee",
+    "libgstmatroska.so": "matroskamux, matroskademux (recordings: docs/recording.md)",
     "libgstapp.so": "appsrc, appsink",
     "libgstvideoconvertscale.so": "videoconvert",
     "libgstvideotestsrc.so": "videotestsrc",

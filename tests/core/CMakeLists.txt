@@ -40,6 +40,8 @@ include(kinematics.cmake)
 include(safe_io.cmake)
 include(study.cmake)
 include(sim_task.cmake)
+include(recording.cmake)
+include(bag_replay.cmake)
 include(common.cmake)
 target_link_libraries(lapsurgie_core_tests PRIVATE lapsurgie::core GTest::gtest_main)
 target_compile_definitions(lapsurgie_core_tests PRIVATE

@@ -122,3 +122,4 @@ add_test(NAME integration.window_screenshot
 set_tests_properties(integration.window_screenshot PROPERTIES LABELS "integration;gui" TIMEOUT 240 PROCESSORS 2)
 include(study.cmake)
 include(sim_task_events.cmake)
+include(recording.cmake)

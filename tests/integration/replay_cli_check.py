@@ -46,6 +46,24 @@ def check_absurd_times(replay):
         fail(f"absurd times: {cycles} cycles stepped")
 
 
+def check_bag_refusals(replay):
+    """--bag: a directory that is no recording, a missing argument and a bad
+    configuration are exit 2 with the reason on stderr, nothing on stdout."""
+    with tempfile.TemporaryDirectory() as folder:
+        cases = [
+            (["--bag", os.path.join(folder, "absent")], "absent"),
+            (["--bag", folder], folder),
+            (["--bag"], "--bag"),
+            (["--bag", folder, "--config", os.path.join(folder, "absent.json")], "absent.json"),
+        ]
+        for arguments, named in cases:
+            result = subprocess.run([replay] + arguments, capture_output=True, timeout=60)
+            message = result.stderr.decode()
+            if result.returncode != 2 or named not in message or result.stdout:
+                fail(f"{arguments}: expected exit 2 naming {named!r} on stderr; got exit "
+                     f"{result.returncode}: {message!r}, stdout {result.stdout[:200]!r}")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--replay", required=True)
@@ -85,6 +103,7 @@ def main():
             fail(f"a bad configuration must be refused naming file and key; got exit "
                  f"{refused.returncode}: {message!r}")
     check_absurd_times(args.replay)
+    check_bag_refusals(args.replay)
     print(f"replay_cli_check: all checks passed ({len(lines) // 2} cycles)")
 
 

@@ -20,6 +20,7 @@ IDL_TO_MSG = {
     "octet": "byte", "uint8": "uint8", "int8": "int8",
     "short": "int16", "unsigned short": "uint16", "long": "int32", "unsigned long": "uint32",
     "long long": "int64", "unsigned long long": "uint64",
+    "int16": "int16", "uint16": "uint16", "int32": "int32", "uint32": "uint32", "int64": "int64", "uint64": "uint64",
 }
 
 
@@ -42,6 +43,10 @@ def idl_fields(path):
         if sequence:
             fields.append((sequence.group(2), msg_type(sequence.group(1), path) + "[]"))
             continue
+        array = re.fullmatch(r"([\w: ]+?)\s+(\w+)\s*\[\s*(\d+)\s*\]", line)
+        if array:
+            fields.append((array.group(2), msg_type(array.group(1), path) + f"[{array.group(3)}]"))
+            continue
         plain = re.fullmatch(r"([\w: ]+?)\s+(\w+)", line)
         if not plain:
             raise ValueError(f"{path}: cannot read field '{line}'")
@@ -57,6 +62,8 @@ def msg_type(idl_type, path):
     if scoped:
         package, name = scoped.groups()
         return name if package == "lapsurgie_msgs" else f"{package}/{name}"
+    if re.fullmatch(r"[A-Z]\w*", idl_type):  # a message of the same module (lapsurgie_msgs)
+        return idl_type
     raise ValueError(f"{path}: type '{idl_type}' has no .msg mapping here")
 
 

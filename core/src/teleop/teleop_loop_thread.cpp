@@ -57,6 +57,12 @@ void TeleopLoopThread::stop() {
 void TeleopLoopThread::post_master_sample(Arm arm, const MasterSample& sample) {
   const std::lock_guard lock(inputs_mutex_);
   inputs_.samples[index_of(arm)].push(sample);
+  const std::uint64_t index = ++master_posted_[index_of(arm)];
+  if (master_observer_) master_observer_(arm, index, sample);
+}
+
+void TeleopLoopThread::set_master_sample_observer(MasterSampleObserver observer) {
+  if (!thread_.joinable()) master_observer_ = std::move(observer);
 }
 
 void TeleopLoopThread::post_pedals(const Pedals& pedals) {
@@ -99,7 +105,10 @@ void TeleopLoopThread::post_master_second_writer(std::optional<Arm> arm, const s
   for (Arm each : kArms) {
     if (arm && *arm != each) continue;
     auto& slot = inputs_.second_writer[index_of(each)];
-    if (!slot) slot = what;
+    if (!slot) {
+      slot = what;
+      inputs_.second_writer_t[index_of(each)] = clock_.now();
+    }
   }
 }
 
@@ -160,8 +169,9 @@ std::vector<Event> TeleopLoopThread::take_events() {
   return taken;
 }
 
-void TeleopLoopThread::take_inputs() {
+void TeleopLoopThread::take_inputs(CycleInputs& record) {
   PendingInputs taken;
+  std::array<std::uint64_t, 2> posted{};
   {
     std::unique_lock lock(inputs_mutex_, std::try_to_lock);
     if (!lock.owns_lock()) {
@@ -175,12 +185,29 @@ void TeleopLoopThread::take_inputs() {
     missed_takes_ = 0;
     taken = std::move(inputs_);
     inputs_ = PendingInputs{};
+    posted = master_posted_;
   }
-  if (taken.robot) cycle_.set_robot_operating_state(*taken.robot);
-  if (taken.readiness) cycle_.set_robot_readiness(taken.readiness->first, taken.readiness->second);
-  if (taken.internal_error) latch_internal_error(*taken.internal_error, clock_.now());
+  record.taken = true;
+  if (taken.robot) {
+    cycle_.set_robot_operating_state(*taken.robot);
+    record.robot_state = static_cast<std::int8_t>(*taken.robot);
+  }
+  if (taken.readiness) {
+    cycle_.set_robot_readiness(taken.readiness->first, taken.readiness->second);
+    record.readiness = static_cast<std::int8_t>((taken.readiness->first ? 1 : 0) | (taken.readiness->second ? 2 : 0));
+  }
+  if (taken.internal_error) {
+    record.internal_error = true;
+    record.internal_error_t = clock_.now();
+    latch_internal_error(*taken.internal_error, record.internal_error_t);
+  }
   for (Arm arm : kArms) {
-    if (const auto& what = taken.second_writer[index_of(arm)]) cycle_.report_master_second_writer(arm, *what, clock_.now());
+    const std::size_t i = index_of(arm);
+    if (const auto& what = taken.second_writer[i]) {
+      record.arms[i].second_writer = true;
+      record.arms[i].second_writer_t = taken.second_writer_t[i].value_or(clock_.now());
+      cycle_.report_master_second_writer(arm, *what, record.arms[i].second_writer_t);
+    }
   }
   if (taken.keyboard_pedals) {
     keyboard_pedals_ = *taken.keyboard_pedals;
@@ -190,26 +217,57 @@ void TeleopLoopThread::take_inputs() {
   for (Arm arm : kArms) {
     if (taken.rcm_calibration[index_of(arm)]) {
       cycle_.set_rcm_calibration(arm, *taken.rcm_calibration[index_of(arm)]);
+      record.arms[index_of(arm)].rcm_calibration = true;
     }
   }
-  if (taken.base_T_cam) cycle_.set_base_T_cam(*taken.base_T_cam);
+  if (taken.base_T_cam) {
+    cycle_.set_base_T_cam(*taken.base_T_cam);
+    record.base_T_cam = true;
+    store_pose(*taken.base_T_cam, record.base_T_cam_position, record.base_T_cam_quaternion_xyzw);
+  }
   if (taken.pedals) master_pedals_ = *taken.pedals;
-  if (taken.scale) cycle_.set_scale(*taken.scale);
-  if (taken.absolute_orientation) cycle_.set_absolute_orientation(*taken.absolute_orientation);
+  if (taken.scale) {
+    cycle_.set_scale(*taken.scale);
+    record.scale_requested = true;
+    record.scale = *taken.scale;
+  }
+  if (taken.absolute_orientation) {
+    cycle_.set_absolute_orientation(*taken.absolute_orientation);
+    record.absolute_orientation = *taken.absolute_orientation ? 1 : 0;
+  }
   for (Arm arm : kArms) {
     const std::size_t i = index_of(arm);
+    ArmCycleInputs& arm_record = record.arms[i];
+    arm_record.master_posted = posted[i];
     if (taken.measured[i]) {
       cycle_.on_measured_state(arm, *taken.measured[i], taken.measured_base_T_ee[i]);
+      arm_record.measured = true;
+      arm_record.measured_t = *taken.measured[i];
+      if (taken.measured_base_T_ee[i]) {
+        arm_record.measured_has_pose = true;
+        // The link posts validated (rigid) poses only, so the quaternion is exact.
+        store_pose(*taken.measured_base_T_ee[i], arm_record.measured_position, arm_record.measured_quaternion_xyzw);
+      }
     }
-    if (taken.link_lost[i]) cycle_.on_robot_link_lost(arm, *taken.link_lost[i]);
+    if (taken.link_lost[i]) {
+      cycle_.on_robot_link_lost(arm, *taken.link_lost[i]);
+      arm_record.link_lost = true;
+      arm_record.link_lost_t = *taken.link_lost[i];
+    }
     for (std::size_t k = 0; k < taken.samples[i].size(); ++k) {
       const MasterSample& sample = taken.samples[i][k];
       cycle_.on_master_sample(arm, sample);
       if (!newest_arrival_ || sample.t > *newest_arrival_) newest_arrival_ = sample.t;
     }
-    if (taken.engage[i]) cycle_.request_engage(arm, *taken.engage[i]);
+    if (taken.engage[i]) {
+      cycle_.request_engage(arm, *taken.engage[i]);
+      arm_record.engage = *taken.engage[i] ? 1 : 0;
+    }
   }
-  if (taken.acknowledge) cycle_.acknowledge();
+  if (taken.acknowledge) {
+    cycle_.acknowledge();
+    record.acknowledge = true;
+  }
 }
 
 void TeleopLoopThread::apply_pedals(double t) {
@@ -277,12 +335,15 @@ void TeleopLoopThread::run_cycle(const CycleTiming& timing) {
 
 void TeleopLoopThread::run_cycle_unguarded(const CycleTiming& timing) {
   newest_arrival_.reset();
-  take_inputs();
+  CycleInputs inputs;
+  take_inputs(inputs);
   apply_pedals(timing.started);
   if (const double presented = frame_presented_at_.load(std::memory_order_relaxed);
       std::isfinite(presented) && presented != frame_presented_seen_) {
     frame_presented_seen_ = presented;
     cycle_.note_frame_presented(presented);
+    inputs.frame_presented = true;
+    inputs.frame_presented_t = presented;
   }
   if (aligner_ && newest_arrival_) loop_.shift_phase(aligner_->correction(timing.started, *newest_arrival_));
   CycleResult& result = result_;
@@ -303,6 +364,7 @@ void TeleopLoopThread::run_cycle_unguarded(const CycleTiming& timing) {
   record.missed_deadlines = loop_.statistics().missed_deadlines;
   record.scale = cycle_.config().scale;
   record.pedals = cycle_.pedals();
+  record.inputs = inputs;
   telemetry_->push(record);
   hand_over_events(result.events);
   last_compute_ = clock_.now() - timing.started;

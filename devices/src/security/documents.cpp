@@ -73,6 +73,9 @@ RoleTopics role_topics(Role role) {
       append(topics.publish, console_published());
       append(topics.subscribe, dvrk_topics());
       append(topics.subscribe, robot_published());
+      // Its own commands too: the session recorder reads them as on the
+      // wire (docs/recording.md); the console learns nothing it did not send.
+      append(topics.subscribe, console_published());
       break;
     case Role::robot:
       append(topics.publish, robot_published());

@@ -205,6 +205,10 @@ std::optional<MeasuredWrist> TeleopSession::measured_wrist(teleop::Arm arm) cons
   return measured_wrist_[teleop::index_of(arm)];
 }
 
+void TeleopSession::set_master_sample_observer(teleop::TeleopLoopThread::MasterSampleObserver observer) {
+  loop_->set_master_sample_observer(std::move(observer));
+}
+
 void TeleopSession::set_rcm_calibration(teleop::Arm arm, const teleop::RcmCalibration& calibration) {
   loop_->post_rcm_calibration(arm, calibration);
 }

@@ -38,6 +38,11 @@ GstStereoSource::GstStereoSource(lapsurgie::video::VideoSourceConfig config, Sou
   sink_contexts_[0] = {this, SinkRole::side_by_side};
   sink_contexts_[1] = {this, SinkRole::left};
   sink_contexts_[2] = {this, SinkRole::right};
+  std::string error;
+  if (const ElementPtr pipeline = parse_pipeline(description_, error)) {
+    const ElementPtr tee(gst_bin_get_by_name(GST_BIN(pipeline.get()), kH264Tee));
+    recordable_ = tee != nullptr;
+  }
 }
 
 GstStereoSource::~GstStereoSource() { stop(); }
@@ -79,6 +84,12 @@ void GstStereoSource::stop() {
   control_changed_.notify_all();
   supervisor_.join();  // tears the pipeline down: its streaming threads have ended
   health_.disable();
+  {
+    // The supervisor ended the file at teardown.
+    const std::lock_guard recording(recording_mutex_);
+    recording_base_.clear();
+    set_recording_file({});
+  }
   const std::lock_guard lock(pair_mutex_);
   pending_left_.reset();
   pending_right_.reset();
@@ -178,6 +189,7 @@ bool GstStereoSource::build_and_play(std::string& error) {
     if (stopping_) return false;  // error stays empty
     bus_ = running_->bus.get();
   }
+  const std::string recording_note = join_recording(pipeline);
   // PAUSED first: a live source opens its device here but sends nothing, so
   // an absent device fails before `started`, and `started` precedes frames.
   auto fail_with_bus_error = [&](const char* what) {
@@ -188,7 +200,7 @@ bool GstStereoSource::build_and_play(std::string& error) {
   if (gst_element_set_state(pipeline, GST_STATE_PAUSED) == GST_STATE_CHANGE_FAILURE) {
     return fail_with_bus_error("the pipeline could not be paused");
   }
-  health_.on_started(monotonic_ns(), "playing: " + description_);
+  health_.on_started(monotonic_ns(), "playing: " + description_ + recording_note);
   delivering_ = true;
   if (gst_element_set_state(pipeline, GST_STATE_PLAYING) == GST_STATE_CHANGE_FAILURE) {
     delivering_ = false;
@@ -207,7 +219,8 @@ std::string GstStereoSource::watch_bus() {
     }
     // The bus wakes us for an error, EOS or stop(); otherwise at the stall deadline.
     const MessagePtr message(gst_bus_timed_pop_filtered(bus_, static_cast<GstClockTime>(std::max<std::int64_t>(wait_ns, 1'000'000)), wanted));
-    if (message && GST_MESSAGE_TYPE(message.get()) != GST_MESSAGE_APPLICATION) {
+    if (message && GST_MESSAGE_TYPE(message.get()) != GST_MESSAGE_APPLICATION &&
+        !absorb_recording_error(message.get())) {
       return describe_bus_message(message.get());
     }
     wait_ns = health_.check_stall(monotonic_ns());
@@ -215,6 +228,7 @@ std::string GstStereoSource::watch_bus() {
 }
 
 void GstStereoSource::teardown() {
+  leave_recording();
   // NULL first: it joins the streaming threads, which read running_.
   if (running_ && running_->pipeline) gst_element_set_state(running_->pipeline.get(), GST_STATE_NULL);
   std::unique_ptr<Running> running;
@@ -243,6 +257,15 @@ GstFlowReturn GstStereoSource::on_new_sample(GstAppSink* sink, gpointer context)
 GstFlowReturn GstStereoSource::take_sample(GstAppSink* sink, SinkRole role) {
   GstSample* sample = gst_app_sink_pull_sample(sink);
   if (sample == nullptr) return GST_FLOW_EOS;
+  // Running time: what matroskamux writes for the same buffer (h264_recorder.hpp).
+  std::int64_t pts_ns = -1;
+  if (GstBuffer* buffer = gst_sample_get_buffer(sample); buffer != nullptr && GST_BUFFER_PTS_IS_VALID(buffer)) {
+    const GstSegment* segment = gst_sample_get_segment(sample);
+    const GstClockTime running = segment != nullptr && segment->format == GST_FORMAT_TIME
+                                     ? gst_segment_to_running_time(segment, GST_FORMAT_TIME, GST_BUFFER_PTS(buffer))
+                                     : GST_BUFFER_PTS(buffer);
+    if (GST_CLOCK_TIME_IS_VALID(running)) pts_ns = static_cast<std::int64_t>(running);
+  }
   std::string error;
   std::unique_ptr<MappedSample> mapped = MappedSample::map(sample, error);
   if (!mapped) {
@@ -256,9 +279,9 @@ GstFlowReturn GstStereoSource::take_sample(GstAppSink* sink, SinkRole role) {
     return GST_FLOW_ERROR;
   }
   if (role == SinkRole::side_by_side) {
-    deliver_side_by_side(std::move(mapped));
+    deliver_side_by_side(std::move(mapped), pts_ns);
   } else {
-    deliver_pair(std::move(mapped), role);
+    deliver_pair(std::move(mapped), role, pts_ns);
   }
   return GST_FLOW_OK;
 }
@@ -277,11 +300,12 @@ void GstStereoSource::finish_frame(StereoFrame& frame, const MappedSample& left,
   if (callbacks_.on_frame) callbacks_.on_frame(frame);
 }
 
-void GstStereoSource::deliver_side_by_side(std::unique_ptr<MappedSample> mapped) {
+void GstStereoSource::deliver_side_by_side(std::unique_ptr<MappedSample> mapped, std::int64_t pts_ns) {
   const std::lock_guard lock(pair_mutex_);
   const StreamFormat format = mapped->format();
   const int eye_width = format.width / 2;
   StereoFrame frame;
+  frame.pts_ns = pts_ns;
   frame.format = mapped->pixel_format();
   if (frame.format == PixelFormat::i420) {
     frame.left_i420 = mapped->i420(0, eye_width);
@@ -295,15 +319,17 @@ void GstStereoSource::deliver_side_by_side(std::unique_ptr<MappedSample> mapped)
   finish_frame(frame, left, format);
 }
 
-void GstStereoSource::deliver_pair(std::unique_ptr<MappedSample> mapped, SinkRole role) {
+void GstStereoSource::deliver_pair(std::unique_ptr<MappedSample> mapped, SinkRole role, std::int64_t pts_ns) {
   const std::lock_guard lock(pair_mutex_);
   std::unique_ptr<MappedSample>& slot = role == SinkRole::left ? pending_left_ : pending_right_;
   if (slot) frames_replaced_.fetch_add(1);  // its partner has not come yet: the newest wins
   slot = std::move(mapped);
+  if (role == SinkRole::left) pending_left_pts_ns_ = pts_ns;
   if (!pending_left_ || !pending_right_) return;
   auto pair = std::make_shared<MappedPair>(MappedPair{std::move(pending_left_), std::move(pending_right_)});
   const StreamFormat format = pair->left->format();
   StereoFrame frame;
+  frame.pts_ns = pending_left_pts_ns_;
   frame.format = pair->left->pixel_format();
   if (frame.format == PixelFormat::i420) {
     frame.left_i420 = pair->left->i420(0, format.width);

@@ -18,6 +18,7 @@
 
 #include "lapsurgie/devices/video/stereo_source.hpp"
 #include "video/gst_handles.hpp"
+#include "video/h264_recorder.hpp"
 #include "video/mapped_sample.hpp"
 #include "video/source_health.hpp"
 #include "video/srtp_session.hpp"
@@ -38,6 +39,10 @@ class GstStereoSource final : public StereoSource {
   void stop() override;
   [[nodiscard]] std::string description() const override { return description_; }
   [[nodiscard]] SourceCounters counters() const override;
+  // Recording (gst_stereo_source_recording.cpp, docs/recording.md "Video").
+  Expected<void> start_recording(const std::string& file) override;
+  void stop_recording() override;
+  [[nodiscard]] std::string recording_file() const override;
 
  private:
   struct SinkContext {
@@ -66,9 +71,19 @@ class GstStereoSource final : public StereoSource {
 
   static GstFlowReturn on_new_sample(GstAppSink* sink, gpointer context);
   GstFlowReturn take_sample(GstAppSink* sink, SinkRole role);
-  void deliver_side_by_side(std::unique_ptr<MappedSample> mapped);
-  void deliver_pair(std::unique_ptr<MappedSample> mapped, SinkRole role);
+  void deliver_side_by_side(std::unique_ptr<MappedSample> mapped, std::int64_t pts_ns);
+  void deliver_pair(std::unique_ptr<MappedSample> mapped, SinkRole role, std::int64_t pts_ns);
   void finish_frame(StereoFrame& frame, const MappedSample& left, const StreamFormat& format);
+
+  /// Supervisor, a new pipeline built (not yet paused): it may take a
+  /// recording branch now; returns what the `started` event adds about it.
+  std::string join_recording(GstElement* pipeline);
+  /// Supervisor, before teardown: the pipeline's file is ended (playable).
+  void leave_recording();
+  /// Supervisor: an error from the recording branch ends the recording
+  /// only (true); one from an element no longer in the pipeline is ignored.
+  bool absorb_recording_error(GstMessage* message);
+  void set_recording_file(std::string file);
 
   const lapsurgie::video::VideoSourceConfig config_;
   const SourceOptions options_;
@@ -90,11 +105,25 @@ class GstStereoSource final : public StereoSource {
 
   std::mutex pair_mutex_;  ///< the eyes' slots, and one on_frame at a time
   std::unique_ptr<MappedSample> pending_left_, pending_right_;
+  std::int64_t pending_left_pts_ns_ = -1;
   std::uint64_t sequence_ = 0;  ///< under pair_mutex_ (side by side: one streaming thread)
   std::atomic<std::uint64_t> frames_replaced_{0};
   std::atomic<std::uint64_t> rtp_packets_{0};
   std::atomic<std::uint64_t> srtp_received_{0};  ///< packets into srtpdec
   std::atomic<std::uint64_t> srtp_passed_{0};    ///< packets out of it (authenticated)
+
+  // Recording. recording_mutex_ is taken before control_mutex_, never in a
+  // streaming thread; the file name has its own lock so that callbacks may
+  // read it while a recording is being ended.
+  bool recordable_ = false;  ///< the pipeline has the H.264 tee
+  std::mutex recording_mutex_;
+  std::string recording_base_;  ///< the file asked for; empty: not recording
+  int recording_index_ = 0;     ///< the file of the current pipeline: numbered_file(base, index)
+  bool index_used_ = false;     ///< frames went into that file (a rebuilt pipeline takes the next)
+  std::unique_ptr<H264RecordingBranch> branch_;
+  ElementPtr live_pipeline_, live_tee_;  ///< the pipeline a branch may join (supervisor sets them)
+  mutable std::mutex file_mutex_;
+  std::string recording_file_;
 };
 
 }  // namespace lapsurgie::devices::video::detail

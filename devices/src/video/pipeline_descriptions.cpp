@@ -60,11 +60,15 @@ std::string rtp_h264(const VideoSourceConfig& config, const SourceOptions& optio
   // sender's slices): frame threads would add a frame of latency each.
   // SRTP: srtpdec asks the source for each SSRC's key (request-key); the key
   // is never in this description, which is logged and shown.
+  // The tee is where a recording branch joins (always there, so that
+  // recording never rebuilds the pipeline); h264parse repeats SPS/PPS before
+  // each IDR so a file started at any key frame decodes on its own.
   return std::string("udpsrc name=") + detail::kUdpSource + " address=" + config.address +
          " port=" + std::to_string(config.port) + " buffer-size=4194304 caps=\"application/" +
          (config.srtp ? "x-srtp" : "x-rtp") + ",media=video,clock-rate=90000,encoding-name=H264,payload=96\" ! " +
          (config.srtp ? std::string("srtpdec name=") + detail::kSrtpDecoder + " ! " : std::string()) +
-         "rtph264depay ! h264parse ! avdec_h264 max-threads=2 thread-type=slice ! " +
+         "rtph264depay ! h264parse config-interval=-1 ! tee name=" + detail::kH264Tee +
+         " allow-not-linked=true ! avdec_h264 max-threads=2 thread-type=slice ! " +
          output_tail(options, detail::kConvert, detail::kSideBySideSink);
 }
 

@@ -18,6 +18,9 @@ inline constexpr const char* kSrtpDecoder = "srtp";         ///< SRTP: srtpdec, 
 /// the stamp is read there. Side by side: "convert"; two eyes: "left_convert".
 inline constexpr const char* kConvert = "convert";
 inline constexpr const char* kLeftConvert = "left_convert";
+/// RTP/H.264: the tee after h264parse where a recording branch joins
+/// (docs/recording.md "Video"); a pipeline without it cannot record.
+inline constexpr const char* kH264Tee = "h264_tee";
 
 std::string default_pipeline(const lapsurgie::video::VideoSourceConfig& config, const SourceOptions& options);
 

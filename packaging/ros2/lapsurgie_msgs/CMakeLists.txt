@@ -9,6 +9,7 @@ project(lapsurgie_msgs)
 find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(std_msgs REQUIRED)
+find_package(geometry_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ArmStatus.msg"
@@ -17,7 +18,12 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/BridgeRequest.msg"
   "msg/BridgeState.msg"
   "msg/TaskEvent.msg"
-  DEPENDENCIES std_msgs
+  "msg/ArmLoopTelemetry.msg"
+  "msg/LoopTelemetry.msg"
+  "msg/MasterInput.msg"
+  "msg/JournalEntry.msg"
+  "msg/VideoFrame.msg"
+  DEPENDENCIES std_msgs geometry_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -233,6 +233,12 @@ void TrialPanel::refresh() {
   } else {
     tick_timer_->stop();
   }
+  if (const bool running = recorder_->state() == st::TrialState::running; running != was_running_) {
+    was_running_ = running;
+    emit trialRunningChanged(running, QStringLiteral("%1-%2-%3")
+                                          .arg(participant_->currentText(), platform_->currentText(),
+                                               kind_->currentText()));
+  }
   for (st::ErrorType type : st::kErrorTypes) {
     const int row = static_cast<int>(st::index_of(type));
     tallies_->item(row, 3)->setText(QString::number(recorder_->counts()[st::index_of(type)]));

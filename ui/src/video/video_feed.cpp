@@ -93,9 +93,26 @@ void VideoFeed::deliver(const dv::StereoFrame& frame) {
     constexpr std::size_t kMaxPendingArrivals = 6000;
     if (pending_arrivals_.size() < kMaxPendingArrivals) pending_arrivals_.push_back(Arrival{frame.stamp, arrival_ns});
     post = !std::exchange(take_posted_, true);
+    if (frame_observer_) frame_observer_(frame);
   }
   if (post) QMetaObject::invokeMethod(this, &VideoFeed::take_pending, Qt::QueuedConnection);
 }
+
+void VideoFeed::setFrameObserver(std::function<void(const dv::StereoFrame&)> observer) {
+  const std::lock_guard lock(mutex_);
+  frame_observer_ = std::move(observer);
+}
+
+Expected<void> VideoFeed::startRecording(const std::string& file) {
+  if (!source_) return Error{"no video source is running"};
+  return source_->start_recording(file);
+}
+
+void VideoFeed::stopRecording() {
+  if (source_) source_->stop_recording();
+}
+
+std::string VideoFeed::recordingFile() const { return source_ ? source_->recording_file() : std::string(); }
 
 void VideoFeed::deliverEvent(const dv::SourceEvent& event) {
   // Events are rare and each one matters: one queued call per event, in order.

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 
+#include "lapsurgie/teleop/cycle_inputs.hpp"
 #include "lapsurgie/teleop/teleop_cycle.hpp"
 
 namespace lapsurgie::teleop {
@@ -30,6 +31,14 @@ struct ArmTelemetry {
   bool robot_link_up = false;
   double master_age = -1.0;    ///< s since the newest accepted master sample; < 0: none yet
   double measured_age = -1.0;  ///< s since the newest measured robot state; < 0: none yet
+  /// Source stamp (ns) of the master sample behind the published command (0: none).
+  std::int64_t master_stamp_ns = 0;
+  /// The published command (valid when `published`): wrist and tool tip in
+  /// the robot base frame (arrays: the record is copied byte-wise).
+  std::array<double, 3> command_ee_position{};
+  std::array<double, 4> command_ee_quaternion_xyzw{0.0, 0.0, 0.0, 1.0};
+  std::array<double, 3> command_tt_position{};
+  std::array<double, 4> command_tt_quaternion_xyzw{0.0, 0.0, 0.0, 1.0};
 };
 
 struct TelemetryRecord {
@@ -44,7 +53,26 @@ struct TelemetryRecord {
   RobotOperatingState robot = RobotOperatingState::disabled;
   bool any_fault_latched = false;
   std::array<ArmTelemetry, 2> arms{};
+  /// What the cycle took from other threads (replay: docs/recording.md).
+  CycleInputs inputs;
 };
+
+/// A pose as the record's position and x, y, z, w quaternion arrays.
+inline void store_pose(const Eigen::Isometry3d& a_T_b, std::array<double, 3>& position,
+                       std::array<double, 4>& quaternion_xyzw) {
+  const Eigen::Quaterniond q(a_T_b.linear());  // rigid: no polar decomposition in the loop
+  position = {a_T_b.translation().x(), a_T_b.translation().y(), a_T_b.translation().z()};
+  quaternion_xyzw = {q.x(), q.y(), q.z(), q.w()};
+}
+/// The pose the arrays spell (the quaternion normalised).
+inline Eigen::Isometry3d load_pose(const std::array<double, 3>& position,
+                                   const std::array<double, 4>& quaternion_xyzw) {
+  Eigen::Isometry3d a_T_b = Eigen::Isometry3d::Identity();
+  a_T_b.translation() = Eigen::Vector3d(position[0], position[1], position[2]);
+  a_T_b.linear() = Eigen::Quaterniond(quaternion_xyzw[3], quaternion_xyzw[0], quaternion_xyzw[1],
+                                      quaternion_xyzw[2]).normalized().toRotationMatrix();
+  return a_T_b;
+}
 
 /// The telemetry of one cycle result.
 inline TelemetryRecord make_telemetry(const CycleResult& result) {
@@ -76,6 +104,11 @@ inline TelemetryRecord make_telemetry(const CycleResult& result) {
     out.robot_link_up = in.robot_link_up;
     out.master_age = in.master_age.value_or(-1.0);
     out.measured_age = in.measured_age.value_or(-1.0);
+    out.master_stamp_ns = in.master_stamp_ns;
+    if (in.published) {
+      store_pose(in.base_T_ee, out.command_ee_position, out.command_ee_quaternion_xyzw);
+      store_pose(in.base_T_tt, out.command_tt_position, out.command_tt_quaternion_xyzw);
+    }
   }
   return record;
 }

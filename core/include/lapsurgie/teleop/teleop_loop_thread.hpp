@@ -49,6 +49,12 @@ class TeleopLoopThread {
 
   // ---- inputs, from any thread ------------------------------------------------
   void post_master_sample(Arm arm, const MasterSample& sample);
+  /// Hears every master sample as it is posted, with its running number
+  /// per arm (1, 2, …: CycleInputs::master_posted counts the same), on the
+  /// poster's thread under the inputs lock, so in exactly the loop's order.
+  /// It must not block (the recorder queues without waiting). Before start().
+  using MasterSampleObserver = std::function<void(Arm, std::uint64_t index, const MasterSample&)>;
+  void set_master_sample_observer(MasterSampleObserver observer);
   /// The master's pedals (the dVRK's, or a script's).
   void post_pedals(const Pedals& pedals);
   /// The keyboard stand-ins' state, re-posted by the GUI as a heartbeat at
@@ -129,11 +135,13 @@ class TeleopLoopThread {
     std::optional<std::string> internal_error;  ///< the first since the last take
     /// Per arm, the first second-writer report since the last take.
     std::array<std::optional<std::string>, 2> second_writer;
+    std::array<std::optional<double>, 2> second_writer_t;
   };
 
   void run_cycle(const CycleTiming& timing);
   void run_cycle_unguarded(const CycleTiming& timing);
-  void take_inputs();
+  /// Takes and applies the pending inputs; says what it took in `taken`.
+  void take_inputs(CycleInputs& taken);
   void hand_over_events(const std::vector<Event>& events);
   void apply_pedals(double t);
   void latch_internal_error(const std::string& what, double t);
@@ -149,6 +157,8 @@ class TeleopLoopThread {
   PriorityInheritanceMutex inputs_mutex_;
   int missed_takes_ = 0;  ///< loop thread only: cycles in a row the inputs were held
   PendingInputs inputs_;
+  std::array<std::uint64_t, 2> master_posted_{0, 0};  ///< under inputs_mutex_
+  MasterSampleObserver master_observer_;               ///< set before start()
   PriorityInheritanceMutex events_mutex_;
   std::deque<Event> events_;
   std::vector<Event> unsent_events_;  ///< loop thread only

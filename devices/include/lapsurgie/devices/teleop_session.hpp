@@ -97,6 +97,12 @@ class TeleopSession final : public ConsoleControl {
   Expected<bool> start();
   /// Stops the master, the loop and the link; the report is final afterwards.
   void stop();
+  /// Hears every master sample the loop is given, numbered per arm, in the
+  /// loop's order (TeleopLoopThread::set_master_sample_observer): the
+  /// recorder's feed. Before start(); it must not block.
+  void set_master_sample_observer(teleop::TeleopLoopThread::MasterSampleObserver observer);
+  /// The loop clock now (s), to map its times to the system clock.
+  [[nodiscard]] double loop_now() const { return loop_->now(); }
 
   // ---- operator actions (any thread) ------------------------------------------
   void request_engage(teleop::Arm arm, bool engage) override;

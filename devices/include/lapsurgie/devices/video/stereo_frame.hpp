@@ -34,6 +34,9 @@ struct StereoFrame {
   std::optional<lapsurgie::video::FrameStamp> stamp;  ///< from the left eye's timestamp strip
   std::int64_t first_packet_steady_ns = 0;  ///< arrival of the frame's first RTP packet; 0 if not RTP
   std::int64_t delivered_steady_ns = 0;     ///< when the source handed it on (decoded)
+  /// The buffer's timestamp in the pipeline: in a recording's file the same
+  /// frame has this time (RecordedVideo::frame_at). -1 when unknown.
+  std::int64_t pts_ns = -1;
 
   [[nodiscard]] int eye_width() const { return format == PixelFormat::i420 ? left_i420.width : left_packed.width; }
   [[nodiscard]] int eye_height() const { return format == PixelFormat::i420 ? left_i420.height : left_packed.height; }

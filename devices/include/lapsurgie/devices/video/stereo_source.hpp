@@ -89,6 +89,17 @@ class StereoSource {
   [[nodiscard]] virtual std::string description() const = 0;  ///< the pipeline(s), for the GUI and logs
   [[nodiscard]] virtual SourceCounters counters() const = 0;
 
+  /// Saves the received H.264 stream, as it arrives and without re-encoding,
+  /// into a Matroska file (docs/recording.md "Video"), from the next key
+  /// frame on; frames delivered meanwhile carry the file's times (pts_ns).
+  /// Refused for a source that receives no H.264 (the test pattern, V4L2),
+  /// or while already recording. Any thread but the source's callbacks.
+  virtual Expected<void> start_recording(const std::string& file) = 0;
+  /// Ends the file (finalised, playable); a no-op when not recording.
+  virtual void stop_recording() = 0;
+  /// Whether a file is being written, and which.
+  [[nodiscard]] virtual std::string recording_file() const = 0;
+
  protected:
   StereoSource() = default;
 };

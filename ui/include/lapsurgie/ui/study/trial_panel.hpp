@@ -63,6 +63,9 @@ class TrialPanel : public QWidget {
 
  signals:
   void saved(const lapsurgie::study::Trial& trial);
+  /// A trial began running (true) or stopped (false): the console records
+  /// each trial (docs/recording.md). `label` names it: participant, platform, kind.
+  void trialRunningChanged(bool running, const QString& label);
 
  protected:
   void keyPressEvent(QKeyEvent* event) override;
@@ -86,6 +89,7 @@ class TrialPanel : public QWidget {
   QTimer* poll_timer_;
   QTimer* tick_timer_;
 
+  bool was_running_ = false;  ///< for trialRunningChanged
   QComboBox* participant_;
   QComboBox* platform_;
   QComboBox* kind_;

@@ -68,6 +68,15 @@ class VideoFeed : public QObject {
   void deliver(const devices::video::StereoFrame& frame);
   /// A source event, from any thread.
   void deliverEvent(const devices::video::SourceEvent& event);
+  /// Hears every frame delivered, on the source's thread (the recorder's
+  /// feed: it must not block). Empty: none.
+  void setFrameObserver(std::function<void(const devices::video::StereoFrame&)> observer);
+  /// The running source's H.264 recording (StereoSource::start_recording);
+  /// refused without a source. GUI thread.
+  Expected<void> startRecording(const std::string& file);
+  void stopRecording();
+  /// The file the source records into now ("" when none); any thread.
+  [[nodiscard]] std::string recordingFile() const;
 
   /// GUI thread: a view put `frame` on screen just now. A frame already
   /// reported (the same frame in a second view, or drawn again) counts once.
@@ -129,6 +138,7 @@ class VideoFeed : public QObject {
   std::mutex mutex_;
   std::optional<devices::video::StereoFrame> pending_frame_;
   std::vector<Arrival> pending_arrivals_;
+  std::function<void(const devices::video::StereoFrame&)> frame_observer_;
   bool take_posted_ = false;
 };
 
