@@ -19,3 +19,9 @@ add_test(NAME integration.recording_kill
          COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/recording_kill_check.py
                  --console $<TARGET_FILE:lapsurgie-console>)
 set_tests_properties(integration.recording_kill PROPERTIES LABELS integration PROCESSORS 2 TIMEOUT 240)
+# The same with the window (offscreen): --demo --record DIR, its video from the window's feed, then --review DIR.
+add_test(NAME integration.recording_window
+         COMMAND ${LAPSURGIE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/recording_window_check.py
+                 --console $<TARGET_FILE:lapsurgie-console>
+                 --replay $<TARGET_FILE:lapsurgie-replay>)
+set_tests_properties(integration.recording_window PROPERTIES LABELS "integration;gui" PROCESSORS 2 TIMEOUT 420)
