@@ -29,26 +29,29 @@ def main():
     parser.add_argument("--domain", type=int, required=True)
     args = parser.parse_args()
     port = free_port()
+    # The source's own event lines: "(video stalled)" also appears inside a
+    # supervisor message (an engage that expired without a picture).
+    stalled, streaming = "lapsurgie-console: video stalled:", "lapsurgie-console: video streaming:"
     harness = dp.Harness(NAME, args)
     try:
         console = harness.console("demo", run_for=60, extra=["--no-auto-engage", "--video", f"rtp:{port}"])
         first = harness.sim("sim-first", extra=["--video-port", str(port)])
-        if not dp.wait_for_log(console, "video streaming", timeout=40):
+        if not dp.wait_for_log(console, streaming, timeout=40):
             harness.dump_logs()
             dp.fail(NAME, "the console never reported the simulator's stream streaming")
         print(f"{NAME}: the console receives the simulator's stream on UDP {port}")
         first.kill()
-        if not dp.wait_for_log(console, "video stalled", timeout=20):
+        if not dp.wait_for_log(console, stalled, timeout=20):
             harness.dump_logs()
             dp.fail(NAME, "the console did not report the stream stalled after the simulator was killed")
         print(f"{NAME}: simulator killed: the console reported the stream stalled")
-        streaming_before = console.log().count("video streaming")
+        streaming_before = console.log().count(streaming)
         second = harness.sim("sim-second", extra=["--video-port", str(port)])
         deadline = time.monotonic() + 40
-        while (console.log().count("video streaming") <= streaming_before and console.process.poll() is None
+        while (console.log().count(streaming) <= streaming_before and console.process.poll() is None
                and time.monotonic() < deadline):
             time.sleep(0.05)
-        if console.log().count("video streaming") <= streaming_before:
+        if console.log().count(streaming) <= streaming_before:
             harness.dump_logs()
             dp.fail(NAME, "the console did not report the stream streaming again after a new simulator started")
         print(f"{NAME}: a new simulator started: the console reported the stream streaming again")
