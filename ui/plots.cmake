@@ -6,6 +6,7 @@ target_sources(lapsurgie_ui PRIVATE
   include/lapsurgie/ui/plots_panel.hpp
   src/plots_panel.cpp
   src/plot_arm_chart.hpp
+  src/plot_style.hpp
   src/plot_arm_chart.cpp
   src/plot_hover.hpp
   src/plot_hover.cpp

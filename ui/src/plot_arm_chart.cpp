@@ -15,19 +15,13 @@
 #include <cmath>
 #include <limits>
 
+#include "plot_style.hpp"
+
 namespace lapsurgie::ui::detail {
 namespace {
 
-// Colour-blind-safe enough: blue and orange for the angles, and the dash
-// patterns tell limit from warning even without colour.
-const QColor kTheta1Colour{0x1f, 0x77, 0xb4};
-const QColor kTheta2Colour{0xff, 0x7f, 0x0e};
-const QColor kInsertionColour{0x7f, 0x7f, 0x7f};
-const QColor kLimitColour{0xd6, 0x27, 0x28};
-const QColor kWarningColour{0xe6, 0x9f, 0x00};
-// Level labels in darker shades of their lines' colours: amber text on white is hard to read.
-const QColor kLimitTextColour{0xb0, 0x1e, 0x1f};
-const QColor kWarningTextColour{0x8a, 0x5f, 0x00};
+using namespace plot_style;  // NOLINT(google-build-using-namespace): the charts' shared look
+
 constexpr double kThetaHeadroom = 1.15;     ///< y range at least this far beyond the outer level
 constexpr double kMaxThetaHeadroom = 1.5;   ///< and at most this far (a squeezed chart hides the labels)
 constexpr int kMaxRefits = 3;               ///< layouts that fitting may cause before it settles
@@ -55,24 +49,9 @@ void set_interval(QValueAxis& axis, double interval) {
   if (axis.tickInterval() != interval) axis.setTickInterval(interval);
 }
 
-QPen line_pen(const QColor& colour, qreal width, Qt::PenStyle style = Qt::SolidLine) {
-  QPen pen(colour, width, style);
-  pen.setCosmetic(true);
-  return pen;
-}
-
-QValueAxis* add_axis(QChart& chart, Qt::Alignment alignment, const QString& title) {
-  auto* axis = new QValueAxis(&chart);
-  axis->setTitleText(title);
-  chart.addAxis(axis, alignment);
-  return axis;
-}
-
 QString arm_title(teleop::Arm arm) {
   return arm == teleop::Arm::left ? QStringLiteral("Left arm") : QStringLiteral("Right arm");
 }
-
-QString arm_key(teleop::Arm arm) { return QString::fromLatin1(teleop::to_string(arm).data()); }
 
 }  // namespace
 

@@ -13,39 +13,20 @@
 #include <cmath>
 #include <limits>
 
+#include "../plot_style.hpp"
 #include "../plot_window.hpp"
 
 namespace lapsurgie::ui::review {
 
 namespace {
 
-// The live plots' colours and dashes (plot_arm_chart.cpp): one look for both.
-const QColor kTheta1Colour{0x1f, 0x77, 0xb4};
-const QColor kTheta2Colour{0xff, 0x7f, 0x0e};
-const QColor kInsertionColour{0x7f, 0x7f, 0x7f};
-const QColor kLimitColour{0xd6, 0x27, 0x28};
-const QColor kWarningColour{0xe6, 0x9f, 0x00};
-const QColor kLimitTextColour{0xb0, 0x1e, 0x1f};
-const QColor kWarningTextColour{0x8a, 0x5f, 0x00};
+// The live plots' colours, pens and axes (plot_style.hpp): one look for both.
+using namespace plot_style;  // NOLINT(google-build-using-namespace)
 const QColor kCursorColour{0x20, 0x20, 0x20};
 constexpr double kThetaHeadroom = 1.25;
 constexpr double kMaxBuckets = 3000.0;
 constexpr std::size_t kChunk = 2048;  // records copied per PlotWindow::append
 
-QPen line_pen(const QColor& colour, qreal width, Qt::PenStyle style = Qt::SolidLine) {
-  QPen pen(colour, width, style);
-  pen.setCosmetic(true);
-  return pen;
-}
-
-QValueAxis* add_axis(QChart& chart, Qt::Alignment alignment, const QString& title) {
-  auto* axis = new QValueAxis(&chart);
-  axis->setTitleText(title);
-  chart.addAxis(axis, alignment);
-  return axis;
-}
-
-QString arm_key(teleop::Arm arm) { return QString::fromLatin1(teleop::to_string(arm).data()); }
 QString arm_title(teleop::Arm arm) {
   return arm == teleop::Arm::left ? QObject::tr("Left arm") : QObject::tr("Right arm");
 }
