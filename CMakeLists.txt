@@ -13,6 +13,7 @@ option(LAPSURGIE_CORE_ONLY "Build only core and tests/core (no Qt, DDS, GStreame
 option(LAPSURGIE_WERROR "Treat warnings in project code as errors" OFF)
 option(LAPSURGIE_BUILD_TESTS "Build the tests" ON)
 option(LAPSURGIE_BUILD_BENCH "Build the benchmarks" ON)
+option(LAPSURGIE_FUZZ "Build the libFuzzer targets of tests/fuzz (the fuzz preset, clang)" OFF)
 
 # Project code is built with strict warnings; imported (third-party) targets
 # are SYSTEM includes by default, so their headers stay quiet.
@@ -33,6 +34,9 @@ find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
+# Objects name source files relative to the tree, so a clone in another
+# directory compiles to the same bytes and hits ccache (docs/ci.md).
+add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/=)
 
 if(LAPSURGIE_BUILD_TESTS)
   enable_testing()
@@ -48,6 +52,9 @@ if(NOT LAPSURGIE_CORE_ONLY)
 endif()
 if(LAPSURGIE_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(LAPSURGIE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(LAPSURGIE_BUILD_BENCH AND NOT LAPSURGIE_CORE_ONLY)
   add_subdirectory(bench)

@@ -4,6 +4,8 @@
 #   demo   starts the console demo: lapsurgie-console --demo (the simulator as
 #          a child, a scripted peg transfer); offscreen smoke run without a display
 #   test   runs every test (dev preset) and proves core builds without Qt
+#   sanitizers  the unit and integration tests under ASan + UBSan, the threaded
+#          ones under TSan, every fuzz target over its corpus plus 30 s of new inputs
 #   bench  builds the release preset and runs the benchmarks
 #   appimage  builds the release preset and from it
 #          build/appimage/LapSurgie_Console-<version>-x86_64.AppImage
@@ -15,11 +17,23 @@ shift || true
 
 bash packaging/setup-debian.sh
 
+# ccache across clones (docs/ci.md): paths under this tree are hashed relative
+# to it, so a fresh clone in another directory reuses the objects of the last.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-30G}
+
 configure_and_build() {
   local preset=$1
   shift
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" "$@"
+}
+
+# Runs a step and says how long it took (CI's time budget: docs/ci.md).
+timed() {
+  local started=$SECONDS
+  "$@"
+  echo "dev.sh: '$*' took $((SECONDS - started)) s"
 }
 
 case "$command" in
@@ -33,11 +47,20 @@ case "$command" in
     exec build/dev/app/console/lapsurgie-console --demo "$@"
     ;;
   test)
-    configure_and_build dev
-    ctest --preset dev --output-on-failure "$@"
+    timed configure_and_build dev
+    timed ctest --preset dev --output-on-failure "$@"
     # core and tests/core alone, with Qt, Fast DDS and GStreamer disabled.
-    configure_and_build core-only
-    ctest --preset core-only --output-on-failure
+    timed configure_and_build core-only
+    timed ctest --preset core-only --output-on-failure
+    ;;
+  sanitizers)
+    # ASan + UBSan on the unit and integration tests, TSan on the threaded ones,
+    # and every fuzz target over its corpus plus 30 s of new inputs (docs/ci.md),
+    # each building only the programs its tests run.
+    timed bash tests/sanitizers/run.sh asan
+    timed bash tests/sanitizers/run.sh tsan
+    timed configure_and_build fuzz --target lapsurgie_fuzz
+    timed bash tests/fuzz/smoke.sh build/fuzz
     ;;
   bench)
     configure_and_build release --target bench_kinematics bench_teleop bench_gui_plots bench_video_replay \
@@ -65,6 +88,9 @@ case "$command" in
     # The stereo video path, 60 s each under Xvfb with Mesa's OpenGL: a replayed
     # pre-encoded stream (the console's own latency) and the live simulator.
     /usr/bin/python3 bench/video_latency.py --build build/release --seconds 60
+    # The soak (bench/README.md "Soak"): the whole system for 10 min with
+    # faults injected on a schedule, beside cyclictest's timer floor.
+    /usr/bin/python3 bench/soak.py --build build/release --minutes 10
     ;;
   appimage)
     configure_and_build release --target lapsurgie-console lapsurgie-sim lapsurgie-kin lapsurgie-calib \
@@ -73,7 +99,7 @@ case "$command" in
       --runtime build/release/packaging/appimage/runtime-x86_64 --output-dir build/appimage "$@"
     ;;
   *)
-    echo "usage: bash packaging/dev.sh demo|test|bench|appimage [extra arguments]" >&2
+    echo "usage: bash packaging/dev.sh demo|test|sanitizers|bench|appimage [extra arguments]" >&2
     exit 2
     ;;
 esac

@@ -5,7 +5,7 @@ add_executable(lapsurgie-console main.cpp console_application.cpp headless.cpp g
                                  video_setup.cpp video_monitor.cpp video_report.cpp gui_video.cpp
                                  calibration_setup.cpp demo_calibration.cpp gui_calibration.cpp calibration_cameras.cpp
                                  security_setup.cpp window_screenshot.cpp gui_study.cpp
-                                 session_recording.cpp journaling_control.cpp gui_recording.cpp)
+                                 session_recording.cpp journaling_control.cpp gui_recording.cpp periodic_stats.cpp)
 target_link_libraries(lapsurgie-console PRIVATE lapsurgie::ui lapsurgie::devices)
 add_dependencies(lapsurgie-console lapsurgie-sim lapsurgie-g1-bridge)
 lapsurgie_strict_warnings(lapsurgie-console)

@@ -22,6 +22,7 @@
 #include "robot_bridge_report.hpp"
 #include "video_monitor.hpp"
 #include "journaling_control.hpp"
+#include "periodic_stats.hpp"
 #include "session_recording.hpp"
 #include "video_setup.hpp"
 
@@ -29,15 +30,21 @@ namespace lapsurgie::app {
 namespace {
 
 std::atomic<bool> g_stop_requested{false};
+std::atomic<bool> g_acknowledge_requested{false};
 
 void request_stop(int /*signal*/) { g_stop_requested = true; }
+void request_acknowledge(int /*signal*/) { g_acknowledge_requested = true; }
 
-void install_signal_handlers() {
+void install_signal_handlers(bool acknowledge_on_sigusr1) {
   struct sigaction action {};
   action.sa_handler = request_stop;
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  if (acknowledge_on_sigusr1) {
+    action.sa_handler = request_acknowledge;
+    sigaction(SIGUSR1, &action, nullptr);
+  }
 }
 
 void print_event(const teleop::Event& event, double t0) {
@@ -173,7 +180,7 @@ int run_headless(const HeadlessOptions& options) {
     std::cerr << "lapsurgie-console: " << warning << "\n";
   }
   std::cerr << "lapsurgie-console: " << describe_operator_inputs(session.options()) << "\n";
-  install_signal_handlers();
+  install_signal_handlers(options.acknowledge_on_sigusr1);
   if (arguments.record_dir) {  // before the first cycle: the bag holds the whole session
     auto recording_started = recording.start_recording(*arguments.record_dir);
     if (!recording_started) {
@@ -201,8 +208,19 @@ int run_headless(const HeadlessOptions& options) {
                              [](const std::string& line) { std::cerr << "lapsurgie-console: calibration " << line << "\n"; });
   std::string demo_rcm_outcome;
   std::string bridge_seen;
+  std::optional<PeriodicStats> stats;
+  if (options.stats_every_s) {
+    stats.emplace(*options.stats_every_s, session,
+                  video ? std::function<nlohmann::json()>([&video] { return video->report(); })
+                        : std::function<nlohmann::json()>());
+  }
   while (!g_stop_requested) {
+    if (g_acknowledge_requested.exchange(false)) {
+      std::cerr << "lapsurgie-console: SIGUSR1: acknowledge\n";
+      control.acknowledge();  // journalled as the operator's
+    }
     control.poll(on_event);
+    if (stats) stats->poll(std::cout);
     recording.poll();
     if (const std::string why = recording.stopped_reason(); !why.empty() && why != recording_stop_seen) {
       recording_stop_seen = why;

@@ -18,6 +18,11 @@ struct HeadlessOptions {
   std::optional<bool> auto_engage;
   bool align_to_master = true;
   bool quiet = false;
+  /// --stats-every SECONDS: a JSON statistics line on stdout per period (periodic_stats.hpp).
+  std::optional<double> stats_every_s;
+  /// --acknowledge-on-sigusr1: SIGUSR1 acknowledges the faults as the
+  /// operator's button would (a soak's scripted operator, bench/soak.py).
+  bool acknowledge_on_sigusr1 = false;
 };
 
 /// Runs and returns the exit code (0 ran, 1 could not start, 2 usage).

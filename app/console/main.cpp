@@ -79,6 +79,14 @@ const QCommandLineOption kAutoEngageOption(
 const QCommandLineOption kFreeRunningOption(
     QStringLiteral("free-running-loop"),
     QStringLiteral("Headless: do not align the loop's phase to the master stream (for comparisons)."));
+const QCommandLineOption kStatsEveryOption(
+    QStringLiteral("stats-every"),
+    QStringLiteral("Headless: print a JSON statistics line (loop lateness and misses, DDS and video counters) on "
+                   "stdout every SECONDS."),
+    QStringLiteral("SECONDS"));
+const QCommandLineOption kAcknowledgeOnSigusr1Option(
+    QStringLiteral("acknowledge-on-sigusr1"),
+    QStringLiteral("Headless: SIGUSR1 acknowledges the faults, as the operator's button (for a scripted soak)."));
 const QCommandLineOption kQuietOption(QStringLiteral("quiet"), QStringLiteral("Headless: do not print events."));
 const QCommandLineOption kVersionOption(QStringLiteral("version"),
                                         QStringLiteral("Print the versions of every component."));
@@ -164,6 +172,7 @@ void add_options(QCommandLineParser& parser) {
   for (const QCommandLineOption* option :
        {&kHeadlessOption, &kDemoOption, &kMasterOption, &kConfigOption, &kDomainOption, &kLoopRateOption,
         &kRunForOption, &kReportOption, &kNoAutoEngageOption, &kAutoEngageOption, &kFreeRunningOption, &kQuietOption,
+        &kStatsEveryOption, &kAcknowledgeOnSigusr1Option,
         &kVideoOption, &kHmdOption, &kScreenshotOption, &kCalibrationDirOption, &kCalibrateOption, &kRobotOption, &kSecurityOption,
         &kInsecureOption, &kStudyDbOption, &kRecordOption, &kJournalOption, &kReviewOption}) {
     parser.addOption(*option);
@@ -240,6 +249,8 @@ int run_headless(const QCommandLineParser& parser) {
   lapsurgie::app::HeadlessOptions options;
   bool bad = !session_arguments(parser, options.session);
   options.run_for_s = number_option(parser, kRunForOption, 0, 1e7, bad);
+  options.stats_every_s = number_option(parser, kStatsEveryOption, 0.1, 3600, bad);
+  options.acknowledge_on_sigusr1 = parser.isSet(kAcknowledgeOnSigusr1Option);
   if (bad) return kUsageError;
   if (parser.isSet(kAutoEngageOption) && parser.isSet(kNoAutoEngageOption)) {
     std::cerr << "lapsurgie-console: --auto-engage and --no-auto-engage: give one of them\n";

@@ -34,6 +34,7 @@ nlohmann::json video_report_json(const VideoReportInputs& inputs) {
           {"source_counters",
            {{"frames", inputs.counters.frames},
             {"stalls", inputs.counters.stalls},
+            {"stale_frames", inputs.counters.stale_frames},
             {"losses", inputs.counters.losses},
             {"restarts", inputs.counters.restarts},
             {"format_changes", inputs.counters.format_changes},

@@ -44,10 +44,8 @@ include(recording.cmake)
 include(bag_replay.cmake)
 include(common.cmake)
 target_link_libraries(lapsurgie_core_tests PRIVATE lapsurgie::core GTest::gtest_main)
-target_compile_definitions(lapsurgie_core_tests PRIVATE
-  LAPSURGIE_SHIPPED_PROFILE_FILE="${LAPSURGIE_DEFAULT_PROFILE}"
-  LAPSURGIE_REPLAY_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/../fixtures/replay"
-  LAPSURGIE_TELEOP_DOC="${PROJECT_SOURCE_DIR}/docs/teleop.md")
+configure_file(core_test_paths.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core_test_paths.hpp @ONLY)
+target_include_directories(lapsurgie_core_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 lapsurgie_strict_warnings(lapsurgie_core_tests)
 # GoogleTest's EXPECT_* macros expand to if/else: "if (c) EXPECT_..." is idiomatic.
 target_compile_options(lapsurgie_core_tests PRIVATE -Wno-dangling-else)

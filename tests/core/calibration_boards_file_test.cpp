@@ -1,5 +1,6 @@
 // The board definition files (boards.hpp): the shipped ones, their
 // compiled-in copies, and the refusals of bad files word for word.
+#include "core_test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <filesystem>

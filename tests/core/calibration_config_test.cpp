@@ -1,5 +1,6 @@
 // The configuration's "calibration" section: the shipped values, refusals
 // naming the key and the rule, and the loop's view of a judged directory.
+#include "core_test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <filesystem>

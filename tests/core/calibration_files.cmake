@@ -5,5 +5,3 @@ target_sources(lapsurgie_core_tests PRIVATE
   calibration_files_test.cpp
   calibration_set_test.cpp
 )
-target_compile_definitions(lapsurgie_core_tests PRIVATE
-  LAPSURGIE_CALIBRATION_RESOURCES="${LAPSURGIE_RESOURCES_DIR}/calibration")

@@ -1,3 +1,4 @@
+#include "core_test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>

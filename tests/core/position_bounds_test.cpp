@@ -1,6 +1,7 @@
 // Positions in the files a person edits or a tool writes have plausible
 // bounds: a port 20 m away (metres for millimetres, a stray digit) is refused
 // with the file, the key and the rule, in every loader that reads one.
+#include "core_test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <fstream>

@@ -2,6 +2,7 @@
 // implementation (tests/fixtures/g1/make_crc_vectors.py, struct.pack and a
 // Python bit loop), and the LowState_ checks (docs/g1.md "Wire format").
 
+#include "core_test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <array>

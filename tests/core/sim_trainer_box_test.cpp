@@ -1,6 +1,7 @@
 // Trainer box (the simulator's scene): the shipped file, its compiled-in
 // copy, its agreement with the default console configuration, and the
 // refusals of bad files (naming the file, the key and the rule).
+#include "core_test_paths.hpp"
 #include <gtest/gtest.h>
 #include <unistd.h>
 

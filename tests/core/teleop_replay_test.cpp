@@ -1,6 +1,7 @@
 // lapsurgie-replay's session on the shipped master recordings
 // (tests/fixtures/replay, made by make_fixtures.py): clutching, scaling,
 // faults and speed limits, checked on the cycles it prints.
+#include "core_test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <fstream>

@@ -5,6 +5,7 @@
 // too long, failures outside the cycle, and the last stage's wrist step limit.
 // Each of these failed (or did not compile) before the checks existed.
 
+#include "core_test_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -27,6 +27,7 @@ include(security.cmake)
 include(task_events.cmake)
 include(recording.cmake)
 include(video_recording.cmake)
+include(session.cmake)
 # lapsurgie_dds_types and Fast DDS directly: the tests play the other side
 # (dVRK, a robot bridge, ros2 topic echo) with plain generated types.
 target_link_libraries(lapsurgie_devices_tests PRIVATE

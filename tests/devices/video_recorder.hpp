@@ -16,6 +16,18 @@
 
 namespace lapsurgie::devices::video {
 
+/// A base for the capture times tests write into the stamp strip: a minute
+/// ahead of this machine's clock, fixed for the run, so the values stay
+/// exact to compare and a frame is never older than the stall timeout (a
+/// source drops such frames as stale).
+inline std::int64_t test_capture_base_ns() {
+  static const std::int64_t base_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count() +
+      60'000'000'000LL;
+  return base_ns;
+}
+
 struct ReceivedStamp {
   lapsurgie::video::FrameStamp stamp;
   int eye_width = 0;

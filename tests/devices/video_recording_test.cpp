@@ -23,6 +23,7 @@
 #include "lapsurgie/devices/video/recorded_video.hpp"
 #include "lapsurgie/devices/video/stereo_source.hpp"
 #include "lapsurgie/video/timestamp_strip.hpp"
+#include "video_recorder.hpp"
 
 namespace lapsurgie::devices::video {
 namespace {
@@ -36,7 +37,7 @@ constexpr int kHeight = 240;
 constexpr double kFps = 30.0;
 
 std::int64_t capture_ns_of(std::uint32_t index) {
-  return 1'760'000'000'987'654'321LL + static_cast<std::int64_t>(index) * 33'333'333LL + index % 5;
+  return lapsurgie::devices::video::test_capture_base_ns() + static_cast<std::int64_t>(index) * 33'333'333LL + index % 5;
 }
 
 // Side-by-side I420 with moving content and the stamp strip in the left eye.

@@ -36,7 +36,7 @@ std::int64_t steady_now_ns() {
 
 // A deterministic, odd capture time per frame: compared exactly after decoding.
 std::int64_t capture_ns_of(std::uint32_t index) {
-  return 1'750'000'000'123'456'789LL + static_cast<std::int64_t>(index) * 16'666'667LL + index % 7;
+  return lapsurgie::devices::video::test_capture_base_ns() + static_cast<std::int64_t>(index) * 16'666'667LL + index % 7;
 }
 
 // Long streams: count the frames, keep none (the decoder's buffers stay free).

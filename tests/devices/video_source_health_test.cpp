@@ -54,4 +54,23 @@ TEST(VideoSourceHealth, ARunningStreamStallsAfterTheTimeoutAndRecovers) {
   EXPECT_EQ(r.events[3].kind, SourceEventKind::streaming);
 }
 
+TEST(VideoSourceHealth, FramesOlderThanTheTimeoutAreRejectedAndTheStreamStalls) {
+  Recorded r;
+  const StreamFormat format{2560, 720, GST_VIDEO_FORMAT_I420};
+  r.health.on_started(0, "playing");
+  r.health.on_frame(100 * kMs, format);
+  EXPECT_FALSE(r.health.reject_stale(250 * kMs));  // at the timeout: still live
+  // A backlog delivered after a network stall: every frame is too old.
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(r.health.reject_stale((400 + i) * kMs));
+  r.health.check_stall(351 * kMs);
+  ASSERT_EQ(r.events.size(), 3u);
+  EXPECT_EQ(r.events[2].kind, SourceEventKind::stalled);
+  EXPECT_NE(r.events[2].message.find("5 frames came too old to show as live, the last 404 ms old"), std::string::npos)
+      << r.events[2].message;
+  lapsurgie::devices::video::SourceCounters counters;
+  r.health.fill(counters);
+  EXPECT_EQ(counters.stale_frames, 5u);
+  EXPECT_EQ(counters.frames, 1u);
+}
+
 }  // namespace

@@ -123,3 +123,4 @@ set_tests_properties(integration.window_screenshot PROPERTIES LABELS "integratio
 include(study.cmake)
 include(sim_task_events.cmake)
 include(recording.cmake)
+include(soak_options.cmake)

@@ -266,7 +266,12 @@ class Replayer {
 bool MasterStream::put(std::uint64_t index, const teleop::MasterSample& sample) {
   if (samples.empty()) first = index;
   if (index < first) {
-    samples.insert(samples.begin(), static_cast<std::size_t>(first - index), std::nullopt);
+    // Grown by value-initialisation and moved up, not insert(pos, n, nullopt):
+    // GCC 12 at -O1 (the sanitizer presets) warns that inserted copy's payload is uninitialised.
+    const auto more = static_cast<std::ptrdiff_t>(first - index);
+    samples.resize(samples.size() + static_cast<std::size_t>(more));
+    std::move_backward(samples.begin(), samples.end() - more, samples.end());
+    std::fill(samples.begin(), samples.begin() + more, std::nullopt);
     first = index;
   }
   if (index - first >= samples.size()) samples.resize(static_cast<std::size_t>(index - first + 1));

@@ -73,8 +73,6 @@ class RobotLinkImpl final : public RobotLink {
   std::array<std::unique_ptr<ReaderListener<sensor_msgs::msg::JointState>>, 2> jaw_listeners_;
   std::unique_ptr<ReaderListener<lapsurgie_msgs::msg::BridgeState>> bridge_listener_;
   Endpoints endpoints_;  // after the listeners: destroyed (closed) before them
-  /// measured_cp's link-loss deadline, per arm (by teleop::index_of).
-  SampleWatchdog<2> watchdog_;
 
   std::array<fdds::DataWriter*, 2> servo_writers_{};
   std::array<fdds::DataWriter*, 2> jaw_writers_{};
@@ -97,6 +95,10 @@ class RobotLinkImpl final : public RobotLink {
   std::atomic<std::uint64_t> joints_rejected_{0};
   std::atomic<std::uint64_t> bridge_state_received_{0};
   std::atomic<std::uint64_t> bridge_state_rejected_{0};
+  /// measured_cp's link-loss deadline, per arm (by teleop::index_of). Last:
+  /// its thread starts in its constructor and reaches on_deadline_missed,
+  /// so every member it touches must be constructed before it.
+  SampleWatchdog<2> watchdog_;
 };
 
 Expected<bool> RobotLinkImpl::open() {

@@ -294,6 +294,11 @@ void GstStereoSource::finish_frame(StereoFrame& frame, const MappedSample& left,
     frame.stamp = running_->stamps.stamp_for(pts);
   }
   if (running_ && running_->has_arrivals) frame.first_packet_steady_ns = running_->arrivals.first_arrival_for(pts);
+  // A frame that says it is older than the stall timeout (a backlog after a
+  // network stall, a loaded machine) is not live: drop it, let the stall show.
+  if (frame.stamp && frame.stamp->capture_ns > 0 && health_.reject_stale(realtime_ns() - frame.stamp->capture_ns)) {
+    return;
+  }
   frame.sequence = sequence_++;
   frame.delivered_steady_ns = monotonic_ns();
   health_.on_frame(frame.delivered_steady_ns, format);

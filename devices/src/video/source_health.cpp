@@ -47,6 +47,7 @@ void SourceHealth::on_frame(std::int64_t now_ns, const StreamFormat& format) {
     const State before = state_;
     const std::int64_t gap_ns = now_ns - std::max(last_frame_ns_, started_ns_);
     last_frame_ns_ = now_ns;
+    stale_since_fresh_ = 0;
     if (before != State::streaming) {
       state_ = State::streaming;
       std::string message = "first frame, " + to_string(format);
@@ -68,6 +69,15 @@ void SourceHealth::on_frame(std::int64_t now_ns, const StreamFormat& format) {
   deliver(pending);
 }
 
+bool SourceHealth::reject_stale(std::int64_t age_ns) {
+  if (age_ns <= stall_timeout_ns_) return false;
+  const std::lock_guard lock(mutex_);
+  ++counters_.stale_frames;
+  ++stale_since_fresh_;
+  last_stale_age_ns_ = age_ns;
+  return true;
+}
+
 std::int64_t SourceHealth::check_stall(std::int64_t now_ns) {
   const std::lock_guard emit_lock(emit_mutex_);
   Pending pending;
@@ -82,9 +92,13 @@ std::int64_t SourceHealth::check_stall(std::int64_t now_ns) {
     if (since_ns < timeout_ns) return timeout_ns - since_ns;
     state_ = State::stalled;
     ++counters_.stalls;
-    pending.first = SourceEvent{SourceEventKind::stalled, now_ns,
-                                (last_frame_ns_ > started_ns_ ? "no frame for " : "no first frame after ") +
-                                    milliseconds(since_ns)};
+    std::string message =
+        (last_frame_ns_ > started_ns_ ? "no frame for " : "no first frame after ") + milliseconds(since_ns);
+    if (stale_since_fresh_ > 0) {
+      message += " (" + std::to_string(stale_since_fresh_) + " frames came too old to show as live, the last " +
+                 milliseconds(last_stale_age_ns_) + " old)";
+    }
+    pending.first = SourceEvent{SourceEventKind::stalled, now_ns, message};
   }
   deliver(pending);
   return stall_timeout_ns_;
@@ -115,6 +129,7 @@ void SourceHealth::fill(SourceCounters& counters) const {
   counters.losses = counters_.losses;
   counters.restarts = counters_.restarts;
   counters.format_changes = counters_.format_changes;
+  counters.stale_frames = counters_.stale_frames;
 }
 
 }  // namespace lapsurgie::devices::video::detail

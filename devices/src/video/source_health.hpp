@@ -29,6 +29,11 @@ class SourceHealth {
   void on_started(std::int64_t now_ns, const std::string& message);
   /// A frame of `format` is about to be delivered (streaming thread).
   void on_frame(std::int64_t now_ns, const StreamFormat& format);
+  /// Whether a frame `age_ns` old (its timestamp strip's capture time against
+  /// this machine's clock) is too old to be shown as live: older than the
+  /// stall timeout. Such a frame is counted and must not be delivered; the
+  /// stream stalls if no fresh frame follows (README "Stereo video").
+  bool reject_stale(std::int64_t age_ns);
   /// Raises `stalled` when no frame came for the stall timeout; returns the
   /// ns to wait before the next check.
   std::int64_t check_stall(std::int64_t now_ns);
@@ -55,6 +60,8 @@ class SourceHealth {
   bool recovering_ = false;  ///< lost since the last frame
   std::int64_t started_ns_ = 0;
   std::int64_t last_frame_ns_ = 0;
+  std::uint64_t stale_since_fresh_ = 0;  ///< stale frames since the last fresh one
+  std::int64_t last_stale_age_ns_ = 0;
   std::optional<StreamFormat> format_;
   SourceCounters counters_;
 };

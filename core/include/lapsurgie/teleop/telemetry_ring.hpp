@@ -5,6 +5,11 @@
 // (seqlock): a reader keeps a copy only if the slot was not rewritten while
 // it copied, so it never sees a torn record. Old records are overwritten:
 // a slow reader loses history, never blocks the writer.
+//
+// The record's bytes are copied through 8-byte atomic words (release on
+// store, acquire on load): a plain memcpy racing the writer would be a data
+// race, undefined in C++ and reported by ThreadSanitizer, and fences are
+// not modelled by it. On x86 these are ordinary moves.
 
 #include <array>
 #include <atomic>
@@ -27,8 +32,13 @@ class TelemetryRing {
     const std::uint64_t index = written_.load(std::memory_order_relaxed);
     Slot& slot = slots_[index & (Capacity - 1)];
     slot.sequence.store(2 * index + 1, std::memory_order_relaxed);  // odd: being written
-    std::atomic_thread_fence(std::memory_order_release);
-    std::memcpy(slot.bytes, &record, sizeof(Record));
+    // release per word: a reader that sees a new word then sees the odd sequence.
+    const auto* bytes = reinterpret_cast<const unsigned char*>(&record);
+    for (std::size_t w = 0; w < kWords; ++w) {
+      std::uint64_t word = 0;
+      std::memcpy(&word, bytes + w * 8, word_size(w));
+      slot.words[w].store(word, std::memory_order_release);
+    }
     slot.sequence.store(2 * index + 2, std::memory_order_release);
     written_.store(index + 1, std::memory_order_release);
   }
@@ -48,8 +58,11 @@ class TelemetryRing {
       const Slot& slot = slots_[index & (Capacity - 1)];
       const std::uint64_t before = slot.sequence.load(std::memory_order_acquire);
       Record copy;
-      std::memcpy(&copy, slot.bytes, sizeof(Record));
-      std::atomic_thread_fence(std::memory_order_acquire);
+      auto* bytes = reinterpret_cast<unsigned char*>(&copy);
+      for (std::size_t w = 0; w < kWords; ++w) {
+        const std::uint64_t word = slot.words[w].load(std::memory_order_acquire);
+        std::memcpy(bytes + w * 8, &word, word_size(w));
+      }
       const std::uint64_t after = slot.sequence.load(std::memory_order_relaxed);
       if (before == 2 * index + 2 && after == before) {
         out.push_back(copy);
@@ -77,9 +90,15 @@ class TelemetryRing {
   [[nodiscard]] std::uint64_t written() const { return written_.load(std::memory_order_acquire); }
 
  private:
+  static constexpr std::size_t kWords = (sizeof(Record) + 7) / 8;
+  /// Bytes of the record in word `w` (the last word may be partial).
+  static constexpr std::size_t word_size(std::size_t w) {
+    return w + 1 < kWords ? 8 : sizeof(Record) - 8 * (kWords - 1);
+  }
+  static_assert(std::atomic<std::uint64_t>::is_always_lock_free);
   struct Slot {
     std::atomic<std::uint64_t> sequence{0};
-    alignas(Record) unsigned char bytes[sizeof(Record)];
+    std::array<std::atomic<std::uint64_t>, kWords> words{};
   };
   std::array<Slot, Capacity> slots_{};
   std::atomic<std::uint64_t> written_{0};

@@ -48,6 +48,9 @@ struct SourceCounters {
   std::uint64_t losses = 0;
   std::uint64_t restarts = 0;
   std::uint64_t format_changes = 0;
+  /// Frames whose timestamp strip says they were captured longer than the
+  /// stall timeout ago: dropped, never shown as live.
+  std::uint64_t stale_frames = 0;
   std::uint64_t rtp_packets = 0;  ///< RTP sources only
   /// Two-stream sources: an eye's frame replaced by a newer one before the
   /// other eye's came (the pair is always the newest of each eye).
