@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <optional>
+#include <utility>
 
 namespace lapsurgie::recording::detail {
 
@@ -126,11 +127,11 @@ class Parser {
         ++next_;
         auto value = child(indent, true);
         if (!value) return value;
-        node.map.emplace_back(key->scalar, std::move(value).value());
+        node.map.push_back(YamlEntry{key->scalar, std::move(value).value()});
       } else {
         auto value = scalar(line, rest);
         if (!value) return value;
-        node.map.emplace_back(key->scalar, std::move(value).value());
+        node.map.push_back(YamlEntry{key->scalar, std::move(value).value()});
         ++next_;
       }
     }

@@ -6,22 +6,30 @@
 
 #include <memory>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "lapsurgie/common/expected.hpp"
 
 namespace lapsurgie::recording::detail {
 
+struct YamlEntry;
+
 struct YamlNode {
   enum class Kind { null, scalar, map, sequence };
   Kind kind = Kind::null;
   std::string scalar;
-  std::vector<std::pair<std::string, YamlNode>> map;
+  /// A struct, not std::pair<std::string, YamlNode>: a pair of a type still
+  /// incomplete here is undefined, and clang's libstdc++ build refuses it.
+  std::vector<YamlEntry> map;
   std::vector<YamlNode> sequence;
 
   /// The value of `key` in a map, nullptr if absent (or not a map).
   [[nodiscard]] const YamlNode* find(const std::string& key) const;
+};
+
+struct YamlEntry {
+  std::string key;
+  YamlNode value;
 };
 
 /// `where` starts each message ("DIR/metadata.yaml").
