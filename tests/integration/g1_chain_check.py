@@ -71,8 +71,12 @@ def run_chain(args):
             raise RuntimeError("the simulator did not stop cleanly:\n" + sim.log()[-3000:])
         reports = bridge.read_report(), sim.read_report(), console2.read_report()
         # A new console that never found the robot (Fast DDS discovery after a
-        # participant on this host was SIGKILLed, seen once in CI) is retried too.
-        stalled = "master_stale" in console1.log() + console2.log() or "engaged:" not in console2.log()
+        # participant on this host was SIGKILLed, seen once in CI) is retried too,
+        # as is one whose measured state paused past the link deadline (50 ms,
+        # robot_link_lost: a fault that waits for an acknowledge the script
+        # never gives, seen once in CI 90 ms after the second console engaged).
+        logs = console1.log() + console2.log()
+        stalled = "master_stale" in logs or "robot_link_lost" in logs or "engaged:" not in console2.log()
     except Exception as error:
         harness.dump_logs()
         harness.cleanup()
@@ -153,7 +157,7 @@ def main():
             dp.fail(NAME, "; ".join(found) + f" (logs and reports in {harness.workdir})")
         # A machine stall (this VM stops threads for tens of ms now and then)
         # makes a console fault on a stale master; not what this test is about.
-        print(f"{NAME}: attempt {attempt}: {found[0]}, after a machine stall (master_stale) or a new console "
+        print(f"{NAME}: attempt {attempt}: {found[0]}, after a machine stall (master_stale, robot_link_lost) or a new console "
               f"that never found the robot: repeating the run")
 
 
