@@ -3,7 +3,8 @@
 # (packaging/setup-debian.sh), configures with the CMake presets, builds, then
 #   demo   starts the console demo: lapsurgie-console --demo (the simulator as
 #          a child, a scripted peg transfer); offscreen smoke run without a display
-#   test   runs every test (dev preset) and proves core builds without Qt
+#   test   runs every test (dev preset), proves core builds without Qt, then
+#          what `sanitizers` runs (CI's run: docs/ci.md)
 #   sanitizers  the unit and integration tests under ASan + UBSan, the threaded
 #          ones under TSan, every fuzz target over its corpus plus 30 s of new inputs
 #   bench  builds the release preset and runs the benchmarks
@@ -29,6 +30,16 @@ configure_and_build() {
   cmake --build --preset "$preset" "$@"
 }
 
+# ASan + UBSan on the unit and integration tests, TSan on the threaded ones,
+# and every fuzz target over its corpus plus 30 s of new inputs (docs/ci.md),
+# each building only the programs its tests run.
+sanitizers() {
+  timed bash tests/sanitizers/run.sh asan
+  timed bash tests/sanitizers/run.sh tsan
+  timed configure_and_build fuzz --target lapsurgie_fuzz
+  timed bash tests/fuzz/smoke.sh build/fuzz
+}
+
 # Runs a step and says how long it took (CI's time budget: docs/ci.md).
 timed() {
   local started=$SECONDS
@@ -52,15 +63,10 @@ case "$command" in
     # core and tests/core alone, with Qt, Fast DDS and GStreamer disabled.
     timed configure_and_build core-only
     timed ctest --preset core-only --output-on-failure
+    timed sanitizers
     ;;
   sanitizers)
-    # ASan + UBSan on the unit and integration tests, TSan on the threaded ones,
-    # and every fuzz target over its corpus plus 30 s of new inputs (docs/ci.md),
-    # each building only the programs its tests run.
-    timed bash tests/sanitizers/run.sh asan
-    timed bash tests/sanitizers/run.sh tsan
-    timed configure_and_build fuzz --target lapsurgie_fuzz
-    timed bash tests/fuzz/smoke.sh build/fuzz
+    timed sanitizers
     ;;
   bench)
     configure_and_build release --target bench_kinematics bench_teleop bench_gui_plots bench_video_replay \

@@ -36,7 +36,10 @@ TEST(BoundedText, KeepsTextThatFitsExactly) {
 }
 
 TEST(BoundedText, CutsLongTextAndSaysSo) {
-  BoundedText<16> text("the master sample is far too old");
+  // From a string, not the literal: with a literal's length known, GCC 12 at
+  // -O1 (the asan preset) warns of the whole-copy branch the cut never takes.
+  const std::string long_text = "the master sample is far too old";
+  BoundedText<16> text(long_text);
   EXPECT_TRUE(text.truncated());
   EXPECT_EQ(text, "the master sa...");
   text.append(" more");  // nothing is appended after a cut

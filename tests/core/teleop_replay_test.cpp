@@ -203,5 +203,19 @@ TEST(TeleopReplay, AbsurdTimesAreInvalidAndStepNoCycles) {
   EXPECT_TRUE(errors_of(R"({"t":70,"operator_present":false})").empty()) << "the same time again is in order";
 }
 
+TEST(TeleopReplay, AShorterMaximumGapIsTheLimitAndStepsAtMostItsCycles) {
+  std::vector<json> out;
+  ReplaySession session(
+      teleop::default_config(), [&](const std::string& l) { out.push_back(json::parse(l)); }, 0.1);
+  session.feed(R"({"t":0,"operator_present":true})");
+  session.feed(R"({"t":0.1,"operator_present":true})");
+  EXPECT_EQ(session.cycles(), 50u) << "0.1 s at 500 Hz is stepped";
+  session.feed(R"({"t":0.2001,"operator_present":true})");
+  ASSERT_FALSE(out.empty());
+  EXPECT_EQ(out.back().value("status", ""), "invalid");
+  EXPECT_NE(out.back().value("error", "").find("more than the 0.1 s"), std::string::npos) << out.back().dump();
+  EXPECT_EQ(session.cycles(), 50u) << "a refused line steps no cycles";
+}
+
 }  // namespace
 }  // namespace lapsurgie::tools

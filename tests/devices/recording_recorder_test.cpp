@@ -62,8 +62,8 @@ teleop::MasterSample master_sample(int k, Arm arm) {
   s.master_T_m.linear() = Eigen::AngleAxisd(0.01 * k + 0.2, Eigen::Vector3d(0.3, sign, 0.5).normalized()).toRotationMatrix();
   s.master_T_m.translation() = Eigen::Vector3d(0.01 * k, sign * 0.2, -0.05 * k);
   s.gripper = 0.3 + 0.002 * k;
-  s.stamp_ns = 1'766'000'001'000'000'000 + k * 1'000'003;
-  s.receive_wall_ns = 1'766'000'001'000'500'000 + k * 1'000'001;
+  s.stamp_ns = 1'766'000'001'000'000'000 + std::int64_t{k} * 1'000'003;
+  s.receive_wall_ns = 1'766'000'001'000'500'000 + std::int64_t{k} * 1'000'001;
   s.gripper_valid = k % 5 != 0;
   if (k % 3 == 0) s.gripper_t = s.t - 0.0004;
   return s;

@@ -17,10 +17,12 @@ add_library(lapsurgie_fuzz_dds STATIC
 target_include_directories(lapsurgie_fuzz_dds PUBLIC ${devices_dir}/include ${devices_dir}/src/dds)
 target_link_libraries(lapsurgie_fuzz_dds PUBLIC lapsurgie::core lapsurgie_dds_types fastrtps fastcdr)
 
+configure_file(fuzz_paths.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/fuzz_paths.hpp @ONLY)
+
 function(lapsurgie_fuzz_target name)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-  target_compile_definitions(fuzz_${name} PRIVATE LAPSURGIE_FUZZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_link_libraries(fuzz_${name} PRIVATE ${ARGN})
   lapsurgie_strict_warnings(fuzz_${name})
 endfunction()

@@ -1,6 +1,7 @@
 // The console configuration file (core teleop parse_config): every key,
 // range and profile reference, and the neutral-tip reachability check.
 #include "fuzz_common.hpp"
+#include "fuzz_paths.hpp"
 #include "lapsurgie/teleop/config_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -9,11 +9,14 @@
 
 namespace {
 constexpr std::size_t kParsedOutputs = 64;
-// A replay legitimately steps 30 000 cycles per line (kMaxReplayGap): an
-// input stops being fed past this many (1 s at 500 Hz), so that the
-// campaign tries inputs rather than cycles (the gap limit itself is what
-// teleop_replay_test checks).
-constexpr std::size_t kMaxCycles = 500;
+// A replay legitimately steps 30 000 cycles per line (kMaxReplayGap), which
+// made this target run 18 inputs/s. Here a line may be at most 0.1 s after
+// the previous one (50 cycles at 500 Hz; a longer gap is refused by the same
+// rule, as an "invalid" line) and an input stops being fed past 200 cycles,
+// so that the campaign tries inputs rather than cycles. The 60 s limit itself
+// is what teleop_replay_test checks.
+constexpr double kMaxGap = 0.1;
+constexpr std::size_t kMaxCycles = 200;
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -24,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (++outputs <= kParsedOutputs || out.find("invalid") != std::string::npos) {
       lapsurgie::fuzz::check(nlohmann::json::parse(out, nullptr, false).is_object(), "an output line is not JSON");
     }
-  });
+  }, kMaxGap);
   auto text = lapsurgie::fuzz::as_text(data, size);
   while (!text.empty() && session.cycles() < kMaxCycles) {
     const auto end = text.find('\n');

@@ -24,8 +24,8 @@ teleop::MasterSample sample_at(double t, const Eigen::Isometry3d& master_T_m, do
 }  // namespace
 
 ReplaySession::ReplaySession(const teleop::TeleopConfig& config,
-                             std::function<void(const std::string&)> write_line)
-    : cycle_(config), write_line_(std::move(write_line)), period_(1.0 / config.loop_rate) {
+                             std::function<void(const std::string&)> write_line, double max_gap)
+    : cycle_(config), write_line_(std::move(write_line)), period_(1.0 / config.loop_rate), max_gap_(max_gap) {
   cycle_.set_robot_operating_state(teleop::RobotOperatingState::enabled);
 }
 
@@ -61,8 +61,8 @@ std::string ReplaySession::time_problem(double t) const {
     why << "is outside [0, " << kMaxReplayTime << "] s (times are from the start of the recording)";
   } else if (last_line_t_ && t < *last_line_t_) {
     why << "is earlier than the previous line's " << *last_line_t_ << " s (lines must be in time order)";
-  } else if (last_line_t_ && t - *last_line_t_ > kMaxReplayGap) {
-    why << "is " << t - *last_line_t_ << " s after the previous line, more than the " << kMaxReplayGap
+  } else if (last_line_t_ && t - *last_line_t_ > max_gap_) {
+    why << "is " << t - *last_line_t_ << " s after the previous line, more than the " << max_gap_
         << " s a replay steps through (split the recording)";
   } else {
     return {};

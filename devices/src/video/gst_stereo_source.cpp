@@ -5,6 +5,7 @@
 
 #include "lapsurgie/devices/internal_error.hpp"
 #include "video/pipeline_descriptions.hpp"
+#include "video/streaming_handover.hpp"
 
 namespace lapsurgie::devices::video::detail {
 
@@ -190,6 +191,7 @@ bool GstStereoSource::build_and_play(std::string& error) {
     bus_ = running_->bus.get();
   }
   const std::string recording_note = join_recording(pipeline);
+  for (const SinkContext& context : sink_contexts_) publish_to_streaming_threads(&context);
   // PAUSED first: a live source opens its device here but sends nothing, so
   // an absent device fails before `started`, and `started` precedes frames.
   auto fail_with_bus_error = [&](const char* what) {
@@ -243,6 +245,7 @@ void GstStereoSource::teardown() {
 }
 
 GstFlowReturn GstStereoSource::on_new_sample(GstAppSink* sink, gpointer context) {
+  receive_on_streaming_thread(context);
   auto* sink_context = static_cast<SinkContext*>(context);
   try {
     return sink_context->source->take_sample(sink, sink_context->role);

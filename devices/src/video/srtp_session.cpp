@@ -6,6 +6,7 @@
 
 #include "lapsurgie/devices/internal_error.hpp"
 #include "video/gst_handles.hpp"
+#include "video/streaming_handover.hpp"
 
 namespace lapsurgie::devices::video::detail {
 
@@ -50,12 +51,14 @@ void SrtpReceiver::attach(GstElement* udp_source, GstElement* srtp_decoder, cons
   key_ = key;
   received_ = received;
   passed_ = passed;
+  publish_to_streaming_threads(this);
   g_signal_connect(srtp_decoder, "request-key", G_CALLBACK(&SrtpReceiver::on_request_key), this);
   add_probe(udp_source, "src", &SrtpReceiver::on_received, this);
   add_probe(srtp_decoder, "rtp_src", &SrtpReceiver::on_passed, this);
 }
 
 GstCaps* SrtpReceiver::on_request_key(GstElement* /*decoder*/, guint ssrc, gpointer self) {
+  receive_on_streaming_thread(self);
   auto* receiver = static_cast<SrtpReceiver*>(self);
   std::uint32_t roc = 0;
   {
@@ -72,12 +75,14 @@ GstCaps* SrtpReceiver::on_request_key(GstElement* /*decoder*/, guint ssrc, gpoin
 }
 
 GstPadProbeReturn SrtpReceiver::on_received(GstPad* /*pad*/, GstPadProbeInfo* info, gpointer self) {
+  receive_on_streaming_thread(self);
   run_guarded("video SRTP packet probe",
               [&] { static_cast<SrtpReceiver*>(self)->note_received(GST_PAD_PROBE_INFO_BUFFER(info)); });
   return GST_PAD_PROBE_OK;
 }
 
 GstPadProbeReturn SrtpReceiver::on_passed(GstPad* /*pad*/, GstPadProbeInfo* /*info*/, gpointer self) {
+  receive_on_streaming_thread(self);
   auto* receiver = static_cast<SrtpReceiver*>(self);
   receiver->passed_->fetch_add(1);
   receiver->last_passed_ = true;

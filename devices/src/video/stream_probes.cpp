@@ -5,6 +5,7 @@
 #include "lapsurgie/devices/internal_error.hpp"
 #include "video/gst_handles.hpp"
 #include "video/mapped_sample.hpp"
+#include "video/streaming_handover.hpp"
 
 namespace lapsurgie::devices::video::detail {
 
@@ -19,10 +20,12 @@ void add_buffer_probe(GstElement* element, const char* pad_name, GstPadProbeCall
 
 void RtpArrivalProbe::attach(GstElement* udp_source, std::atomic<std::uint64_t>* packets) {
   packets_ = packets;
+  publish_to_streaming_threads(this);
   add_buffer_probe(udp_source, "src", &RtpArrivalProbe::on_buffer, this);
 }
 
 GstPadProbeReturn RtpArrivalProbe::on_buffer(GstPad* /*pad*/, GstPadProbeInfo* info, gpointer self) {
+  receive_on_streaming_thread(self);
   run_guarded("video RTP arrival probe", [&] { static_cast<RtpArrivalProbe*>(self)->note(GST_PAD_PROBE_INFO_BUFFER(info)); });
   return GST_PAD_PROBE_OK;
 }
@@ -56,10 +59,12 @@ std::int64_t RtpArrivalProbe::first_arrival_for(GstClockTime pts) const {
 
 void StampReaderProbe::attach(GstElement* converter, int left_width_divisor) {
   left_width_divisor_ = left_width_divisor;
+  publish_to_streaming_threads(this);
   add_buffer_probe(converter, "sink", &StampReaderProbe::on_buffer, this);
 }
 
 GstPadProbeReturn StampReaderProbe::on_buffer(GstPad* pad, GstPadProbeInfo* info, gpointer self) {
+  receive_on_streaming_thread(self);
   // A probe is GStreamer's streaming thread calling in: nothing may escape.
   run_guarded("video stamp reader probe", [&] { read(pad, info, self); });
   return GST_PAD_PROBE_OK;
@@ -89,10 +94,12 @@ std::optional<lapsurgie::video::FrameStamp> StampReaderProbe::stamp_for(GstClock
 }
 
 void TestPatternStamper::attach(GstElement* test_source) {
+  publish_to_streaming_threads(this);
   add_buffer_probe(test_source, "src", &TestPatternStamper::on_buffer, this);
 }
 
 GstPadProbeReturn TestPatternStamper::on_buffer(GstPad* pad, GstPadProbeInfo* info, gpointer self) {
+  receive_on_streaming_thread(self);
   run_guarded("video test pattern stamper probe", [&] { write_stamp(pad, info, self); });
   return GST_PAD_PROBE_OK;
 }

@@ -32,8 +32,11 @@ inline constexpr double kMaxReplayGap = 60.0;
 
 class ReplaySession {
  public:
-  /// `write_line` receives each output line, without newline.
-  ReplaySession(const teleop::TeleopConfig& config, std::function<void(const std::string&)> write_line);
+  /// `write_line` receives each output line, without newline. `max_gap` (s)
+  /// is the longest gap stepped through; a fuzzer passes less, to try inputs
+  /// rather than cycles.
+  ReplaySession(const teleop::TeleopConfig& config, std::function<void(const std::string&)> write_line,
+                double max_gap = kMaxReplayGap);
 
   /// Handles one input line: runs the cycles due before its time, then applies
   /// it. A line that cannot be parsed or validated yields an "invalid" line.
@@ -60,6 +63,7 @@ class ReplaySession {
   teleop::TeleopCycle cycle_;
   std::function<void(const std::string&)> write_line_;
   double period_;
+  double max_gap_;
   std::optional<double> next_cycle_t_;
   std::optional<double> last_line_t_;  ///< t of the last accepted line
   teleop::Pedals pedals_;
