@@ -2,6 +2,7 @@
 the headless console and the CycloneDDS peer on a private DDS domain, stop
 them cleanly (SIGINT) or kill them (SIGKILL, a crash), and read their JSON
 reports. Waits poll files and processes; nothing here asserts timing."""
+import atexit
 import json
 import os
 import signal
@@ -65,6 +66,10 @@ class Harness:
         self.args = args
         self.workdir = tempfile.mkdtemp(prefix=f"lapsurgie-{name}-")
         self.processes = []
+        # fail() exits at once: whatever still runs of this test must not
+        # outlive it and join the next test on the same domain (a simulator
+        # left by an aborted run did, and moved the next run's tips).
+        atexit.register(self.cleanup)
 
     def _start(self, label, command, with_report=True):
         report = os.path.join(self.workdir, f"{label}.json")

@@ -16,13 +16,12 @@ case "$preset" in
              lapsurgie-console lapsurgie-sim lapsurgie-g1-bridge lapsurgie-kin lapsurgie-replay
              lapsurgie-calib lapsurgie-pki lapsurgie-study lapsurgie-cyclone-peer
              lapsurgie-fastdds-counterpart lapsurgie-g1-peer calib_views_writer lapsurgie-study-writer)
-    # Left out (tests/sanitizers/README.md "ASan"): the AppImage tests; two
-    # whole-program tests paced by the wall clock that ASan's slowdown breaks
-    # (console_sim's script plays a second pass, recording_demo's simulator
-    # events come too late); and the foreign-CA handshake, in which Fast DDS
-    # 2.9 leaks the peer's certificates inside libcrypto.
+    # Left out (tests/sanitizers/README.md "ASan"): the AppImage tests; the
+    # recorded demo, whose arms ASan's slowdown keeps held (no task event in
+    # its 30 s); and the foreign-CA handshake, in which Fast DDS 2.9 leaks the
+    # peer's certificates inside libcrypto.
     selection=(-L 'unit|integration' -LE 'gui|slow'
-               -E 'appimage|^integration\.console_sim$|^integration\.recording_demo$|SecureLink\.AParticipantOfAForeignCa')
+               -E 'appimage|^integration\.recording_demo$|SecureLink\.AParticipantOfAForeignCa')
     ;;
   tsan)
     targets=(lapsurgie_core_tests lapsurgie_devices_tests)
