@@ -26,7 +26,7 @@ import netfault_topology as nt  # noqa: E402
 
 NAME = "netfault"
 SKIP = 77
-IMPAIR_AT = 5.0        # loop time the impairment starts (both arms engaged by then)
+IMPAIR_AT = 5.0        # script time the impairment starts (both arms engaged by then)
 FIRST_ACK_AFTER = 3.0  # s after the link is clean again: the operator's first acknowledge
 VIDEO_PORT = 5700
 MAX_CUT_DELAY = 2.0    # s the cut may wait for both arms to be engaged
@@ -101,8 +101,12 @@ def log_events(log_path):
     return found
 
 
-def wait_loop_offset(log_path, process, timeout):
-    """wall − loop time from the console's first event line ("   0.133 s ...")."""
+def wait_loop_start(log_path, process, timeout):
+    """Wall time of the console's first event line (arm_ready, in the loop's
+    first cycles): the script's time 0, near enough. Not wall − the line's
+    loop time: a recording console prints the monotonic clock (hours since
+    boot), and a cut planned at "loop time 5 s" then came at once, before
+    the video had streamed (seen in CI: no stall reported in the partition)."""
     end = time.monotonic() + timeout
     while time.monotonic() < end and process.poll() is None:
         with open(log_path, errors="replace") as f:
@@ -110,7 +114,8 @@ def wait_loop_offset(log_path, process, timeout):
                 words = line.split()
                 if len(words) > 2 and words[0] == "lapsurgie-console:" and words[2] == "s":
                     try:
-                        return time.time() - float(words[1])
+                        float(words[1])
+                        return time.time()
                     except ValueError:
                         pass
         time.sleep(0.01)
@@ -157,10 +162,10 @@ def run_scenario(args, name, index, seed):
             "--calibration-dir", args.calibration_dir, "--config", config, "--video", "config", "--run-for", str(run_for),
             "--report", os.path.join(workdir, "console.json"), "--record", bag,
             "--journal", os.path.join(workdir, "journal.jsonl")])
-        offset = wait_loop_offset(os.path.join(workdir, "console.stderr"), console, 30.0)
-        if offset is None:
+        loop_start = wait_loop_start(os.path.join(workdir, "console.stderr"), console, 30.0)
+        if loop_start is None:
             raise RuntimeError("the console printed no event line (never saw the robot?)")
-        time.sleep(max(0.0, offset + IMPAIR_AT - time.time()))
+        time.sleep(max(0.0, loop_start + IMPAIR_AT - time.time()))
         # A loaded machine may have stalled the picture at the start (a
         # video_lost the script acknowledges at 2-4 s): cut only once both
         # arms are engaged, waiting at most MAX_CUT_DELAY.
