@@ -40,6 +40,16 @@ sanitizers() {
   timed bash tests/fuzz/smoke.sh build/fuzz
 }
 
+# A preset's tests: the unit tests two at a time (pure computation, each in its
+# own process and temporary directory, no DDS), then the others one at a time (they
+# run whole programs against the clock and share DDS domains). docs/ci.md.
+run_tests() {
+  local preset=$1
+  shift
+  timed ctest --preset "$preset" --output-on-failure -j2 -L '^unit$' "$@"
+  timed ctest --preset "$preset" --output-on-failure -LE '^unit$' "$@"
+}
+
 # Runs a step and says how long it took (CI's time budget: docs/ci.md).
 timed() {
   local started=$SECONDS
@@ -59,10 +69,10 @@ case "$command" in
     ;;
   test)
     timed configure_and_build dev
-    timed ctest --preset dev --output-on-failure "$@"
+    run_tests dev "$@"
     # core and tests/core alone, with Qt, Fast DDS and GStreamer disabled.
     timed configure_and_build core-only
-    timed ctest --preset core-only --output-on-failure
+    run_tests core-only
     timed sanitizers
     ;;
   sanitizers)

@@ -20,11 +20,15 @@ case "$preset" in
     # recorded demo, whose arms ASan's slowdown keeps held (no task event in
     # its 30 s); and the foreign-CA handshake, in which Fast DDS 2.9 leaks the
     # peer's certificates inside libcrypto.
-    selection=(-L 'unit|integration' -LE 'gui|slow'
-               -E 'appimage|^integration\.recording_demo$|SecureLink\.AParticipantOfAForeignCa')
+    excluded='appimage|^integration\.recording_demo$|SecureLink\.AParticipantOfAForeignCa'
+    # The unit tests two at a time (core alone, no DDS), the integration ones
+    # one at a time (whole programs against the clock, shared DDS domains).
+    parallel=(-j2 -L '^unit$' -LE 'gui|slow' -E "$excluded")
+    selection=(-L integration -LE '^unit$|gui|slow' -E "$excluded")
     ;;
   tsan)
     targets=(lapsurgie_core_tests lapsurgie_devices_tests)
+    parallel=()
     selection=(-R "$(grep -v '^#' "$here/tsan_tests.txt" | tr -d '\n')")
     ;;
   *)
@@ -35,4 +39,7 @@ esac
 
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset" --target "${targets[@]}"
+if [ ${#parallel[@]} -gt 0 ]; then
+  ctest --preset "$preset" --output-on-failure "${parallel[@]}"
+fi
 ctest --preset "$preset" --output-on-failure "${selection[@]}"
