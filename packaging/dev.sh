@@ -40,7 +40,7 @@ sanitizers() {
   timed bash tests/fuzz/smoke.sh build/fuzz
 }
 
-# A preset's tests: the unit tests two at a time (pure computation, each in its
+# A preset's tests: the unit tests two at a time (core alone, each in its
 # own process and temporary directory, no DDS), then the others one at a time (they
 # run whole programs against the clock and share DDS domains). docs/ci.md.
 run_tests() {
